@@ -1,0 +1,41 @@
+cmake_minimum_required(VERSION 3.25)
+project(libproc VERSION 0.1.0 LANGUAGES CXX
+        DESCRIPTION "Procedural content generator toolkit: terrain, noise, fractals, L-systems")
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+option(PROC_BUILD_TESTS "Build the GoogleTest suites" ON)
+option(PROC_BUILD_BENCH "Build the Google Benchmark programs" ON)
+option(PROC_BUILD_FUZZERS "Build libFuzzer targets (needs clang)" OFF)
+option(PROC_WERROR "Treat warnings in libproc code as errors" OFF)
+option(PROC_NATIVE "Compile for the build machine's CPU (-march=native); not portable" OFF)
+set(PROC_SANITIZE "" CACHE STRING "Sanitizers, comma separated (e.g. address,undefined)")
+
+find_program(PROC_CCACHE ccache)
+if(PROC_CCACHE)
+  set(CMAKE_CXX_COMPILER_LAUNCHER "${PROC_CCACHE}")
+endif()
+
+list(APPEND CMAKE_MODULE_PATH "${CMAKE_CURRENT_SOURCE_DIR}/cmake")
+include(ProcDependencies)
+include(ProcFlags)
+
+add_subdirectory(libproc)
+add_subdirectory(cli)
+
+if(PROC_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()
+if(PROC_BUILD_BENCH)
+  add_subdirectory(bench)
+endif()
+if(PROC_BUILD_FUZZERS)
+  add_subdirectory(tests/fuzz)
+endif()

@@ -1,0 +1,260 @@
+#include "common.hpp"
+
+#include <unistd.h>
+
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <fstream>
+#include <iostream>
+#include <mutex>
+#include <set>
+
+#include "proc/core/error.hpp"
+#include "proc/core/memory.hpp"
+#include "proc/core/simd.hpp"
+#include "proc/io/atomic_file.hpp"
+#include "proc/io/mesh_io.hpp"
+
+namespace proc::cli {
+
+void addCommonOptions(CLI::App& app, CommonOptions& o) {
+  auto* g = "Common";
+  app.add_option("--threads", o.threads, "Worker threads (0 = all cores)")
+      ->default_val(0)
+      ->check(CLI::Range(0, 4096))
+      ->group(g);
+  app.add_flag("-q,--quiet", o.quiet, "No progress and no summary on stderr")->group(g);
+  o.jsonOption = app.add_option("--json", o.jsonFile,
+                 "Print run statistics as one JSON object: to stdout, or to FILE with --json=FILE")
+      ->expected(0, 1)
+      ->group(g);
+  app.add_option("--memory-limit", o.memoryLimit,
+                 "Largest allowed peak allocation, e.g. 8G or 512MiB (default: physical memory)")
+      ->group(g);
+  app.add_option("--simd", o.simd,
+                 "auto: fastest SIMD path; scalar: portable path, byte-identical across machines")
+      ->default_val("auto")
+      ->check(CLI::IsMember({"auto", "scalar"}))
+      ->group(g);
+}
+
+void applyCommonOptions(CommonOptions& o) {
+  o.json = o.jsonOption && o.jsonOption->count() > 0;
+  if (!o.memoryLimit.empty()) setMemoryLimit(parseByteSize(o.memoryLimit));
+  const char* env = std::getenv("PROC_SIMD");
+  setSimdMode(o.simd == "scalar" || (env && std::string(env) == "scalar") ? SimdMode::kScalar
+                                                                          : SimdMode::kAuto);
+}
+
+namespace {
+
+[[noreturn]] void usage(const std::string& message) { throw Error(ErrorKind::kUsage, message); }
+
+bool parseInt64(const std::string& s, std::int64_t& out) {
+  if (s.empty()) return false;
+  std::size_t i = (s[0] == '-' || s[0] == '+') ? 1 : 0;
+  if (i == s.size()) return false;
+  for (std::size_t k = i; k < s.size(); ++k)
+    if (s[k] < '0' || s[k] > '9') return false;
+  errno = 0;
+  char* end = nullptr;
+  const long long v = std::strtoll(s.c_str(), &end, 10);
+  if (errno == ERANGE || *end != '\0') return false;
+  out = v;
+  return true;
+}
+
+std::vector<std::string> splitCommas(const std::string& text) {
+  std::vector<std::string> parts;
+  std::size_t start = 0;
+  for (;;) {
+    const std::size_t comma = text.find(',', start);
+    parts.push_back(text.substr(start, comma == std::string::npos ? std::string::npos : comma - start));
+    if (comma == std::string::npos) break;
+    start = comma + 1;
+  }
+  return parts;
+}
+
+}  // namespace
+
+std::pair<std::int64_t, std::int64_t> parseSize(const std::string& text, const char* flag,
+                                                std::int64_t minimum, std::int64_t maximum) {
+  const std::size_t x = text.find_first_of("xX");
+  std::int64_t w = 0, h = 0;
+  const bool ok = x == std::string::npos
+                      ? parseInt64(text, w) && (h = w, true)
+                      : parseInt64(text.substr(0, x), w) && parseInt64(text.substr(x + 1), h);
+  if (!ok) usage(cat(flag, ": '", text, "' is not a size (expected N or WxH, e.g. 1025 or 1920x1080)"));
+  if (w < minimum || h < minimum)
+    usage(cat(flag, ": ", w, "x", h, " is too small (the minimum is ", minimum, "x", minimum, ")"));
+  if (w > maximum || h > maximum)
+    usage(cat(flag, ": ", w, "x", h, " is too large (the maximum is ", maximum, " per side)"));
+  return {w, h};
+}
+
+std::uint64_t parseSeed(const std::string& text) {
+  const bool hex = text.size() > 2 && text[0] == '0' && (text[1] == 'x' || text[1] == 'X');
+  const std::string digits = hex ? text.substr(2) : text;
+  bool ok = !digits.empty();
+  for (char c : digits) ok = ok && (hex ? std::isxdigit(static_cast<unsigned char>(c)) : std::isdigit(static_cast<unsigned char>(c)));
+  errno = 0;
+  const unsigned long long v = ok ? std::strtoull(digits.c_str(), nullptr, hex ? 16 : 10) : 0;
+  if (!ok || errno == ERANGE)
+    usage(cat("--seed: '", text, "' is not an unsigned 64-bit integer (0 … 18446744073709551615)"));
+  return v;
+}
+
+std::vector<double> parseNumbers(const std::string& text, const char* flag, std::size_t count) {
+  const auto parts = splitCommas(text);
+  std::vector<double> values;
+  for (const auto& p : parts) {
+    char* end = nullptr;
+    const double v = std::strtod(p.c_str(), &end);
+    if (p.empty() || *end != '\0' || !std::isfinite(v))
+      usage(cat(flag, ": '", p, "' is not a finite number"));
+    values.push_back(v);
+  }
+  if (values.size() != count) usage(cat(flag, ": expected ", count, " comma-separated numbers, got '", text, "'"));
+  return values;
+}
+
+std::vector<std::int64_t> parseIntegers(const std::string& text, const char* flag, std::size_t count) {
+  const auto parts = splitCommas(text);
+  std::vector<std::int64_t> values;
+  for (const auto& p : parts) {
+    std::int64_t v = 0;
+    if (!parseInt64(p, v)) usage(cat(flag, ": '", p, "' is not an integer"));
+    values.push_back(v);
+  }
+  if (values.size() != count) usage(cat(flag, ": expected ", count, " comma-separated integers, got '", text, "'"));
+  return values;
+}
+
+void checkOutputs(const std::vector<OutputPlan>& outputs) {
+  std::set<std::string> seen;
+  for (const auto& o : outputs) {
+    if (o.path.empty()) continue;
+    if (o.kind == "mesh") {
+      if (!io::meshFormatFromPath(o.path))
+        usage(cat(o.path, ": unknown mesh format (use ", io::meshExtensions(), ")"));
+    } else if (!io::imageFormatFromPath(o.path)) {
+      usage(cat(o.path, ": unknown image format for the ", o.kind, " map (use ", io::imageExtensions(), ")"));
+    }
+    if (!seen.insert(o.path).second) usage(cat(o.path, ": given for two outputs"));
+    io::checkWritable(o.path);
+  }
+}
+
+Report::Report(std::string command, const CommonOptions& options)
+    : command_(std::move(command)), options_(options) {}
+
+void Report::addOutput(const std::string& kind, const std::string& path, const std::string& detail,
+                       std::int64_t width, std::int64_t height) {
+  const std::uint64_t bytes = io::fileSize(path);
+  nlohmann::ordered_json o;
+  o["kind"] = kind;
+  o["path"] = path;
+  o["bytes"] = bytes;
+  if (width > 0) {
+    o["width"] = width;
+    o["height"] = height;
+  }
+  o["detail"] = detail;
+  outputs_.push_back(o);
+  lines_.push_back(cat("  wrote ", path, " (", kind, ", ", detail, ", ", formatBytes(bytes), ")"));
+}
+
+void Report::note(const std::string& message) {
+  if (!options_.quiet) std::cerr << "note: " << message << "\n";
+}
+
+void Report::finish(double seconds) {
+  if (!options_.quiet) {
+    std::cerr << command_ << ": done in " << formatSeconds(seconds) << "\n";
+    for (const auto& l : lines_) std::cerr << l << "\n";
+    std::cerr << stats_.toText();
+  }
+  if (!options_.json) return;
+  nlohmann::ordered_json j;
+  j["schema"] = Stats::kSchema;
+  j["command"] = command_;
+  j["version"] = kVersion;
+  j["parameters"] = parameters_;
+  j["outputs"] = outputs_;
+  j["stats"] = nlohmann::ordered_json::parse(stats_.toJson());
+  j["seconds"] = seconds;
+  const std::string text = j.dump(2) + "\n";
+  if (options_.jsonFile.empty()) {
+    std::cout << text << std::flush;
+  } else {
+    std::ofstream out(options_.jsonFile);
+    out << text;
+    if (!out) throwIo(options_.jsonFile, ": cannot write JSON report");
+  }
+}
+
+namespace {
+
+class StderrProgress : public ProgressSink {
+ public:
+  explicit StderrProgress(bool terminal) : terminal_(terminal) {}
+
+  void update(std::string_view stage, double fraction) override {
+    std::lock_guard lock(mutex_);
+    const auto now = std::chrono::steady_clock::now();
+    if (stage != stage_) {
+      stage_ = std::string(stage);
+      start_ = now;
+      lastDraw_ = now - std::chrono::seconds(1);
+      lastTenth_ = 0;
+    }
+    const double elapsed = std::chrono::duration<double>(now - start_).count();
+    if (terminal_) {
+      if (now - lastDraw_ < std::chrono::milliseconds(100) && fraction < 1.0) return;
+      lastDraw_ = now;
+      const int width = 30;
+      const int filled = static_cast<int>(fraction * width);
+      std::string bar(std::size_t(filled), '#');
+      bar.resize(width, '.');
+      std::fprintf(stderr, "\r  %-10s [%s] %3d%%  %s   ", stage_.c_str(), bar.c_str(),
+                   static_cast<int>(fraction * 100), formatSeconds(elapsed).c_str());
+      drawn_ = true;
+    } else {
+      const int tenth = static_cast<int>(fraction * 10);
+      if (elapsed < 1.0 || tenth <= lastTenth_) return;
+      lastTenth_ = tenth;
+      std::fprintf(stderr, "progress: %s %d%%\n", stage_.c_str(), tenth * 10);
+    }
+  }
+
+  void finish(std::string_view) override {
+    std::lock_guard lock(mutex_);
+    if (terminal_ && drawn_) std::fprintf(stderr, "\r%*s\r", 70, "");
+    drawn_ = false;
+    stage_.clear();
+  }
+
+ private:
+  bool terminal_;
+  std::mutex mutex_;
+  std::string stage_;
+  std::chrono::steady_clock::time_point start_, lastDraw_;
+  int lastTenth_ = 0;
+  bool drawn_ = false;
+};
+
+}  // namespace
+
+std::unique_ptr<ProgressSink> makeProgressSink(const CommonOptions& options) {
+  if (options.quiet) return nullptr;
+  return std::make_unique<StderrProgress>(::isatty(STDERR_FILENO) != 0);
+}
+
+io::Metadata baseMetadata(const std::string& command) {
+  return {{"proc:version", kVersion}, {"proc:command", command}};
+}
+
+}  // namespace proc::cli

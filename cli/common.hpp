@@ -1,0 +1,89 @@
+// Shared pieces of the `proc` verbs: the options every verb has, parsers for
+// sizes, seeds and lists, output planning (format by extension, writability,
+// duplicates), the progress display and the --json report.
+#pragma once
+
+#include <cstdint>
+#include <memory>
+#include <optional>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include <CLI/CLI.hpp>
+#include <nlohmann/json.hpp>
+
+#include "proc/core/progress.hpp"
+#include "proc/core/stats.hpp"
+#include "proc/io/image.hpp"
+
+namespace proc::cli {
+
+/// Options shared by every verb (STYLE.md's CLI contract).
+struct CommonOptions {
+  int threads = 0;
+  bool quiet = false;
+  bool json = false;
+  std::string jsonFile;  ///< empty: stdout
+  std::string memoryLimit;
+  std::string simd = "auto";
+  CLI::Option* jsonOption = nullptr;
+};
+
+/// Adds --threads, --quiet, --json[=FILE], --memory-limit, --simd to a verb.
+void addCommonOptions(CLI::App& app, CommonOptions& options);
+
+/// Resolves --json and applies the memory limit and SIMD choice.
+void applyCommonOptions(CommonOptions& options);
+
+/// "1025" → (1025, 1025), "1920x1080" → (1920, 1080). Throws Error(kUsage).
+std::pair<std::int64_t, std::int64_t> parseSize(const std::string& text, const char* flag,
+                                                std::int64_t minimum, std::int64_t maximum);
+/// Decimal (or 0x hex) unsigned 64-bit. Throws Error(kUsage).
+std::uint64_t parseSeed(const std::string& text);
+/// Comma-separated list of exactly `count` finite numbers.
+std::vector<double> parseNumbers(const std::string& text, const char* flag, std::size_t count);
+/// Comma-separated list of exactly `count` 64-bit integers.
+std::vector<std::int64_t> parseIntegers(const std::string& text, const char* flag, std::size_t count);
+
+/// A file the verb will write.
+struct OutputPlan {
+  std::string kind;  ///< "height", "normal", "mesh", …
+  std::string path;
+};
+
+/// Checks every output before any work: known extension for its kind (images
+/// or meshes), not a directory, folder writable, no path twice.
+void checkOutputs(const std::vector<OutputPlan>& outputs);
+
+/// The report a verb builds as it runs: printed as text on stderr (unless
+/// quiet) and as one JSON object with --json.
+class Report {
+ public:
+  Report(std::string command, const CommonOptions& options);
+  nlohmann::ordered_json& parameters() { return parameters_; }
+  void addOutput(const std::string& kind, const std::string& path, const std::string& detail,
+                 std::int64_t width = 0, std::int64_t height = 0);
+  void note(const std::string& message);  ///< to stderr now, unless quiet
+  Stats& stats() { return stats_; }
+  /// Prints the summary and emits the JSON.
+  void finish(double seconds);
+
+ private:
+  std::string command_;
+  const CommonOptions& options_;
+  nlohmann::ordered_json parameters_ = nlohmann::ordered_json::object();
+  nlohmann::ordered_json outputs_ = nlohmann::ordered_json::array();
+  std::vector<std::string> lines_;
+  Stats stats_;
+};
+
+/// A progress sink for stderr: a redrawn bar on a terminal, coarse
+/// "progress: stage 40%" lines otherwise (only for stages longer than 1 s),
+/// nothing with --quiet (returns null).
+std::unique_ptr<ProgressSink> makeProgressSink(const CommonOptions& options);
+
+/// Metadata every output carries: version and command.
+io::Metadata baseMetadata(const std::string& command);
+
+}  // namespace proc::cli

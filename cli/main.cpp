@@ -1,0 +1,47 @@
+// proc: the command-line front end of libproc. main() wires the verbs, maps
+// errors to exit codes (0 ok, 1 runtime failure, 2 bad usage or input,
+// 128+N after signal N) and prints each error once, on stderr.
+#include <iostream>
+#include <new>
+#include <vector>
+
+#include "proc/core/error.hpp"
+#include "proc/core/signals.hpp"
+#include "proc/core/types.hpp"
+#include "verbs.hpp"
+
+int main(int argc, char** argv) {
+  proc::installSignalHandlers();
+  CLI::App app{"proc: procedural content generator (libproc " + std::string(proc::kVersion) + ")"};
+  app.name("proc");
+  app.set_version_flag("--version", std::string("proc ") + proc::kVersion);
+  app.require_subcommand(1, 1);
+  app.footer("Run 'proc <verb> --help' for the options and examples of each verb.");
+
+  std::vector<proc::cli::Verb> verbs;
+  verbs.push_back(proc::cli::registerTerrain(app));
+
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    const int code = app.exit(e);
+    return code == 0 ? 0 : 2;
+  }
+  for (const auto& verb : verbs) {
+    if (!verb.command->parsed()) continue;
+    const std::string name = "proc " + verb.command->get_name();
+    try {
+      return verb.run();
+    } catch (const proc::Error& e) {
+      std::cerr << name << ": error: " << e.what() << "\n";
+      return e.exitCode();
+    } catch (const std::bad_alloc&) {
+      std::cerr << name << ": error: out of memory (lower --size or --memory-limit)\n";
+      return 1;
+    } catch (const std::exception& e) {
+      std::cerr << name << ": error: " << e.what() << "\n";
+      return 1;
+    }
+  }
+  return 2;
+}

@@ -1,0 +1,386 @@
+// proc terrain: fractal terrain → height map, normal/bump/slope/curvature
+// maps and a mesh (optionally decimated to a vertical tolerance).
+#include <algorithm>
+#include <cmath>
+#include <optional>
+
+#include "common.hpp"
+#include "proc/core/error.hpp"
+#include "proc/core/memory.hpp"
+#include "proc/core/parallel.hpp"
+#include "proc/io/image.hpp"
+#include "proc/io/mesh_io.hpp"
+#include "proc/io/raw.hpp"
+#include "proc/maps/height_maps.hpp"
+#include "proc/mesh/decimate.hpp"
+#include "proc/mesh/heightfield_mesh.hpp"
+#include "proc/terrain/analysis.hpp"
+#include "proc/terrain/fractal_terrain.hpp"
+#include "verbs.hpp"
+
+namespace proc::cli {
+
+namespace {
+
+constexpr std::int64_t kMaxSide = (std::int64_t{1} << 30) + 1;
+
+struct TerrainOptions {
+  std::string size = "1025";
+  double roughness = 0.8;
+  double amplitude = 100.0;
+  double cellSize = 1.0;
+  std::string seed = "0";
+  std::string method = "diamond-square";
+  std::string corners;
+  bool wrap = false;
+  std::string window;
+  std::string height, normal, bump, slope, curvature, mesh;
+  std::string convention = "opengl";
+  std::optional<double> decimate;
+  std::string heightRange;
+  double heightScale = 1.0;
+  int bits = 16;
+  bool rawFlip = false;
+  bool analyze = false;
+  CommonOptions common;
+};
+
+const char* kFooter = R"(Roughness: --roughness is the Hurst exponent H in [0, 1], and HIGHER H IS SMOOTHER:
+  H = 1 rolling hills, H = 0.5 Brownian relief, H near 0 rough and noisy.
+  Displacements follow the fBm law sigma(d) = amplitude * (d / L)^H.
+
+The world: samples are addressed by integer world coordinates. --size sets the
+coarse lattice (the covering 2^n + 1; other sizes are generated on it and cropped);
+--window X0,Y0,W,H cuts any part of that unbounded world, bit-identical to the same
+crop of a larger run. Output formats follow the extension: .png (16-bit), .exr
+(float), .tif, .r16/.raw (16-bit little-endian + JSON sidecar); meshes .obj .ply
+.stl .off .glb. Integer height maps are normalised to the height range (stored in
+the metadata as proc:height_min / proc:height_max); EXR keeps world heights.
+
+Examples:
+  proc terrain --size 1025 --roughness 0.8 --seed 7 --height out/h.png --normal out/n.png
+  proc terrain --size 1025 --seed 7 --mesh out/t.obj --decimate 0.5
+  proc terrain --size 1024 --wrap --method square-square -o tile.exr
+  proc terrain --size 4097 --window 1000000,0,512,512 -o far.png --json)";
+
+void addOptions(CLI::App& cmd, TerrainOptions& o) {
+  const auto* g = "Terrain";
+  cmd.add_option("--size", o.size, "Lattice size N or WxH (any size; 2^n+1 avoids cropping)")
+      ->capture_default_str()->group(g);
+  cmd.add_option("--roughness,--hurst", o.roughness, "Hurst exponent H in [0,1]; HIGHER IS SMOOTHER")
+      ->capture_default_str()->group(g);
+  cmd.add_option("--amplitude", o.amplitude, "Std. deviation of the coarse lattice heights (world units)")
+      ->capture_default_str()->group(g);
+  cmd.add_option("--cell-size", o.cellSize, "Distance between samples (world units, metres)")
+      ->capture_default_str()->group(g);
+  cmd.add_option("--seed", o.seed, "Unsigned 64-bit seed")->capture_default_str()->group(g);
+  cmd.add_option("--method", o.method,
+                 "diamond-square (classic; creases along early subdivision lines) or "
+                 "square-square (Miller 1986, crease-free)")
+      ->capture_default_str()
+      ->check(CLI::IsMember({"diamond-square", "ds", "square-square", "ss"}))
+      ->group(g);
+  cmd.add_option("--corners", o.corners, "A,B,C,D: heights at world (0,0), (L,0), (0,L), (L,L) (diamond-square)")
+      ->group(g);
+  cmd.add_flag("--wrap", o.wrap, "Periodic world: the terrain tiles (size 2^n or 2^n+1)")->group(g);
+  cmd.add_option("--window", o.window, "X0,Y0,W,H: produce only this window of the world")->group(g);
+
+  const auto* out = "Outputs";
+  cmd.add_option("-o,--height", o.height, "Height map")->group(out);
+  cmd.add_option("--normal", o.normal, "Tangent-space normal map, encoded (n+1)/2, linear")->group(out);
+  cmd.add_option("--normal-convention", o.convention, "opengl (green up, Y+) or directx (Y-)")
+      ->capture_default_str()
+      ->check(CLI::IsMember({"opengl", "directx"}))
+      ->group(out);
+  cmd.add_option("--bump", o.bump, "Bump map: height normalised to [0,1]")->group(out);
+  cmd.add_option("--slope", o.slope, "Slope map in degrees (EXR/TIFF float: degrees; PNG: degrees/90)")
+      ->group(out);
+  cmd.add_option("--curvature", o.curvature, "Mean curvature map in 1/world units (EXR/TIFF float)")
+      ->group(out);
+  cmd.add_option("--mesh", o.mesh, "Triangle mesh (Y up, metres)")->group(out);
+  cmd.add_option("--decimate", o.decimate,
+                 "Decimate the mesh to this vertical tolerance (world units); boundary kept")
+      ->group(out);
+  cmd.add_option("--height-range", o.heightRange,
+                 "LO,HI: fixed range for integer height/bump maps (default: the terrain's min,max)")
+      ->group(out);
+  cmd.add_option("--height-scale", o.heightScale, "Vertical scale applied to maps and mesh")
+      ->capture_default_str()->group(out);
+  cmd.add_option("--bits", o.bits, "Bits per channel of PNG/TIFF outputs (8 or 16)")
+      ->capture_default_str()
+      ->check(CLI::IsMember({8, 16}))
+      ->group(out);
+  cmd.add_flag("--raw-flip", o.rawFlip, "Write RAW rows bottom-up (Unity's orientation)")->group(out);
+  cmd.add_flag("--analyze", o.analyze,
+               "Measure the result: Hurst exponent (structure function, spectrum), crease score")
+      ->group(out);
+  addCommonOptions(cmd, o.common);
+}
+
+io::PixelType integerType(int bits) { return bits == 8 ? io::PixelType::kUInt8 : io::PixelType::kUInt16; }
+
+// Writes a one-channel grid; integer formats get it normalised over [lo, hi].
+std::string writeScalarMap(const std::string& path, const Grid<float>& grid, io::Metadata metadata,
+                           int bits, bool rawFlip, std::optional<std::pair<float, float>> range) {
+  const auto format = *io::imageFormatFromPath(path);
+  io::Image image;
+  image.width = grid.width();
+  image.height = grid.height();
+  image.channels = 1;
+  const bool floating = format == io::ImageFormat::kExr;
+  std::string detail;
+  if (floating || !range) {
+    image.pixels.assign(grid.data(), grid.data() + grid.size());
+    detail = floating ? "float EXR" : "";
+  } else {
+    const Grid<float> n = maps::normalizeHeight(grid, range->first, range->second);
+    image.pixels.assign(n.data(), n.data() + n.size());
+    metadata.emplace_back("proc:height_min", shortest(range->first));
+    metadata.emplace_back("proc:height_max", shortest(range->second));
+  }
+  image.metadata = std::move(metadata);
+  if (format == io::ImageFormat::kRaw16) {
+    io::RawOptions raw;
+    raw.flipVertical = rawFlip;
+    io::writeRaw16(path, image, raw);
+    return "16-bit RAW";
+  }
+  const io::PixelType type = floating ? io::PixelType::kFloat : integerType(bits);
+  io::writeImage(path, image, type);
+  return detail.empty() ? cat(bits, "-bit ", io::imageFormatName(format)) : detail;
+}
+
+int run(TerrainOptions& o) {
+  Timer total;
+  applyCommonOptions(o.common);
+  Report report("terrain", o.common);
+
+  // ---- plan: everything is checked before any work ----
+  const auto [sizeW, sizeH] = parseSize(o.size, "--size", 3, kMaxSide);
+  terrain::TerrainParams p;
+  p.method = *terrain::parseMethod(o.method);
+  p.hurst = o.roughness;
+  p.amplitude = o.amplitude;
+  p.cellSpacing = o.cellSize;
+  p.seed = parseSeed(o.seed);
+  p.wrap = o.wrap;
+  const std::int64_t side = std::max(sizeW, sizeH);
+  p.latticeLog2 = terrain::coveringLatticeLog2(side, o.wrap);
+  const std::int64_t lattice = std::int64_t{1} << p.latticeLog2;
+  if (o.wrap && (sizeW != sizeH || (sizeW != lattice && sizeW != lattice + 1)))
+    throw Error(ErrorKind::kUsage,
+                cat("--wrap: the size must be square, 2^n or 2^n+1 (the period is 2^n); got ", sizeW,
+                    "x", sizeH, ", try ", lattice, " or ", lattice + 1));
+  if (!o.corners.empty()) {
+    const auto c = parseNumbers(o.corners, "--corners", 4);
+    p.corners = std::array<double, 4>{c[0], c[1], c[2], c[3]};
+  }
+  terrain::Window window{0, 0, sizeW, sizeH};
+  if (!o.window.empty()) {
+    const auto w = parseIntegers(o.window, "--window", 4);
+    if (w[2] < 1 || w[3] < 1 || w[2] > kMaxSide || w[3] > kMaxSide)
+      throw Error(ErrorKind::kUsage, cat("--window: width and height must be 1 … ", kMaxSide));
+    window = {w[0], w[1], w[2], w[3]};
+  }
+  terrain::validate(p, window);
+  if (!(o.heightScale > 0 && std::isfinite(o.heightScale)))
+    throw Error(ErrorKind::kUsage, "--height-scale must be a positive finite number");
+  if (o.decimate && o.mesh.empty()) throw Error(ErrorKind::kUsage, "--decimate needs --mesh");
+  if (o.decimate && !(*o.decimate >= 0 && std::isfinite(*o.decimate)))
+    throw Error(ErrorKind::kUsage, "--decimate: the tolerance must be a finite number >= 0");
+  std::optional<std::pair<float, float>> fixedRange;
+  if (!o.heightRange.empty()) {
+    const auto r = parseNumbers(o.heightRange, "--height-range", 2);
+    if (!(r[1] > r[0])) throw Error(ErrorKind::kUsage, "--height-range: HI must be greater than LO");
+    fixedRange = std::pair<float, float>(float(r[0]), float(r[1]));
+  }
+  const std::vector<OutputPlan> outputs = {{"height", o.height}, {"normal", o.normal},
+                                           {"bump", o.bump},     {"slope", o.slope},
+                                           {"curvature", o.curvature}, {"mesh", o.mesh}};
+  checkOutputs(outputs);
+  const bool anyOutput = std::any_of(outputs.begin(), outputs.end(), [](const OutputPlan& x) { return !x.path.empty(); });
+  if (!anyOutput && !o.analyze && !o.common.json)
+    report.note("no output requested (use -o/--height, --normal, --bump, --slope, --curvature or --mesh)");
+
+  // Peak memory: the height grid stays; each output stage comes and goes.
+  const std::uint64_t samples = mulSat(std::uint64_t(window.width), std::uint64_t(window.height));
+  const std::uint64_t heightBytes = mulSat(samples, sizeof(float));
+  std::uint64_t stage = terrain::estimateMemory(p, window);
+  if (!o.normal.empty()) stage = std::max(stage, addSat(heightBytes, mulSat(samples, 12 + 12 + 6)));
+  if (!o.height.empty() || !o.bump.empty() || !o.slope.empty() || !o.curvature.empty())
+    stage = std::max(stage, addSat(heightBytes, mulSat(samples, 4 + 4 + 2)));
+  if (!o.mesh.empty()) {
+    mesh::HeightfieldMeshOptions mo;
+    mo.heightScale = o.heightScale;
+    std::uint64_t meshStage = mesh::heightfieldMeshBytes(window.width, window.height, mo);
+    if (o.decimate) meshStage = addSat(meshStage, mesh::decimationBytes(samples));
+    else if (io::meshFormatFromPath(o.mesh) == io::MeshFormat::kGlb) {
+      const std::uint64_t tris = 2 * std::uint64_t(window.width - 1) * std::uint64_t(window.height - 1);
+      io::checkGlbSize(samples, tris, true, true, false);
+      meshStage = addSat(meshStage, io::glbBytes(samples, tris, true, true, false));
+    }
+    stage = std::max(stage, addSat(heightBytes, meshStage));
+  }
+  checkMemory(stage, cat("terrain ", window.width, "x", window.height, " with the requested outputs"));
+
+  const bool cropped = o.window.empty() && (sizeW != lattice + (o.wrap ? 0 : 1) || sizeH != sizeW);
+  if (cropped && !o.wrap)
+    report.note(cat(sizeW, "x", sizeH, " is not 2^n+1: generated on the ", lattice + 1,
+                    "-sample lattice and cropped"));
+
+  auto& params = report.parameters();
+  params["method"] = std::string(terrain::methodName(p.method));
+  params["size"] = {sizeW, sizeH};
+  params["lattice"] = lattice;
+  params["window"] = {window.x0, window.y0, window.width, window.height};
+  params["roughness"] = p.hurst;
+  params["amplitude"] = p.amplitude;
+  params["cell_size"] = p.cellSpacing;
+  params["seed"] = std::to_string(p.seed);
+  params["wrap"] = p.wrap;
+  params["height_scale"] = o.heightScale;
+
+  io::Metadata meta = baseMetadata("terrain");
+  meta.emplace_back("proc:method", std::string(terrain::methodName(p.method)));
+  meta.emplace_back("proc:seed", std::to_string(p.seed));
+  meta.emplace_back("proc:roughness", shortest(p.hurst));
+  meta.emplace_back("proc:amplitude", shortest(p.amplitude));
+  meta.emplace_back("proc:cell_size", shortest(p.cellSpacing));
+  meta.emplace_back("proc:lattice", std::to_string(lattice));
+  meta.emplace_back("proc:window", cat(window.x0, ",", window.y0, ",", window.width, ",", window.height));
+  meta.emplace_back("proc:wrap", p.wrap ? "true" : "false");
+  meta.emplace_back("proc:height_scale", shortest(o.heightScale));
+
+  // ---- run ----
+  auto progress = makeProgressSink(o.common);
+  Stats& stats = report.stats();
+  withThreads(o.common.threads, [&] {
+    Grid<float> height = terrain::generate(p, window, &stats, progress.get());
+    const auto [lo, hi] = maps::heightRange(height);
+    stats.setMetric("height_min", lo, "world units");
+    stats.setMetric("height_max", hi, "world units");
+    const std::pair<float, float> range = fixedRange.value_or(std::pair<float, float>(lo, hi));
+    if (fixedRange) {
+      std::int64_t clipped = 0;
+      for (std::int64_t i = 0; i < height.size(); ++i)
+        clipped += height.data()[i] < range.first || height.data()[i] > range.second;
+      stats.setCount("height_clipped", clipped);
+    }
+    maps::DerivativeOptions deriv;
+    deriv.heightScale = o.heightScale;
+    deriv.border = p.wrap ? maps::Border::kWrap : maps::Border::kClamp;
+
+    if (!o.height.empty()) {
+      StageTimer t(&stats, "write height");
+      auto m = meta;
+      m.emplace_back("proc:kind", "height");
+      report.addOutput("height", o.height, writeScalarMap(o.height, height, m, o.bits, o.rawFlip, range),
+                       height.width(), height.height());
+    }
+    if (!o.bump.empty()) {
+      StageTimer t(&stats, "write bump");
+      auto m = meta;
+      m.emplace_back("proc:kind", "bump");
+      const Grid<float> bump = maps::normalizeHeight(height, range.first, range.second);
+      m.emplace_back("proc:height_min", shortest(range.first));
+      m.emplace_back("proc:height_max", shortest(range.second));
+      report.addOutput("bump", o.bump, writeScalarMap(o.bump, bump, m, o.bits, o.rawFlip, std::nullopt),
+                       bump.width(), bump.height());
+    }
+    if (!o.normal.empty()) {
+      StageTimer t(&stats, "normal map");
+      maps::NormalMapOptions no;
+      static_cast<maps::DerivativeOptions&>(no) = deriv;
+      no.convention = o.convention == "directx" ? maps::NormalConvention::kDirectX : maps::NormalConvention::kOpenGL;
+      io::Image image;
+      image.width = height.width();
+      image.height = height.height();
+      image.channels = 3;
+      image.pixels = maps::encodeNormals(maps::normalMap(height, no));
+      image.metadata = meta;
+      image.metadata.emplace_back("proc:kind", "normal");
+      image.metadata.emplace_back("proc:normal_convention", std::string(maps::conventionName(no.convention)));
+      image.metadata.emplace_back("proc:normal_encoding", "(n+1)/2 linear");
+      const auto format = *io::imageFormatFromPath(o.normal);
+      if (format == io::ImageFormat::kRaw16) throw Error(ErrorKind::kUsage, "--normal: RAW holds one channel; use .png, .exr or .tif");
+      const io::PixelType type = format == io::ImageFormat::kExr ? io::PixelType::kFloat : integerType(o.bits);
+      io::writeImage(o.normal, image, type);
+      report.addOutput("normal", o.normal, cat(maps::conventionName(no.convention), ", ",
+                                                format == io::ImageFormat::kExr ? "float" : cat(o.bits, "-bit")),
+                       image.width, image.height);
+    }
+    if (!o.slope.empty()) {
+      StageTimer t(&stats, "slope map");
+      Grid<float> slope = maps::slopeMap(height, deriv);
+      auto m = meta;
+      m.emplace_back("proc:kind", "slope");
+      const bool floating = *io::imageFormatFromPath(o.slope) == io::ImageFormat::kExr;
+      m.emplace_back("proc:unit", floating ? "degrees" : "degrees/90");
+      report.addOutput("slope", o.slope,
+                       writeScalarMap(o.slope, slope, m, o.bits, o.rawFlip,
+                                      floating ? std::nullopt : std::optional(std::pair(0.0f, 90.0f))),
+                       slope.width(), slope.height());
+    }
+    if (!o.curvature.empty()) {
+      StageTimer t(&stats, "curvature map");
+      Grid<float> curvature = maps::curvatureMap(height, deriv);
+      const auto [clo, chi] = maps::heightRange(curvature);
+      const float bound = std::max(std::fabs(clo), std::fabs(chi));
+      auto m = meta;
+      m.emplace_back("proc:kind", "curvature");
+      m.emplace_back("proc:unit", "1/world units");
+      report.addOutput("curvature", o.curvature,
+                       writeScalarMap(o.curvature, curvature, m, o.bits, o.rawFlip,
+                                      std::pair(-std::max(bound, 1e-30f), std::max(bound, 1e-30f))),
+                       curvature.width(), curvature.height());
+    }
+    if (!o.mesh.empty()) {
+      mesh::HeightfieldMeshOptions mo;
+      mo.heightScale = o.heightScale;
+      mesh::TriMesh tri = mesh::heightfieldToMesh(height, mo, &stats);
+      if (o.decimate) {
+        tri = mesh::decimateHeightfield(tri, p.cellSpacing, *o.decimate, &stats, progress.get());
+        StageTimer t(&stats, "measure error");
+        const mesh::VerticalError err = mesh::measureVerticalError(height, o.heightScale, tri);
+        stats.setMetric("decimate.max_vertical_error", err.max, "world units");
+        stats.setMetric("decimate.rms_vertical_error", err.rms, "world units");
+        stats.setCount("decimate.uncovered_points", err.uncovered);
+        if (io::meshFormatFromPath(o.mesh) == io::MeshFormat::kGlb)
+          io::checkGlbSize(tri.vertexCount(), tri.triangleCount(), true, true, false);
+      }
+      StageTimer t(&stats, "write mesh");
+      io::Metadata m = meta;
+      if (o.decimate) m.emplace_back("proc:decimate", shortest(*o.decimate));
+      io::writeMesh(o.mesh, tri, m);
+      report.addOutput("mesh", o.mesh, cat(tri.vertexCount(), " vertices, ", tri.triangleCount(), " triangles"));
+    }
+    if (o.analyze) {
+      StageTimer t(&stats, "analyze");
+      const std::int64_t n = std::min(height.width(), height.height());
+      if (n < 64) {
+        report.note("--analyze needs at least 64x64 samples");
+      } else {
+        stats.setMetric("hurst.requested", p.hurst);
+        stats.setMetric("hurst.structure_function", terrain::hurstFromStructureFunction(height, 2, n / 16));
+        std::int64_t m = 1;
+        while (m * 2 <= n) m *= 2;
+        stats.setMetric("hurst.spectrum", terrain::hurstFromSpectrum(height, 8, double(m) / 8));
+        stats.setMetric("crease_score", terrain::creaseScore(height, window.x0, window.y0));
+      }
+    }
+  });
+  report.finish(total.seconds());
+  return 0;
+}
+
+}  // namespace
+
+Verb registerTerrain(CLI::App& app) {
+  auto options = std::make_shared<TerrainOptions>();
+  CLI::App* cmd = app.add_subcommand("terrain", "Fractal terrain: height, normal, bump maps and meshes");
+  addOptions(*cmd, *options);
+  cmd->footer(kFooter);
+  return {cmd, [options] { return run(*options); }};
+}
+
+}  // namespace proc::cli

@@ -1,0 +1,18 @@
+// The verbs of `proc`. Each registers its subcommand and returns the function
+// that runs it once the command line has been parsed.
+#pragma once
+
+#include <functional>
+
+#include <CLI/CLI.hpp>
+
+namespace proc::cli {
+
+struct Verb {
+  CLI::App* command = nullptr;
+  std::function<int()> run;
+};
+
+Verb registerTerrain(CLI::App& app);
+
+}  // namespace proc::cli

@@ -1,0 +1,31 @@
+file(GLOB_RECURSE PROC_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp)
+file(GLOB_RECURSE PROC_HEADERS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/include/proc/*.hpp)
+
+add_library(proc ${PROC_SOURCES} ${PROC_HEADERS})
+add_library(proc::proc ALIAS proc)
+target_include_directories(proc PUBLIC
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+  $<INSTALL_INTERFACE:include>)
+target_compile_features(proc PUBLIC cxx_std_20)
+target_link_libraries(proc
+  PUBLIC glm::glm TBB::tbb
+  PRIVATE $<BUILD_INTERFACE:proc_warnings> $<BUILD_INTERFACE:proc_fp>
+          nlohmann_json::nlohmann_json OpenMeshCore OpenMeshTools TinyGLTF::TinyGLTF
+          PkgConfig::OIIO PkgConfig::OPENEXR kissfft::kissfft-float hwy::hwy)
+target_link_libraries(proc PUBLIC $<BUILD_INTERFACE:proc_sanitize>)
+set_target_properties(proc PROPERTIES POSITION_INDEPENDENT_CODE ON)
+
+include(GNUInstallDirs)
+install(TARGETS proc EXPORT procTargets
+        ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
+        LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
+install(DIRECTORY include/proc DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+install(EXPORT procTargets NAMESPACE proc:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/proc)
+include(CMakePackageConfigHelpers)
+file(WRITE ${CMAKE_CURRENT_BINARY_DIR}/procConfig.cmake
+  "include(CMakeFindDependencyMacro)\nfind_dependency(glm)\nfind_dependency(TBB)\n"
+  "include(\${CMAKE_CURRENT_LIST_DIR}/procTargets.cmake)\n")
+write_basic_package_version_file(${CMAKE_CURRENT_BINARY_DIR}/procConfigVersion.cmake
+  VERSION ${PROJECT_VERSION} COMPATIBILITY SameMinorVersion)
+install(FILES ${CMAKE_CURRENT_BINARY_DIR}/procConfig.cmake ${CMAKE_CURRENT_BINARY_DIR}/procConfigVersion.cmake
+        DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/proc)

@@ -1,0 +1,55 @@
+// Images through OpenImageIO: PNG (8/16-bit), EXR (half/float), TIFF
+// (8/16-bit, float), and our own headerless RAW 16-bit (raw.hpp). Pixels are
+// float, channels interleaved, row 0 at the top: pixels[(y * width + x) *
+// channels + c]. Integer formats store values in [0, 1] (clamped, rounded to
+// nearest) and are always linear, never sRGB-encoded.
+//
+// Metadata: inputs only (version, seed, parameters) as string key/value
+// pairs: EXR and PNG attributes, TIFF's ImageDescription ("key=value" lines),
+// the RAW sidecar.
+#pragma once
+
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <string_view>
+#include <utility>
+#include <vector>
+
+namespace proc::io {
+
+enum class ImageFormat { kPng, kExr, kTiff, kRaw16 };
+enum class PixelType { kAuto, kUInt8, kUInt16, kHalf, kFloat };
+
+using Metadata = std::vector<std::pair<std::string, std::string>>;
+
+struct Image {
+  std::int64_t width = 0;
+  std::int64_t height = 0;
+  int channels = 0;
+  std::vector<float> pixels;
+  Metadata metadata;
+  PixelType storedType = PixelType::kAuto;  ///< pixel type found in the file (readImage)
+
+  /// Metadata value or "" if absent.
+  std::string get(std::string_view key) const;
+};
+
+/// Format by extension: .png, .exr, .tif/.tiff, .r16/.raw (case-insensitive).
+std::optional<ImageFormat> imageFormatFromPath(const std::string& path);
+std::string_view imageFormatName(ImageFormat format);
+/// The extensions writeImage accepts, for error messages.
+std::string_view imageExtensions();
+
+/// kAuto resolves to: PNG/TIFF/RAW → uint16, EXR → float.
+PixelType resolvePixelType(ImageFormat format, PixelType requested);
+
+/// Writes atomically (temp file + rename). Throws Error(kUsage) for an
+/// unknown extension or a pixel type the format cannot hold (PNG float, RAW
+/// other than 16-bit or more than one channel), Error(kIo) on failure.
+void writeImage(const std::string& path, const Image& image, PixelType type = PixelType::kAuto);
+
+/// Reads any format OpenImageIO knows, plus RAW (with its sidecar).
+Image readImage(const std::string& path);
+
+}  // namespace proc::io

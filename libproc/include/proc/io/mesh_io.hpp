@@ -1,0 +1,44 @@
+// Mesh files. OBJ (with MTL when there are materials), binary PLY (with
+// vertex colours when present), binary STL and OFF go through OpenMesh's
+// writers, fed straight from the TriMesh arrays by an exporter (no half-edge
+// structure is built); they are read back through OpenMesh's readers. glTF 2.0
+// binary (.glb: Y up, metres, materials, the origin as the node translation,
+// metadata in asset.extras) goes through tinygltf. Positions are written in
+// double precision with 17 significant digits where the format is text, so
+// coordinates at 1e6 survive a round trip.
+#pragma once
+
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <string_view>
+
+#include "proc/io/image.hpp"
+#include "proc/mesh/tri_mesh.hpp"
+
+namespace proc::io {
+
+enum class MeshFormat { kObj, kPly, kStl, kOff, kGlb };
+
+/// By extension: .obj, .ply, .stl, .off, .glb (case-insensitive).
+std::optional<MeshFormat> meshFormatFromPath(const std::string& path);
+std::string_view meshExtensions();
+
+/// Size in bytes of the GLB writeMesh would produce.
+std::uint64_t glbBytes(std::uint64_t vertices, std::uint64_t triangles, bool normals, bool uvs,
+                       bool colors);
+/// Throws Error(kInput) if that size exceeds the 4 GiB a GLB can hold (its
+/// length field is 32-bit). Call before generating the mesh.
+void checkGlbSize(std::uint64_t vertices, std::uint64_t triangles, bool normals, bool uvs,
+                  bool colors);
+
+/// Writes atomically. Throws Error(kUsage) for an unknown extension,
+/// Error(kInput) for a GLB over 4 GiB, Error(kIo) on failure.
+void writeMesh(const std::string& path, const mesh::TriMesh& mesh, const Metadata& metadata = {});
+
+/// Reads OBJ/PLY/STL/OFF through OpenMesh (positions, and normals, UVs and
+/// colours where the file has them), GLB through tinygltf. The result has a
+/// zero origin (positions are absolute, in float).
+mesh::TriMesh readMesh(const std::string& path);
+
+}  // namespace proc::io

@@ -1,0 +1,80 @@
+#include "proc/mesh/heightfield_mesh.hpp"
+
+#include <cmath>
+#include <limits>
+
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
+
+#include "proc/core/grid_derivatives.hpp"
+#include "proc/core/memory.hpp"
+
+namespace proc::mesh {
+
+using std::int64_t;
+
+std::uint64_t heightfieldMeshBytes(int64_t width, int64_t height,
+                                   const HeightfieldMeshOptions& options) {
+  const std::uint64_t vertices = mulSat(std::uint64_t(width), std::uint64_t(height));
+  if (vertices > std::numeric_limits<std::uint32_t>::max())
+    throwInput("a ", width, "x", height, " mesh has ", vertices,
+               " vertices, more than 32-bit indices address (4294967295); use --window tiles or "
+               "a smaller --size");
+  const std::uint64_t triangles =
+      width > 1 && height > 1 ? 2 * std::uint64_t(width - 1) * std::uint64_t(height - 1) : 0;
+  return meshBytes(vertices, triangles, options.normals, options.uvs, false, false);
+}
+
+TriMesh heightfieldToMesh(const Grid<float>& h, const HeightfieldMeshOptions& options,
+                          Stats* stats) {
+  checkMemory(heightfieldMeshBytes(h.width(), h.height(), options),
+              cat("a ", h.width(), "x", h.height(), " mesh"));
+  StageTimer timer(stats, "mesh");
+  const int64_t w = h.width(), ht = h.height();
+  const double s = h.cellSpacing();
+  TriMesh mesh;
+  mesh.origin = dvec3(h.origin().x, 0.0, h.origin().y);
+  mesh.positions.resize(static_cast<std::size_t>(w * ht));
+  if (options.normals) mesh.normals.resize(mesh.positions.size());
+  if (options.uvs) mesh.uvs.resize(mesh.positions.size());
+  const int64_t cells = (w - 1) * (ht - 1);
+  mesh.indices.resize(static_cast<std::size_t>(std::max<int64_t>(cells, 0) * 6));
+
+  tbb::parallel_for(tbb::blocked_range<int64_t>(0, ht, 16), [&](const tbb::blocked_range<int64_t>& r) {
+    for (int64_t y = r.begin(); y < r.end(); ++y) {
+      const float* row = h.row(y);
+      for (int64_t x = 0; x < w; ++x) {
+        const std::size_t i = static_cast<std::size_t>(y * w + x);
+        mesh.positions[i] = vec3(float(double(x) * s), float(double(row[x]) * options.heightScale),
+                                 float(double(y) * s));
+        if (options.normals) {
+          const HeightGradient g = centralGradient(h, x, y, options.heightScale, false);
+          // Y up, rows along +Z: n ∝ (−∂h/∂x, 1, −∂h/∂z).
+          const double inv = 1.0 / std::sqrt(g.dx * g.dx + 1.0 + g.dy * g.dy);
+          mesh.normals[i] = vec3(float(-g.dx * inv), float(inv), float(-g.dy * inv));
+        }
+        if (options.uvs)
+          mesh.uvs[i] = vec2(w > 1 ? float(double(x) / double(w - 1)) : 0.5f,
+                             ht > 1 ? float(1.0 - double(y) / double(ht - 1)) : 0.5f);
+      }
+      if (y + 1 < ht) {
+        std::uint32_t* tri = mesh.indices.data() + y * (w - 1) * 6;
+        for (int64_t x = 0; x + 1 < w; ++x) {
+          const auto v00 = std::uint32_t(y * w + x), v10 = v00 + 1;
+          const auto v01 = std::uint32_t(v00 + w), v11 = v01 + 1;
+          // Counter-clockwise seen from +Y.
+          tri[0] = v00, tri[1] = v01, tri[2] = v10;
+          tri[3] = v10, tri[4] = v01, tri[5] = v11;
+          tri += 6;
+        }
+      }
+    }
+  });
+  if (stats) {
+    stats->setCount("vertices", int64_t(mesh.vertexCount()));
+    stats->setCount("triangles", int64_t(mesh.triangleCount()));
+  }
+  return mesh;
+}
+
+}  // namespace proc::mesh

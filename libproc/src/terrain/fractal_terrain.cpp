@@ -1,0 +1,342 @@
+#include "proc/terrain/fractal_terrain.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <memory>
+#include <vector>
+
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
+
+#include "proc/core/memory.hpp"
+#include "proc/core/rng.hpp"
+
+namespace proc::terrain {
+
+namespace {
+
+using std::int64_t;
+using std::uint64_t;
+
+constexpr double kMaxAmplitude = 1e30;
+constexpr double kMinAmplitude = 1e-30;
+constexpr int64_t kRowGrain = 32;
+
+// Inclusive index range on one axis of one level.
+struct Range {
+  int64_t lo = 0;
+  int64_t hi = -1;
+  int64_t size() const { return hi - lo + 1; }
+};
+
+// One level of the subdivision: values for lattice indices [x.lo, x.hi] × [y.lo, y.hi].
+struct Level {
+  Range x, y;
+  float* data = nullptr;
+  int64_t stride = 0;
+  float at(int64_t i, int64_t j) const { return data[(j - y.lo) * stride + (i - x.lo)]; }
+  float* rowPtr(int64_t j) const { return data + (j - y.lo) * stride; }
+};
+
+int64_t floorHalf(int64_t v) { return v >> 1; }  // arithmetic shift: floor(v / 2) in C++20
+int64_t ceilHalf(int64_t v) { return -((-v) >> 1); }
+
+// Index range of level k-1 that level k's range depends on.
+Range parentRange(Method method, Range child) {
+  if (method == Method::kDiamondSquare) return {floorHalf(child.lo - 2), ceilHalf(child.hi + 2)};
+  return {floorHalf(child.lo), floorHalf(child.hi) + 1};
+}
+
+struct Plan {
+  std::vector<Range> xs, ys;  // per level 0..n
+};
+
+Plan makePlan(const TerrainParams& p, const Window& w) {
+  const int n = p.latticeLog2;
+  Plan plan;
+  plan.xs.resize(n + 1);
+  plan.ys.resize(n + 1);
+  plan.xs[n] = {w.x0, w.x0 + w.width - 1};
+  plan.ys[n] = {w.y0, w.y0 + w.height - 1};
+  for (int k = n; k > 0; --k) {
+    plan.xs[k - 1] = parentRange(p.method, plan.xs[k]);
+    plan.ys[k - 1] = parentRange(p.method, plan.ys[k]);
+  }
+  return plan;
+}
+
+// Index mask for the periodic world: level k has period 2^k indices.
+uint64_t periodMask(const TerrainParams& p, int level) {
+  return p.wrap ? (uint64_t{1} << level) - 1 : ~uint64_t{0};
+}
+int64_t wrapIndex(int64_t i, uint64_t mask) {
+  return static_cast<int64_t>(static_cast<uint64_t>(i) & mask);
+}
+
+void fillCoarse(const TerrainParams& p, const Level& level) {
+  const uint64_t key = rng::levelKey(p.seed, 0);
+  const uint64_t mask = periodMask(p, 0);
+  for (int64_t j = level.y.lo; j <= level.y.hi; ++j) {
+    float* out = level.rowPtr(j);
+    const uint64_t rk = rng::rowKey(key, wrapIndex(j, mask));
+    for (int64_t i = level.x.lo; i <= level.x.hi; ++i) {
+      double v = p.amplitude * rng::gaussianFromHash(rng::cellHash(rk, wrapIndex(i, mask)));
+      if (p.corners && (i == 0 || i == 1) && (j == 0 || j == 1)) v = (*p.corners)[j * 2 + i];
+      out[i - level.x.lo] = static_cast<float>(v);
+    }
+  }
+}
+
+// ---- diamond-square ----------------------------------------------------------
+//
+// Level k has spacing s = L / 2^k. A level-k index (i, j) is
+//   even, even → the parent's point (i/2, j/2);
+//   odd, odd   → a diamond centre: mean of the 4 diagonal parents + σ_d·g;
+//   mixed      → a square-step point: mean of 2 parents along the even axis and
+//                2 diamond centres along the odd axis + σ_s·g.
+// Saupe's law: σ is multiplied by 2^(−H/2) at each half step, so the diamond
+// displacement at level k is amplitude·2^(−(k−½)H) (parent distance s·√2) and
+// the square displacement amplitude·2^(−kH) (parent distance s).
+//
+// Rows are produced in blocks; each block keeps a rolling pair of diamond rows
+// (odd j) so every diamond value is computed once per block, and the finest
+// level is written straight into the output.
+
+struct DsLevelKernel {
+  const Level* parent;
+  const Level* child;
+  uint64_t key;
+  uint64_t mask;
+  double sigmaDiamond;
+  double sigmaSquare;
+
+  double disp(uint64_t rowKey, int64_t i, double sigma) const {
+    return sigma * rng::gaussianFromHash(rng::cellHash(rowKey, wrapIndex(i, mask)));
+  }
+
+  // Diamond centres of odd row j for odd i in [x.lo - 1, x.hi + 1]; d[i - (x.lo - 1)].
+  void diamondRow(int64_t j, double* d) const {
+    const Level& P = *parent;
+    const int64_t base = child->x.lo - 1;
+    const float* up = P.rowPtr(floorHalf(j - 1));
+    const float* down = P.rowPtr(floorHalf(j + 1));
+    const uint64_t rk = rng::rowKey(key, wrapIndex(j, mask));
+    int64_t i = base | 1;
+    for (; i <= child->x.hi + 1; i += 2) {
+      const int64_t a = floorHalf(i - 1) - P.x.lo;
+      const double mean =
+          0.25 * ((double(up[a]) + double(up[a + 1])) + (double(down[a]) + double(down[a + 1])));
+      d[i - base] = mean + disp(rk, i, sigmaDiamond);
+    }
+  }
+
+  void oddRow(int64_t j, const double* d, float* out) const {
+    const Level& P = *parent;
+    const int64_t base = child->x.lo - 1;
+    const float* up = P.rowPtr(floorHalf(j - 1));
+    const float* down = P.rowPtr(floorHalf(j + 1));
+    const uint64_t rk = rng::rowKey(key, wrapIndex(j, mask));
+    const int64_t lo = child->x.lo;
+    for (int64_t i = lo | 1; i <= child->x.hi; i += 2) out[i - lo] = static_cast<float>(d[i - base]);
+    for (int64_t i = (lo & 1) ? lo + 1 : lo; i <= child->x.hi; i += 2) {
+      const int64_t a = floorHalf(i) - P.x.lo;
+      const double mean =
+          0.25 * ((d[i - 1 - base] + d[i + 1 - base]) + (double(up[a]) + double(down[a])));
+      out[i - lo] = static_cast<float>(mean + disp(rk, i, sigmaSquare));
+    }
+  }
+
+  void evenRow(int64_t j, const double* dUp, const double* dDown, float* out) const {
+    const Level& P = *parent;
+    const int64_t base = child->x.lo - 1;
+    const float* same = P.rowPtr(floorHalf(j));
+    const uint64_t rk = rng::rowKey(key, wrapIndex(j, mask));
+    const int64_t lo = child->x.lo;
+    for (int64_t i = (lo & 1) ? lo + 1 : lo; i <= child->x.hi; i += 2)
+      out[i - lo] = same[floorHalf(i) - P.x.lo];
+    for (int64_t i = lo | 1; i <= child->x.hi; i += 2) {
+      const int64_t a = floorHalf(i - 1) - P.x.lo;
+      const double mean =
+          0.25 * ((double(same[a]) + double(same[a + 1])) + (dUp[i - base] + dDown[i - base]));
+      out[i - lo] = static_cast<float>(mean + disp(rk, i, sigmaSquare));
+    }
+  }
+
+  // Rows [r0, r1) of the child.
+  void rows(int64_t r0, int64_t r1) const {
+    const int64_t width = child->x.size() + 3;
+    std::vector<double> bufA(width), bufB(width);
+    double* prev = bufA.data();
+    double* cur = bufB.data();
+    const int64_t first = ((r0 - 1) & 1) ? r0 - 1 : r0;  // first odd >= r0 - 1
+    const int64_t last = (r1 & 1) ? r1 : r1 - 1;         // last odd <= r1
+    diamondRow(first, cur);
+    if (first >= r0 && first < r1) oddRow(first, cur, child->rowPtr(first));
+    for (int64_t o = first + 2; o <= last; o += 2) {
+      std::swap(prev, cur);
+      diamondRow(o, cur);
+      const int64_t e = o - 1;
+      if (e >= r0 && e < r1) evenRow(e, prev, cur, child->rowPtr(e));
+      if (o < r1) oddRow(o, cur, child->rowPtr(o));
+    }
+  }
+};
+
+// ---- square-square -----------------------------------------------------------
+//
+// Child index c lies between parents ⌊c/2⌋ and ⌊c/2⌋ + 1 at a quarter of the
+// parent spacing from the nearer one: weights (¾, ¼) for even c, (¼, ¾) for
+// odd c, on each axis (9/16, 3/16, 3/16, 1/16 in 2D). Every level is a new
+// lattice, so no line of samples survives from a coarse level: no creases.
+// Displacement at level k: amplitude · 2^(−kH).
+
+struct SsLevelKernel {
+  const Level* parent;
+  const Level* child;
+  uint64_t key;
+  uint64_t mask;
+  double sigma;
+
+  void rows(int64_t r0, int64_t r1) const {
+    const Level& P = *parent;
+    const int64_t lo = child->x.lo;
+    for (int64_t j = r0; j < r1; ++j) {
+      const double wy0 = (j & 1) ? 0.25 : 0.75;
+      const double wy1 = 1.0 - wy0;
+      const float* p0 = P.rowPtr(floorHalf(j));
+      const float* p1 = P.rowPtr(floorHalf(j) + 1);
+      float* out = child->rowPtr(j);
+      const uint64_t rk = rng::rowKey(key, wrapIndex(j, mask));
+      for (int64_t i = lo; i <= child->x.hi; ++i) {
+        const double wx0 = (i & 1) ? 0.25 : 0.75;
+        const double wx1 = 1.0 - wx0;
+        const int64_t a = floorHalf(i) - P.x.lo;
+        const double mean = wy0 * (wx0 * double(p0[a]) + wx1 * double(p0[a + 1])) +
+                            wy1 * (wx0 * double(p1[a]) + wx1 * double(p1[a + 1]));
+        out[i - lo] = static_cast<float>(
+            mean + sigma * rng::gaussianFromHash(rng::cellHash(rk, wrapIndex(i, mask))));
+      }
+    }
+  }
+};
+
+template <class Kernel>
+void runLevel(const Kernel& kernel, const Level& child, Progress& progress) {
+  tbb::parallel_for(tbb::blocked_range<int64_t>(child.y.lo, child.y.hi + 1, kRowGrain),
+                    [&](const tbb::blocked_range<int64_t>& r) {
+                      kernel.rows(r.begin(), r.end());
+                      progress.advance((r.end() - r.begin()) * child.x.size());
+                    });
+}
+
+}  // namespace
+
+std::optional<Method> parseMethod(std::string_view name) {
+  if (name == "diamond-square" || name == "ds") return Method::kDiamondSquare;
+  if (name == "square-square" || name == "ss") return Method::kSquareSquare;
+  return std::nullopt;
+}
+
+std::string_view methodName(Method method) {
+  return method == Method::kDiamondSquare ? "diamond-square" : "square-square";
+}
+
+int coveringLatticeLog2(std::int64_t size, bool wrap) {
+  int n = 1;
+  while (n < 62 && ((int64_t{1} << n) + (wrap ? 0 : 1)) < size) ++n;
+  return n;
+}
+
+void validate(const TerrainParams& p, const Window& w) {
+  if (!(p.hurst >= 0.0 && p.hurst <= 1.0))
+    throwInput("roughness (Hurst exponent) must be in [0, 1], got ", shortest(p.hurst));
+  if (!(p.amplitude == 0.0 || (p.amplitude >= kMinAmplitude && p.amplitude <= kMaxAmplitude)))
+    throwInput("amplitude must be 0 or within [1e-30, 1e30], got ", shortest(p.amplitude));
+  if (!(p.cellSpacing > 0.0 && std::isfinite(p.cellSpacing) && p.cellSpacing <= 1e12 &&
+        p.cellSpacing >= 1e-12))
+    throwInput("cell size must be within [1e-12, 1e12], got ", shortest(p.cellSpacing));
+  if (p.latticeLog2 < 1 || p.latticeLog2 > 30)
+    throwInput("lattice spacing must be 2^1 … 2^30, got 2^", p.latticeLog2);
+  if (p.corners) {
+    if (p.method != Method::kDiamondSquare)
+      throwInput("corner values need the diamond-square method (square-square has no corners)");
+    if (p.wrap) throwInput("corner values and wrap exclude each other (a periodic world has one corner)");
+    for (double c : *p.corners)
+      if (!(std::fabs(c) <= kMaxAmplitude)) throwInput("corner value ", shortest(c), " is out of range");
+  }
+  if (w.width < 1 || w.height < 1)
+    throwInput("terrain size ", w.width, "x", w.height, " is empty");
+  constexpr int64_t kMaxCoordinate = int64_t{1} << 60;
+  if (std::llabs(w.x0) > kMaxCoordinate || std::llabs(w.y0) > kMaxCoordinate ||
+      w.width > kMaxCoordinate || w.height > kMaxCoordinate)
+    throwInput("window coordinates beyond 2^60 are not supported");
+}
+
+std::uint64_t estimateMemory(const TerrainParams& p, const Window& w) {
+  const Plan plan = makePlan(p, w);
+  uint64_t peak = 0;
+  // Level k is built from level k-1; both are alive, plus the output at the end.
+  for (int k = 1; k <= p.latticeLog2; ++k) {
+    const uint64_t child = mulSat(uint64_t(plan.xs[k].size()), uint64_t(plan.ys[k].size()));
+    const uint64_t parent = mulSat(uint64_t(plan.xs[k - 1].size()), uint64_t(plan.ys[k - 1].size()));
+    peak = std::max(peak, mulSat(addSat(child, parent), sizeof(float)));
+  }
+  return peak;
+}
+
+Grid<float> generate(const TerrainParams& p, const Window& w, Stats* stats,
+                     ProgressSink* progressSink) {
+  validate(p, w);
+  checkMemory(estimateMemory(p, w), cat("a ", w.width, "x", w.height, " terrain"));
+  StageTimer timer(stats, "terrain");
+
+  const int n = p.latticeLog2;
+  const Plan plan = makePlan(p, w);
+  int64_t total = 0;
+  for (int k = 0; k <= n; ++k) total += plan.xs[k].size() * plan.ys[k].size();
+  Progress progress(progressSink, "terrain", total);
+
+  Grid<float> out(w.width, w.height, p.cellSpacing);
+  out.setOrigin(dvec2(double(w.x0), double(w.y0)) * p.cellSpacing);
+
+  std::unique_ptr<float[]> parentStore, childStore;
+  auto makeLevel = [&](int k, std::unique_ptr<float[]>& store) {
+    Level level{plan.xs[k], plan.ys[k], nullptr, plan.xs[k].size()};
+    if (k == n) {
+      level.data = out.data();
+    } else {
+      store.reset(new float[static_cast<std::size_t>(level.x.size() * level.y.size())]);
+      level.data = store.get();
+    }
+    return level;
+  };
+
+  Level parent = makeLevel(0, parentStore);
+  fillCoarse(p, parent);
+  progress.advance(parent.x.size() * parent.y.size());
+  for (int k = 1; k <= n; ++k) {
+    Level child = makeLevel(k, childStore);
+    const uint64_t key = rng::levelKey(p.seed, uint64_t(k));
+    const uint64_t mask = periodMask(p, k);
+    if (p.method == Method::kDiamondSquare) {
+      DsLevelKernel kernel{&parent, &child, key, mask,
+                           p.amplitude * std::exp2(-(k - 0.5) * p.hurst),
+                           p.amplitude * std::exp2(-k * p.hurst)};
+      runLevel(kernel, child, progress);
+    } else {
+      SsLevelKernel kernel{&parent, &child, key, mask, p.amplitude * std::exp2(-k * p.hurst)};
+      runLevel(kernel, child, progress);
+    }
+    parent = child;
+    std::swap(parentStore, childStore);
+  }
+
+  if (stats) {
+    stats->setCount("samples", out.size());
+    stats->setCount("computed", total);
+    stats->setCount("levels", n + 1);
+  }
+  return out;
+}
+
+}  // namespace proc::terrain

@@ -1,1 +1,6 @@
-
+function(proc_bench name)
+  add_executable(${name} ${ARGN})
+  target_link_libraries(${name} PRIVATE proc::proc proc_warnings proc_fp benchmark::benchmark TBB::tbb)
+endfunction()
+proc_bench(bench_terrain terrain_bench.cpp)
+proc_bench(decimation_study decimation_study.cpp)

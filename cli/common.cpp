@@ -6,6 +6,7 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <filesystem>
 #include <fstream>
 #include <iostream>
 #include <mutex>
@@ -137,6 +138,7 @@ void checkOutputs(const std::vector<OutputPlan>& outputs) {
   std::set<std::string> seen;
   for (const auto& o : outputs) {
     if (o.path.empty()) continue;
+    if (std::filesystem::is_directory(o.path)) usage(cat(o.path, ": is a directory, expected a file name"));
     if (o.kind == "mesh") {
       if (!io::meshFormatFromPath(o.path))
         usage(cat(o.path, ": unknown mesh format (use ", io::meshExtensions(), ")"));

@@ -165,7 +165,9 @@ int run(TerrainOptions& o) {
   p.seed = parseSeed(o.seed);
   p.wrap = o.wrap;
   const std::int64_t side = std::max(sizeW, sizeH);
-  p.latticeLog2 = terrain::coveringLatticeLog2(side, o.wrap);
+  // A periodic world of period 2^n is written as 2^n samples (tiles by
+  // repetition) or 2^n + 1 (first row/column repeated at the end).
+  p.latticeLog2 = terrain::coveringLatticeLog2(side, o.wrap && (side & (side - 1)) == 0);
   const std::int64_t lattice = std::int64_t{1} << p.latticeLog2;
   if (o.wrap && (sizeW != sizeH || (sizeW != lattice && sizeW != lattice + 1)))
     throw Error(ErrorKind::kUsage,

@@ -23,3 +23,8 @@ if(PROC_SANITIZE)
   endforeach()
   target_compile_options(proc_sanitize INTERFACE -fno-omit-frame-pointer -fno-sanitize-recover=all)
 endif()
+
+# Fuzzer builds instrument all of libproc for coverage; the targets add the driver.
+if(PROC_BUILD_FUZZERS)
+  target_compile_options(proc_sanitize INTERFACE -fsanitize=fuzzer-no-link)
+endif()

@@ -1,1 +1,34 @@
+include(GoogleTest)
 
+# One executable per ctest label keeps link time low on small machines.
+function(proc_test_suite name label)
+  file(GLOB_RECURSE sources CONFIGURE_DEPENDS ${ARGN})
+  add_executable(${name} ${sources})
+  target_link_libraries(${name} PRIVATE proc::proc proc_warnings proc_fp GTest::gtest_main
+                        kissfft::kissfft-float TBB::tbb)
+  target_compile_definitions(${name} PRIVATE
+    PROC_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data"
+    PROC_CLI_PATH="$<TARGET_FILE:proc_cli>")
+  gtest_discover_tests(${name} PROPERTIES LABELS ${label} DISCOVERY_TIMEOUT 60)
+endfunction()
+
+proc_test_suite(proc_unit_tests unit
+  core/*_test.cpp maps/*_test.cpp mesh/*_test.cpp io/*_test.cpp terrain/*_test.cpp)
+proc_test_suite(proc_determinism_tests determinism determinism/*_test.cpp)
+proc_test_suite(proc_slow_tests slow slow/*_test.cpp)
+proc_test_suite(proc_cli_tests cli cli/*_test.cpp)
+add_dependencies(proc_cli_tests proc_cli)
+target_link_libraries(proc_cli_tests PRIVATE nlohmann_json::nlohmann_json)
+
+# Golden cases: a command, its inputs and a reference made independently
+# (oiiotool patterns, analytic values), compared with idiff.
+if(PROC_IDIFF)
+  file(GLOB golden_cases CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/golden/*.cmake)
+  foreach(case IN LISTS golden_cases)
+    get_filename_component(case_name ${case} NAME_WE)
+    add_test(NAME golden.${case_name}
+             COMMAND ${CMAKE_COMMAND} -DPROC=$<TARGET_FILE:proc_cli> -DIDIFF=${PROC_IDIFF}
+                     -DWORK=${CMAKE_CURRENT_BINARY_DIR}/golden/${case_name} -P ${case})
+    set_tests_properties(golden.${case_name} PROPERTIES LABELS golden)
+  endforeach()
+endif()

@@ -104,6 +104,9 @@ void writeImage(const std::string& path, const Image& image, PixelType requested
   if (!out) throwIo(path, ": OpenImageIO has no writer for ", imageFormatName(*format));
   OIIO::ImageSpec spec(int(image.width), int(image.height), image.channels, typeDesc(type));
   spec.attribute("oiio:ColorSpace", "Linear");
+  // OpenImageIO stamps EXR (capDate) and TIFF files with the current time
+  // unless DateTime is set: an empty one keeps reruns byte-identical.
+  spec.attribute("DateTime", "");
   if (*format == ImageFormat::kTiff) {
     // TIFF drops custom attributes: keep them as ImageDescription lines.
     std::string description;

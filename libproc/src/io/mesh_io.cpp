@@ -14,7 +14,9 @@
 
 // GCC 12 reports a false -Wmaybe-uninitialized inside OpenMesh's property
 // vectors (instantiated here); the warning is in the library's template.
+#if defined(__GNUC__) && !defined(__clang__)
 #pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
+#endif
 #include <OpenMesh/Core/IO/IOManager.hh>
 #include <OpenMesh/Core/IO/MeshIO.hh>
 #include <OpenMesh/Core/IO/exporter/BaseExporter.hh>
@@ -182,9 +184,12 @@ class ArrayExporter : public OpenMesh::IO::BaseExporter {
   bool has_vertex_texcoords() const override { return !m_.uvs.empty(); }
   bool has_face_normals() const override { return true; }
   bool has_face_colors() const override { return !m_.materialIds.empty(); }
+  // The PLY writer walks the kernel's custom properties: give it an empty one.
+  const OpenMesh::BaseKernel* kernel() override { return &noProperties_; }
 
  private:
   const TriMesh& m_;
+  OpenMesh::BaseKernel noProperties_;
 };
 
 OpenMesh::IO::Options writeOptions(MeshFormat format, const TriMesh& m) {
@@ -215,22 +220,38 @@ void writeWithOpenMesh(const std::string& path, MeshFormat format, const TriMesh
     fs::create_directory(tmpDir);
     const int dirSlot = registerTempFile(tmpDir.string());
     const fs::path tmpObj = tmpDir / finalObj.filename();
-    const fs::path tmpMtl = tmpDir / (finalObj.stem().string() + ".mtl");
+    // OpenMesh names the material file <stem>.mat; we ship the usual .mtl.
+    const fs::path tmpMat = tmpDir / (finalObj.stem().string() + ".mat");
+    const fs::path finalMtl = folder / (finalObj.stem().string() + ".mtl");
     const int objSlot = registerTempFile(tmpObj.string());
-    const int mtlSlot = registerTempFile(tmpMtl.string());
+    const int matSlot = registerTempFile(tmpMat.string());
     auto cleanup = [&] {
       std::error_code ec;
       fs::remove_all(tmpDir, ec);
       unregisterTempFile(objSlot);
-      unregisterTempFile(mtlSlot);
+      unregisterTempFile(matSlot);
       unregisterTempFile(dirSlot);
     };
     if (!OpenMesh::IO::IOManager().write(tmpObj.string(), exporter, opt, 17)) {
       cleanup();
       throwIo(path, ": cannot write OBJ");
     }
+    // "mtllib <stem>.mat" → "mtllib <stem>.mtl": same length, patched in place.
+    {
+      std::fstream obj(tmpObj, std::ios::in | std::ios::out | std::ios::binary);
+      std::string head(4096, '\0');
+      obj.read(head.data(), std::streamsize(head.size()));
+      head.resize(std::size_t(obj.gcount()));
+      const std::string from = "mtllib " + tmpMat.filename().string();
+      const std::size_t at = head.find(from);
+      if (at != std::string::npos) {
+        obj.clear();
+        obj.seekp(std::streamoff(at + from.size() - 3));
+        obj.write("mtl", 3);
+      }
+    }
     std::error_code ec;
-    fs::rename(tmpMtl, folder / tmpMtl.filename(), ec);
+    fs::rename(tmpMat, finalMtl, ec);
     if (!ec) fs::rename(tmpObj, finalObj, ec);
     cleanup();
     if (ec) throwIo(path, ": cannot write: ", ec.message());

@@ -81,6 +81,8 @@ Image parseRaw16(std::string_view data, std::string_view sidecarJson, const std:
       side = nlohmann::json::parse(sidecarJson);
     } catch (const nlohmann::json::parse_error& e) {
       throw bad(cat("sidecar ", name, ".json is not valid JSON (byte ", e.byte, ")"));
+    } catch (const nlohmann::json::exception& e) {  // e.g. a number out of range
+      throw bad(cat("sidecar ", name, ".json: ", e.what()));
     }
     if (!side.is_object()) throw bad("sidecar must be a JSON object");
     auto dimension = [&](const char* key) -> std::int64_t {

@@ -288,6 +288,19 @@ Grid<float> generate(const TerrainParams& p, const Window& w, Stats* stats,
                      ProgressSink* progressSink) {
   validate(p, w);
   checkMemory(estimateMemory(p, w), cat("a ", w.width, "x", w.height, " terrain"));
+  Grid<float> out(w.width, w.height, p.cellSpacing);
+  out.setOrigin(dvec2(double(w.x0), double(w.y0)) * p.cellSpacing);
+  generateInto(p, w, out.view(), stats, progressSink);
+  return out;
+}
+
+void generateInto(const TerrainParams& p, const Window& w, GridView<float> out, Stats* stats,
+                  ProgressSink* progressSink) {
+  validate(p, w);
+  PROC_CHECK(out.width() == w.width && out.height() == w.height);
+  const uint64_t outBytes = uint64_t(w.width) * uint64_t(w.height) * sizeof(float);
+  const uint64_t levelBytes = estimateMemory(p, w);
+  checkMemory(levelBytes > outBytes ? levelBytes - outBytes : 0, cat("a ", w.width, "x", w.height, " terrain"));
   StageTimer timer(stats, "terrain");
 
   const int n = p.latticeLog2;
@@ -296,14 +309,12 @@ Grid<float> generate(const TerrainParams& p, const Window& w, Stats* stats,
   for (int k = 0; k <= n; ++k) total += plan.xs[k].size() * plan.ys[k].size();
   Progress progress(progressSink, "terrain", total);
 
-  Grid<float> out(w.width, w.height, p.cellSpacing);
-  out.setOrigin(dvec2(double(w.x0), double(w.y0)) * p.cellSpacing);
-
   std::unique_ptr<float[]> parentStore, childStore;
   auto makeLevel = [&](int k, std::unique_ptr<float[]>& store) {
     Level level{plan.xs[k], plan.ys[k], nullptr, plan.xs[k].size()};
     if (k == n) {
-      level.data = out.data();
+      level.data = out.row(0);
+      level.stride = out.stride();
     } else {
       store.reset(new float[static_cast<std::size_t>(level.x.size() * level.y.size())]);
       level.data = store.get();
@@ -332,11 +343,10 @@ Grid<float> generate(const TerrainParams& p, const Window& w, Stats* stats,
   }
 
   if (stats) {
-    stats->setCount("samples", out.size());
+    stats->setCount("samples", w.width * w.height);
     stats->setCount("computed", total);
     stats->setCount("levels", n + 1);
   }
-  return out;
 }
 
 }  // namespace proc::terrain

@@ -86,4 +86,10 @@ std::uint64_t estimateMemory(const TerrainParams& params, const Window& window);
 Grid<float> generate(const TerrainParams& params, const Window& window, Stats* stats = nullptr,
                      ProgressSink* progress = nullptr);
 
+/// The same into a caller's buffer of exactly window.width × window.height
+/// (reused buffers skip the page faults of a fresh allocation). Only the
+/// level buffers (about a third of the output) are allocated.
+void generateInto(const TerrainParams& params, const Window& window, GridView<float> out,
+                  Stats* stats = nullptr, ProgressSink* progress = nullptr);
+
 }  // namespace proc::terrain

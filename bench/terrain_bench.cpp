@@ -33,8 +33,9 @@ void terrain(benchmark::State& state, proc::terrain::Method method) {
   p.latticeLog2 = proc::terrain::coveringLatticeLog2(size, false);
   p.seed = 7;
   Grid<float> out(size, size, 0.0f, 1.0);  // touched once, reused
+  proc::terrain::Workspace workspace;       // level buffers, reused likewise
   for (auto _ : state) {
-    arena.execute([&] { proc::terrain::generateInto(p, {0, 0, size, size}, out.view()); });
+    arena.execute([&] { proc::terrain::generateInto(p, {0, 0, size, size}, out.view(), &workspace); });
     benchmark::DoNotOptimize(out.data());
     benchmark::ClobberMemory();
   }

@@ -3,6 +3,7 @@ file(GLOB_RECURSE PROC_HEADERS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/inc
 
 add_library(proc ${PROC_SOURCES} ${PROC_HEADERS})
 add_library(proc::proc ALIAS proc)
+target_include_directories(proc PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_include_directories(proc PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
   $<INSTALL_INTERFACE:include>)

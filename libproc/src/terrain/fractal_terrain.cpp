@@ -10,6 +10,7 @@
 
 #include "proc/core/memory.hpp"
 #include "proc/core/rng.hpp"
+#include "terrain/subdivision_kernels.hpp"
 
 namespace proc::terrain {
 
@@ -73,18 +74,86 @@ int64_t wrapIndex(int64_t i, uint64_t mask) {
   return static_cast<int64_t>(static_cast<uint64_t>(i) & mask);
 }
 
+// Hash stream state for the samples x0, x0 + 2, … of one row at one level.
+// A periodic world masks indices (period ≤ 2^30); an unbounded one splits a
+// run where the high 32 bits of the index change, so no row ever repeats.
+struct RowHasher {
+  uint64_t rowKey;
+  uint64_t mask;
+  bool wrap;
+
+  // Calls fn(tBegin, tEnd, noise) for the segments of t ∈ [0, n) of x0 + 2t.
+  template <class F>
+  void forSegments(int64_t x0, int64_t n, float sigma, F&& fn) const {
+    int64_t t = 0;
+    while (t < n) {
+      const int64_t x = x0 + 2 * t;
+      int64_t end = n;
+      uint32_t high = 0;
+      if (!wrap) {
+        high = uint32_t(uint64_t(x) >> 32);
+        const int64_t nextBoundary = int64_t((uint64_t(x) | 0xFFFFFFFFull) + 1);  // next multiple of 2^32
+        end = std::min(n, t + (nextBoundary - x + 1) / 2);
+      }
+      const detail::RowNoise noise{rng::rowStream(rowKey, high), uint32_t(mask), uint32_t(uint64_t(x)),
+                                   sigma};
+      fn(t, end, noise);
+      t = end;
+    }
+  }
+};
+
+RowHasher rowHasher(const TerrainParams& p, uint64_t levelKey, uint64_t mask, int64_t j) {
+  return {rng::rowKey(levelKey, wrapIndex(j, mask)), mask, p.wrap};
+}
+
 void fillCoarse(const TerrainParams& p, const Level& level) {
   const uint64_t key = rng::levelKey(p.seed, 0);
   const uint64_t mask = periodMask(p, 0);
+  const float sigma = float(p.amplitude * rng::kSaupeScale);
   for (int64_t j = level.y.lo; j <= level.y.hi; ++j) {
     float* out = level.rowPtr(j);
-    const uint64_t rk = rng::rowKey(key, wrapIndex(j, mask));
+    const RowHasher hasher = rowHasher(p, key, mask, j);
     for (int64_t i = level.x.lo; i <= level.x.hi; ++i) {
-      double v = p.amplitude * rng::gaussianFromHash(rng::cellHash(rk, wrapIndex(i, mask)));
-      if (p.corners && (i == 0 || i == 1) && (j == 0 || j == 1)) v = (*p.corners)[j * 2 + i];
-      out[i - level.x.lo] = static_cast<float>(v);
+      float v = 0.0f;
+      hasher.forSegments(i, 1, sigma, [&](int64_t, int64_t, const detail::RowNoise& n) {
+        v = detail::displacement(n, 0);
+      });
+      if (p.corners && (i == 0 || i == 1) && (j == 0 || j == 1)) v = float((*p.corners)[j * 2 + i]);
+      out[i - level.x.lo] = v;
     }
   }
+}
+
+// Index bookkeeping for one child row: compact arrays of the even and odd
+// indices in [lo, hi], and of the odd indices in [lo − 1, hi + 1] (diamonds).
+struct RowLayout {
+  int64_t lo, hi;
+  int64_t evenStart, evenCount;
+  int64_t oddStart, oddCount;
+  int64_t diamondStart, diamondCount;
+
+  explicit RowLayout(Range x) : lo(x.lo), hi(x.hi) {
+    evenStart = lo + (lo & 1);
+    evenCount = hi >= evenStart ? (hi - evenStart) / 2 + 1 : 0;
+    oddStart = lo | 1;
+    oddCount = hi >= oddStart ? (hi - oddStart) / 2 + 1 : 0;
+    diamondStart = (lo - 1) | 1;
+    const int64_t diamondEnd = ((hi + 1) & 1) ? hi + 1 : hi;
+    diamondCount = (diamondEnd - diamondStart) / 2 + 1;
+  }
+};
+
+// out[i − lo] for i in [lo, hi] from the compact even and odd arrays.
+void writeInterleaved(const RowLayout& l, const float* even, const float* odd, float* out) {
+  int64_t evens = l.evenCount, odds = l.oddCount;
+  if (l.lo & 1) {
+    *out++ = *odd++;
+    --odds;
+  }
+  const int64_t pairs = std::min(evens, odds);
+  detail::interleaveRow(even, odd, pairs, out);
+  if (evens > pairs) out[2 * pairs] = even[pairs];
 }
 
 // ---- diamond-square ----------------------------------------------------------
@@ -96,88 +165,75 @@ void fillCoarse(const TerrainParams& p, const Level& level) {
 //                2 diamond centres along the odd axis + σ_s·g.
 // Saupe's law: σ is multiplied by 2^(−H/2) at each half step, so the diamond
 // displacement at level k is amplitude·2^(−(k−½)H) (parent distance s·√2) and
-// the square displacement amplitude·2^(−kH) (parent distance s).
+// the square displacement amplitude·2^(−kH) (parent distance s). g is Saupe's
+// Gauss(), the normalised sum of four uniforms.
 //
 // Rows are produced in blocks; each block keeps a rolling pair of diamond rows
 // (odd j) so every diamond value is computed once per block, and the finest
 // level is written straight into the output.
 
 struct DsLevelKernel {
+  const TerrainParams* params;
   const Level* parent;
   const Level* child;
   uint64_t key;
   uint64_t mask;
-  double sigmaDiamond;
-  double sigmaSquare;
+  float sigmaDiamond;  // × kSaupeScale
+  float sigmaSquare;
 
-  double disp(uint64_t rowKey, int64_t i, double sigma) const {
-    return sigma * rng::gaussianFromHash(rng::cellHash(rowKey, wrapIndex(i, mask)));
+  // Diamond centres of odd row j, compact over the layout's diamond range.
+  void diamondRow(const RowLayout& l, int64_t j, float* d) const {
+    const Level& P = *parent;
+    const float* up = P.rowPtr(floorHalf(j - 1)) + (floorHalf(l.diamondStart - 1) - P.x.lo);
+    const float* down = P.rowPtr(floorHalf(j + 1)) + (floorHalf(l.diamondStart - 1) - P.x.lo);
+    rowHasher(*params, key, mask, j).forSegments(
+        l.diamondStart, l.diamondCount, sigmaDiamond, [&](int64_t t0, int64_t t1, const detail::RowNoise& n) {
+          detail::midpointRow(up + t0, down + t0, down + t0, 1, t1 - t0, n, d + t0);
+        });
   }
 
-  // Diamond centres of odd row j for odd i in [x.lo - 1, x.hi + 1]; d[i - (x.lo - 1)].
-  void diamondRow(int64_t j, double* d) const {
+  void oddRow(const RowLayout& l, int64_t j, const float* d, float* squares, float* out) const {
     const Level& P = *parent;
-    const int64_t base = child->x.lo - 1;
-    const float* up = P.rowPtr(floorHalf(j - 1));
-    const float* down = P.rowPtr(floorHalf(j + 1));
-    const uint64_t rk = rng::rowKey(key, wrapIndex(j, mask));
-    int64_t i = base | 1;
-    for (; i <= child->x.hi + 1; i += 2) {
-      const int64_t a = floorHalf(i - 1) - P.x.lo;
-      const double mean =
-          0.25 * ((double(up[a]) + double(up[a + 1])) + (double(down[a]) + double(down[a + 1])));
-      d[i - base] = mean + disp(rk, i, sigmaDiamond);
-    }
+    const int64_t a = floorHalf(l.evenStart) - P.x.lo;
+    const float* up = P.rowPtr(floorHalf(j - 1)) + a;
+    const float* down = P.rowPtr(floorHalf(j + 1)) + a;
+    const float* left = d + ((l.evenStart - 1 - l.diamondStart) >> 1);
+    rowHasher(*params, key, mask, j).forSegments(
+        l.evenStart, l.evenCount, sigmaSquare, [&](int64_t t0, int64_t t1, const detail::RowNoise& n) {
+          detail::midpointRow(left + t0, up + t0, down + t0, 0, t1 - t0, n, squares + t0);
+        });
+    writeInterleaved(l, squares, d + ((l.oddStart - l.diamondStart) >> 1), out);
   }
 
-  void oddRow(int64_t j, const double* d, float* out) const {
+  void evenRow(const RowLayout& l, int64_t j, const float* dUp, const float* dDown, float* squares,
+               float* out) const {
     const Level& P = *parent;
-    const int64_t base = child->x.lo - 1;
-    const float* up = P.rowPtr(floorHalf(j - 1));
-    const float* down = P.rowPtr(floorHalf(j + 1));
-    const uint64_t rk = rng::rowKey(key, wrapIndex(j, mask));
-    const int64_t lo = child->x.lo;
-    for (int64_t i = lo | 1; i <= child->x.hi; i += 2) out[i - lo] = static_cast<float>(d[i - base]);
-    for (int64_t i = (lo & 1) ? lo + 1 : lo; i <= child->x.hi; i += 2) {
-      const int64_t a = floorHalf(i) - P.x.lo;
-      const double mean =
-          0.25 * ((d[i - 1 - base] + d[i + 1 - base]) + (double(up[a]) + double(down[a])));
-      out[i - lo] = static_cast<float>(mean + disp(rk, i, sigmaSquare));
-    }
-  }
-
-  void evenRow(int64_t j, const double* dUp, const double* dDown, float* out) const {
-    const Level& P = *parent;
-    const int64_t base = child->x.lo - 1;
     const float* same = P.rowPtr(floorHalf(j));
-    const uint64_t rk = rng::rowKey(key, wrapIndex(j, mask));
-    const int64_t lo = child->x.lo;
-    for (int64_t i = (lo & 1) ? lo + 1 : lo; i <= child->x.hi; i += 2)
-      out[i - lo] = same[floorHalf(i) - P.x.lo];
-    for (int64_t i = lo | 1; i <= child->x.hi; i += 2) {
-      const int64_t a = floorHalf(i - 1) - P.x.lo;
-      const double mean =
-          0.25 * ((double(same[a]) + double(same[a + 1])) + (dUp[i - base] + dDown[i - base]));
-      out[i - lo] = static_cast<float>(mean + disp(rk, i, sigmaSquare));
-    }
+    const float* left = same + (floorHalf(l.oddStart - 1) - P.x.lo);
+    const int64_t dOff = (l.oddStart - l.diamondStart) >> 1;
+    rowHasher(*params, key, mask, j).forSegments(
+        l.oddStart, l.oddCount, sigmaSquare, [&](int64_t t0, int64_t t1, const detail::RowNoise& n) {
+          detail::midpointRow(left + t0, dUp + dOff + t0, dDown + dOff + t0, 0, t1 - t0, n, squares + t0);
+        });
+    writeInterleaved(l, same + (floorHalf(l.evenStart) - P.x.lo), squares, out);
   }
 
   // Rows [r0, r1) of the child.
   void rows(int64_t r0, int64_t r1) const {
-    const int64_t width = child->x.size() + 3;
-    std::vector<double> bufA(width), bufB(width);
-    double* prev = bufA.data();
-    double* cur = bufB.data();
+    const RowLayout l(child->x);
+    std::vector<float> bufA(std::size_t(l.diamondCount) + 1), bufB(bufA.size()), squares(bufA.size());
+    float* prev = bufA.data();
+    float* cur = bufB.data();
     const int64_t first = ((r0 - 1) & 1) ? r0 - 1 : r0;  // first odd >= r0 - 1
     const int64_t last = (r1 & 1) ? r1 : r1 - 1;         // last odd <= r1
-    diamondRow(first, cur);
-    if (first >= r0 && first < r1) oddRow(first, cur, child->rowPtr(first));
+    diamondRow(l, first, cur);
+    if (first >= r0 && first < r1) oddRow(l, first, cur, squares.data(), child->rowPtr(first));
     for (int64_t o = first + 2; o <= last; o += 2) {
       std::swap(prev, cur);
-      diamondRow(o, cur);
+      diamondRow(l, o, cur);
       const int64_t e = o - 1;
-      if (e >= r0 && e < r1) evenRow(e, prev, cur, child->rowPtr(e));
-      if (o < r1) oddRow(o, cur, child->rowPtr(o));
+      if (e >= r0 && e < r1) evenRow(l, e, prev, cur, squares.data(), child->rowPtr(e));
+      if (o < r1) oddRow(l, o, cur, squares.data(), child->rowPtr(o));
     }
   }
 };
@@ -191,31 +247,31 @@ struct DsLevelKernel {
 // Displacement at level k: amplitude · 2^(−kH).
 
 struct SsLevelKernel {
+  const TerrainParams* params;
   const Level* parent;
   const Level* child;
   uint64_t key;
   uint64_t mask;
-  double sigma;
+  float sigma;  // × kSaupeScale
 
   void rows(int64_t r0, int64_t r1) const {
     const Level& P = *parent;
-    const int64_t lo = child->x.lo;
+    const RowLayout l(child->x);
+    std::vector<float> even(std::size_t(l.evenCount) + 1), odd(std::size_t(l.oddCount) + 1);
     for (int64_t j = r0; j < r1; ++j) {
-      const double wy0 = (j & 1) ? 0.25 : 0.75;
-      const double wy1 = 1.0 - wy0;
+      const float wy0 = (j & 1) ? 0.25f : 0.75f;
+      const float wy1 = 1.0f - wy0;
       const float* p0 = P.rowPtr(floorHalf(j));
       const float* p1 = P.rowPtr(floorHalf(j) + 1);
-      float* out = child->rowPtr(j);
-      const uint64_t rk = rng::rowKey(key, wrapIndex(j, mask));
-      for (int64_t i = lo; i <= child->x.hi; ++i) {
-        const double wx0 = (i & 1) ? 0.25 : 0.75;
-        const double wx1 = 1.0 - wx0;
-        const int64_t a = floorHalf(i) - P.x.lo;
-        const double mean = wy0 * (wx0 * double(p0[a]) + wx1 * double(p0[a + 1])) +
-                            wy1 * (wx0 * double(p1[a]) + wx1 * double(p1[a + 1]));
-        out[i - lo] = static_cast<float>(
-            mean + sigma * rng::gaussianFromHash(rng::cellHash(rk, wrapIndex(i, mask))));
-      }
+      const RowHasher hasher = rowHasher(*params, key, mask, j);
+      const int64_t ae = floorHalf(l.evenStart) - P.x.lo, ao = floorHalf(l.oddStart) - P.x.lo;
+      hasher.forSegments(l.evenStart, l.evenCount, sigma, [&](int64_t t0, int64_t t1, const detail::RowNoise& n) {
+        detail::weightedRow(p0 + ae + t0, p1 + ae + t0, wy0, wy1, 0.75f, 0.25f, t1 - t0, n, even.data() + t0);
+      });
+      hasher.forSegments(l.oddStart, l.oddCount, sigma, [&](int64_t t0, int64_t t1, const detail::RowNoise& n) {
+        detail::weightedRow(p0 + ao + t0, p1 + ao + t0, wy0, wy1, 0.25f, 0.75f, t1 - t0, n, odd.data() + t0);
+      });
+      writeInterleaved(l, even.data(), odd.data(), child->rowPtr(j));
     }
   }
 };
@@ -290,12 +346,20 @@ Grid<float> generate(const TerrainParams& p, const Window& w, Stats* stats,
   checkMemory(estimateMemory(p, w), cat("a ", w.width, "x", w.height, " terrain"));
   Grid<float> out(w.width, w.height, p.cellSpacing);
   out.setOrigin(dvec2(double(w.x0), double(w.y0)) * p.cellSpacing);
-  generateInto(p, w, out.view(), stats, progressSink);
+  generateInto(p, w, out.view(), nullptr, stats, progressSink);
   return out;
 }
 
-void generateInto(const TerrainParams& p, const Window& w, GridView<float> out, Stats* stats,
-                  ProgressSink* progressSink) {
+float* Workspace::reserve(int slot, std::size_t floats) {
+  if (sizes_[slot] < floats) {
+    buffers_[slot].reset(new float[floats]);
+    sizes_[slot] = floats;
+  }
+  return buffers_[slot].get();
+}
+
+void generateInto(const TerrainParams& p, const Window& w, GridView<float> out, Workspace* workspace,
+                  Stats* stats, ProgressSink* progressSink) {
   validate(p, w);
   PROC_CHECK(out.width() == w.width && out.height() == w.height);
   const uint64_t outBytes = uint64_t(w.width) * uint64_t(w.height) * sizeof(float);
@@ -309,37 +373,37 @@ void generateInto(const TerrainParams& p, const Window& w, GridView<float> out, 
   for (int k = 0; k <= n; ++k) total += plan.xs[k].size() * plan.ys[k].size();
   Progress progress(progressSink, "terrain", total);
 
-  std::unique_ptr<float[]> parentStore, childStore;
-  auto makeLevel = [&](int k, std::unique_ptr<float[]>& store) {
+  Workspace local;
+  Workspace& scratch = workspace ? *workspace : local;
+  auto makeLevel = [&](int k) {
     Level level{plan.xs[k], plan.ys[k], nullptr, plan.xs[k].size()};
     if (k == n) {
       level.data = out.row(0);
       level.stride = out.stride();
     } else {
-      store.reset(new float[static_cast<std::size_t>(level.x.size() * level.y.size())]);
-      level.data = store.get();
+      level.data = scratch.reserve(k & 1, std::size_t(level.x.size() * level.y.size()));
     }
     return level;
   };
 
-  Level parent = makeLevel(0, parentStore);
+  Level parent = makeLevel(0);
   fillCoarse(p, parent);
   progress.advance(parent.x.size() * parent.y.size());
   for (int k = 1; k <= n; ++k) {
-    Level child = makeLevel(k, childStore);
+    Level child = makeLevel(k);
     const uint64_t key = rng::levelKey(p.seed, uint64_t(k));
     const uint64_t mask = periodMask(p, k);
     if (p.method == Method::kDiamondSquare) {
-      DsLevelKernel kernel{&parent, &child, key, mask,
-                           p.amplitude * std::exp2(-(k - 0.5) * p.hurst),
-                           p.amplitude * std::exp2(-k * p.hurst)};
+      DsLevelKernel kernel{&p, &parent, &child, key, mask,
+                           float(p.amplitude * std::exp2(-(k - 0.5) * p.hurst) * rng::kSaupeScale),
+                           float(p.amplitude * std::exp2(-k * p.hurst) * rng::kSaupeScale)};
       runLevel(kernel, child, progress);
     } else {
-      SsLevelKernel kernel{&parent, &child, key, mask, p.amplitude * std::exp2(-k * p.hurst)};
+      SsLevelKernel kernel{&p, &parent, &child, key, mask,
+                           float(p.amplitude * std::exp2(-k * p.hurst) * rng::kSaupeScale)};
       runLevel(kernel, child, progress);
     }
     parent = child;
-    std::swap(parentStore, childStore);
   }
 
   if (stats) {

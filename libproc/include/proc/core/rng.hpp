@@ -71,4 +71,41 @@ inline double gaussian(std::uint64_t seed, std::int64_t x, std::int64_t y, std::
   return gaussianFromHash(hash(seed, x, y, level));
 }
 
+// ---- 32-bit streams for SIMD bulk loops --------------------------------------
+//
+// A row of a bulk kernel draws from two 32-bit hashes per sample (murmur3's
+// fmix32 finaliser on key + x·odd constant), which vectorise with 32-bit
+// lanes on every x86 target. The row keys come from the 64-bit chain above
+// and the high 32 bits of x, so a row never repeats.
+
+constexpr std::uint32_t fmix32(std::uint32_t h) {
+  h ^= h >> 16;
+  h *= 0x85EBCA6Bu;
+  h ^= h >> 13;
+  h *= 0xC2B2AE35u;
+  h ^= h >> 16;
+  return h;
+}
+
+struct RowStream {
+  std::uint32_t k1 = 0, k2 = 0;
+};
+
+/// Keys for the samples of row `rowKey` whose x shares the high 32 bits xHigh.
+constexpr RowStream rowStream(std::uint64_t rowKey, std::uint32_t xHigh) {
+  const std::uint64_t k = mix64(rowKey + std::uint64_t(xHigh) * kGolden);
+  return {std::uint32_t(k), std::uint32_t(k >> 32)};
+}
+constexpr std::uint32_t streamHash1(RowStream s, std::uint32_t x) { return fmix32(s.k1 + x * 0x9E3779B9u); }
+constexpr std::uint32_t streamHash2(RowStream s, std::uint32_t x) { return fmix32(s.k2 + x * 0x7FEB352Du); }
+
+/// Saupe's Gauss() ("The Science of Fractal Images", 1988, ch. 2): the sum of
+/// four uniforms, here four 16-bit ones from two hashes, centred. Returns an
+/// integer in [−131070, 131070] with variance (2^32 − 1)/3; multiply by
+/// kSaupeScale for unit variance. Bounded (|x| ≤ 3.46σ), as Saupe's is.
+constexpr std::int32_t saupeSum(std::uint32_t h1, std::uint32_t h2) {
+  return std::int32_t((h1 & 0xFFFFu) + (h1 >> 16) + (h2 & 0xFFFFu) + (h2 >> 16)) - 131070;
+}
+inline constexpr double kSaupeScale = 2.6428997921303014e-05;  // 1 / sqrt((2^32 − 1) / 3)
+
 }  // namespace proc::rng

@@ -19,6 +19,7 @@
 
 #include <array>
 #include <cstdint>
+#include <memory>
 #include <optional>
 #include <string_view>
 
@@ -86,10 +87,21 @@ std::uint64_t estimateMemory(const TerrainParams& params, const Window& window);
 Grid<float> generate(const TerrainParams& params, const Window& window, Stats* stats = nullptr,
                      ProgressSink* progress = nullptr);
 
-/// The same into a caller's buffer of exactly window.width × window.height
-/// (reused buffers skip the page faults of a fresh allocation). Only the
-/// level buffers (about a third of the output) are allocated.
+/// Scratch memory for the coarser levels (about a third of the output),
+/// kept between calls so that generating many windows in a loop does not pay
+/// the page faults of fresh allocations each time.
+class Workspace {
+ public:
+  float* reserve(int slot, std::size_t floats);
+
+ private:
+  std::unique_ptr<float[]> buffers_[2];
+  std::size_t sizes_[2] = {0, 0};
+};
+
+/// The same into a caller's buffer of exactly window.width × window.height,
+/// with the level buffers taken from `workspace` (a temporary one if null).
 void generateInto(const TerrainParams& params, const Window& window, GridView<float> out,
-                  Stats* stats = nullptr, ProgressSink* progress = nullptr);
+                  Workspace* workspace = nullptr, Stats* stats = nullptr, ProgressSink* progress = nullptr);
 
 }  // namespace proc::terrain

@@ -3,6 +3,7 @@
 #include <cstring>
 
 #include "proc/core/parallel.hpp"
+#include "proc/core/simd.hpp"
 #include "proc/terrain/fractal_terrain.hpp"
 
 namespace proc::terrain {
@@ -46,6 +47,18 @@ TEST_P(Determinism, WindowEqualsCropOfLargerRun) {
   // Negative world coordinates: the window straddling the origin.
   const Grid<float> around = run(GetParam(), 11, {-300, -300, 600, 600}, 2);
   EXPECT_TRUE(sameBytes(crop(around, 300, 300, 300, 300), crop(full, 0, 0, 300, 300)));
+}
+
+// The SIMD kernels use the scalar path's float operations in the same order
+// without FMA: the bits must match exactly.
+TEST_P(Determinism, SimdMatchesScalarBitForBit) {
+  for (const Window w : {Window{0, 0, 1025, 1025}, Window{-37, 11, 301, 77}, Window{(1ll << 32) - 100, 5, 300, 40}}) {
+    setSimdMode(SimdMode::kScalar);
+    const Grid<float> scalar = run(GetParam(), 5, w, 2);
+    setSimdMode(SimdMode::kAuto);
+    const Grid<float> simd = run(GetParam(), 5, w, 2);
+    EXPECT_TRUE(sameBytes(scalar, simd)) << w.x0;
+  }
 }
 
 INSTANTIATE_TEST_SUITE_P(Terrain, Determinism,

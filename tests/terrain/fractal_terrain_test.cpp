@@ -181,6 +181,10 @@ TEST(TerrainExtremes, InvalidParametersAreClearErrors) {
   p.wrap = true;
   p.corners = std::array<double, 4>{0, 0, 0, 0};
   EXPECT_THROW(validate(p, {0, 0, 10, 10}), Error);
+  p.wrap = false;
+  p.corners.reset();
+  EXPECT_NO_THROW(validate(p, {std::int64_t{1} << 60, -(std::int64_t{1} << 60), 10, 10}));
+  EXPECT_THROW(validate(p, {std::int64_t{1} << 61, 0, 10, 10}), Error);
 }
 
 TEST(TerrainExtremes, HugeAndTinyAmplitudeStayFinite) {

@@ -106,9 +106,9 @@ void addOptions(CLI::App& cmd, TerrainOptions& o) {
       ->group(out);
   cmd.add_option("--height-scale", o.heightScale, "Vertical scale applied to maps and mesh")
       ->capture_default_str()->group(out);
-  cmd.add_option("--bits", o.bits, "Bits per channel of PNG/TIFF outputs (8 or 16)")
+  cmd.add_option("--bits", o.bits, "Bits per channel of PNG/TIFF outputs: 8, 16, or 32 (float, TIFF only)")
       ->capture_default_str()
-      ->check(CLI::IsMember({8, 16}))
+      ->check(CLI::IsMember({8, 16, 32}))
       ->group(out);
   cmd.add_flag("--raw-flip", o.rawFlip, "Write RAW rows bottom-up (Unity's orientation)")->group(out);
   cmd.add_flag("--analyze", o.analyze,
@@ -117,21 +117,24 @@ void addOptions(CLI::App& cmd, TerrainOptions& o) {
   addCommonOptions(cmd, o.common);
 }
 
-io::PixelType integerType(int bits) { return bits == 8 ? io::PixelType::kUInt8 : io::PixelType::kUInt16; }
+io::PixelType integerType(int bits) {
+  return bits == 8 ? io::PixelType::kUInt8 : bits == 32 ? io::PixelType::kFloat : io::PixelType::kUInt16;
+}
 
 // Writes a one-channel grid; integer formats get it normalised over [lo, hi].
 std::string writeScalarMap(const std::string& path, const Grid<float>& grid, io::Metadata metadata,
-                           int bits, bool rawFlip, std::optional<std::pair<float, float>> range) {
+                           int bits, bool rawFlip, std::optional<std::pair<float, float>> range,
+                           ProgressSink* progress) {
   const auto format = *io::imageFormatFromPath(path);
   io::Image image;
   image.width = grid.width();
   image.height = grid.height();
   image.channels = 1;
-  const bool floating = format == io::ImageFormat::kExr;
+  const bool floating = format == io::ImageFormat::kExr || (format == io::ImageFormat::kTiff && bits == 32);
   std::string detail;
   if (floating || !range) {
     image.pixels.assign(grid.data(), grid.data() + grid.size());
-    detail = floating ? "float EXR" : "";
+    detail = floating ? cat("float ", io::imageFormatName(format)) : "";
   } else {
     const Grid<float> n = maps::normalizeHeight(grid, range->first, range->second);
     image.pixels.assign(n.data(), n.data() + n.size());
@@ -146,7 +149,7 @@ std::string writeScalarMap(const std::string& path, const Grid<float>& grid, io:
     return "16-bit RAW";
   }
   const io::PixelType type = floating ? io::PixelType::kFloat : integerType(bits);
-  io::writeImage(path, image, type);
+  io::writeImage(path, image, type, progress);
   return detail.empty() ? cat(bits, "-bit ", io::imageFormatName(format)) : detail;
 }
 
@@ -185,6 +188,10 @@ int run(TerrainOptions& o) {
     window = {w[0], w[1], w[2], w[3]};
   }
   terrain::validate(p, window);
+  if (o.bits == 32)
+    for (const std::string& path : {o.height, o.normal, o.bump, o.slope, o.curvature})
+      if (!path.empty() && io::imageFormatFromPath(path) == io::ImageFormat::kPng)
+        throw Error(ErrorKind::kUsage, cat(path, ": PNG holds 8 or 16 bits; --bits 32 needs .tif or .exr"));
   if (!(o.heightScale > 0 && std::isfinite(o.heightScale)))
     throw Error(ErrorKind::kUsage, "--height-scale must be a positive finite number");
   if (o.decimate && o.mesh.empty()) throw Error(ErrorKind::kUsage, "--decimate needs --mesh");
@@ -276,7 +283,7 @@ int run(TerrainOptions& o) {
       StageTimer t(&stats, "write height");
       auto m = meta;
       m.emplace_back("proc:kind", "height");
-      report.addOutput("height", o.height, writeScalarMap(o.height, height, m, o.bits, o.rawFlip, range),
+      report.addOutput("height", o.height, writeScalarMap(o.height, height, m, o.bits, o.rawFlip, range, progress.get()),
                        height.width(), height.height());
     }
     if (!o.bump.empty()) {
@@ -286,7 +293,7 @@ int run(TerrainOptions& o) {
       const Grid<float> bump = maps::normalizeHeight(height, range.first, range.second);
       m.emplace_back("proc:height_min", shortest(range.first));
       m.emplace_back("proc:height_max", shortest(range.second));
-      report.addOutput("bump", o.bump, writeScalarMap(o.bump, bump, m, o.bits, o.rawFlip, std::nullopt),
+      report.addOutput("bump", o.bump, writeScalarMap(o.bump, bump, m, o.bits, o.rawFlip, std::nullopt, progress.get()),
                        bump.width(), bump.height());
     }
     if (!o.normal.empty()) {
@@ -306,7 +313,7 @@ int run(TerrainOptions& o) {
       const auto format = *io::imageFormatFromPath(o.normal);
       if (format == io::ImageFormat::kRaw16) throw Error(ErrorKind::kUsage, "--normal: RAW holds one channel; use .png, .exr or .tif");
       const io::PixelType type = format == io::ImageFormat::kExr ? io::PixelType::kFloat : integerType(o.bits);
-      io::writeImage(o.normal, image, type);
+      io::writeImage(o.normal, image, type, progress.get());
       report.addOutput("normal", o.normal, cat(maps::conventionName(no.convention), ", ",
                                                 format == io::ImageFormat::kExr ? "float" : cat(o.bits, "-bit")),
                        image.width, image.height);
@@ -316,11 +323,13 @@ int run(TerrainOptions& o) {
       Grid<float> slope = maps::slopeMap(height, deriv);
       auto m = meta;
       m.emplace_back("proc:kind", "slope");
-      const bool floating = *io::imageFormatFromPath(o.slope) == io::ImageFormat::kExr;
+      const auto slopeFormat = *io::imageFormatFromPath(o.slope);
+      const bool floating = slopeFormat == io::ImageFormat::kExr || (slopeFormat == io::ImageFormat::kTiff && o.bits == 32);
       m.emplace_back("proc:unit", floating ? "degrees" : "degrees/90");
       report.addOutput("slope", o.slope,
                        writeScalarMap(o.slope, slope, m, o.bits, o.rawFlip,
-                                      floating ? std::nullopt : std::optional(std::pair(0.0f, 90.0f))),
+                                      floating ? std::nullopt : std::optional(std::pair(0.0f, 90.0f)),
+                                      progress.get()),
                        slope.width(), slope.height());
     }
     if (!o.curvature.empty()) {
@@ -333,7 +342,8 @@ int run(TerrainOptions& o) {
       m.emplace_back("proc:unit", "1/world units");
       report.addOutput("curvature", o.curvature,
                        writeScalarMap(o.curvature, curvature, m, o.bits, o.rawFlip,
-                                      std::pair(-std::max(bound, 1e-30f), std::max(bound, 1e-30f))),
+                                      std::pair(-std::max(bound, 1e-30f), std::max(bound, 1e-30f)),
+                                      progress.get()),
                        curvature.width(), curvature.height());
     }
     if (!o.mesh.empty()) {
@@ -353,7 +363,7 @@ int run(TerrainOptions& o) {
       StageTimer t(&stats, "write mesh");
       io::Metadata m = meta;
       if (o.decimate) m.emplace_back("proc:decimate", shortest(*o.decimate));
-      io::writeMesh(o.mesh, tri, m);
+      io::writeMesh(o.mesh, tri, m, progress.get());
       report.addOutput("mesh", o.mesh, cat(tri.vertexCount(), " vertices, ", tri.triangleCount(), " triangles"));
     }
     if (o.analyze) {

@@ -22,6 +22,10 @@ if(PROC_SANITIZE)
     target_link_options(proc_sanitize INTERFACE -fsanitize=${s})
   endforeach()
   target_compile_options(proc_sanitize INTERFACE -fno-omit-frame-pointer -fno-sanitize-recover=all)
+  # GCC's -Wmaybe-uninitialized is unreliable under sanitizer instrumentation.
+  if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+    target_compile_options(proc_sanitize INTERFACE -Wno-maybe-uninitialized)
+  endif()
 endif()
 
 # Fuzzer builds instrument all of libproc for coverage; the targets add the driver.

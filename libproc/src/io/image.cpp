@@ -82,7 +82,20 @@ PixelType resolvePixelType(ImageFormat format, PixelType requested) {
   return format == ImageFormat::kExr ? PixelType::kFloat : PixelType::kUInt16;
 }
 
-void writeImage(const std::string& path, const Image& image, PixelType requested) {
+namespace {
+// OpenImageIO's progress callback → a Progress of 1000 steps.
+bool reportProgress(void* opaque, float done) {
+  auto* progress = static_cast<std::pair<Progress*, std::int64_t>*>(opaque);
+  const auto steps = static_cast<std::int64_t>(done * 1000.0f);
+  if (steps > progress->second) {
+    progress->first->advance(steps - progress->second);
+    progress->second = steps;
+  }
+  return false;  // false = keep going
+}
+}  // namespace
+
+void writeImage(const std::string& path, const Image& image, PixelType requested, ProgressSink* sink) {
   const auto format = imageFormatFromPath(path);
   if (!format)
     throw Error(ErrorKind::kUsage, cat(path, ": unknown image format (use ", imageExtensions(), ")"));
@@ -118,7 +131,10 @@ void writeImage(const std::string& path, const Image& image, PixelType requested
     if (*format == ImageFormat::kExr) spec.attribute("compression", "zip");
   }
   if (!out->open(file.tempPath(), spec)) throwIo(path, ": cannot write: ", out->geterror());
-  if (!out->write_image(OIIO::TypeDesc::FLOAT, image.pixels.data()))
+  Progress progress(sink, "write", 1000);
+  std::pair<Progress*, std::int64_t> state(&progress, 0);
+  if (!out->write_image(OIIO::TypeDesc::FLOAT, image.pixels.data(), OIIO::AutoStride, OIIO::AutoStride,
+                        OIIO::AutoStride, sink ? reportProgress : nullptr, &state))
     throwIo(path, ": cannot write: ", out->geterror());
   if (!out->close()) throwIo(path, ": cannot write: ", out->geterror());
   file.commit();

@@ -57,9 +57,11 @@ void quietOpenMesh() {
 
 // ---- OpenMesh exporter over flat arrays -------------------------------------
 
+// OpenMesh's writers ask for each vertex and face in turn; counting the
+// calls gives the progress of a write.
 class ArrayExporter : public OpenMesh::IO::BaseExporter {
  public:
-  explicit ArrayExporter(const TriMesh& m) : m_(m) {}
+  ArrayExporter(const TriMesh& m, Progress* progress) : m_(m), progress_(progress) {}
 
   using VH = OpenMesh::VertexHandle;
   using FH = OpenMesh::FaceHandle;
@@ -68,6 +70,7 @@ class ArrayExporter : public OpenMesh::IO::BaseExporter {
 
   OpenMesh::Vec3f point(VH v) const override { return OpenMesh::Vec3f(pointd(v)); }
   OpenMesh::Vec3d pointd(VH v) const override {
+    tick();
     const dvec3 p = m_.worldPosition(std::size_t(v.idx()));
     return {p.x, p.y, p.z};
   }
@@ -113,6 +116,7 @@ class ArrayExporter : public OpenMesh::IO::BaseExporter {
   OpenMesh::Attributes::StatusInfo status(VH) const override { return {}; }
 
   unsigned int get_vhandles(FH f, std::vector<VH>& handles) const override {
+    tick();
     handles.clear();
     for (int k = 0; k < 3; ++k) handles.emplace_back(int(m_.indices[std::size_t(f.idx()) * 3 + std::size_t(k)]));
     return 3;
@@ -188,7 +192,12 @@ class ArrayExporter : public OpenMesh::IO::BaseExporter {
   const OpenMesh::BaseKernel* kernel() override { return &noProperties_; }
 
  private:
+  void tick() const {
+    if (progress_ && (++calls_ & 0xFFFF) == 0) progress_->advance(0x10000);
+  }
   const TriMesh& m_;
+  Progress* progress_;
+  mutable std::uint64_t calls_ = 0;
   OpenMesh::BaseKernel noProperties_;
 };
 
@@ -206,9 +215,11 @@ OpenMesh::IO::Options writeOptions(MeshFormat format, const TriMesh& m) {
   return opt;
 }
 
-void writeWithOpenMesh(const std::string& path, MeshFormat format, const TriMesh& m) {
+void writeWithOpenMesh(const std::string& path, MeshFormat format, const TriMesh& m, ProgressSink* sink) {
   quietOpenMesh();
-  ArrayExporter exporter(m);
+  // Writers may visit vertices and faces more than once (STL: 3 per face).
+  Progress progress(sink, "write", std::int64_t(m.vertexCount() + m.triangleCount()));
+  ArrayExporter exporter(m, &progress);
   const auto opt = writeOptions(format, m);
   if (format == MeshFormat::kObj && !m.materialIds.empty()) {
     // OpenMesh writes <name>.mtl beside the OBJ and names it inside: write both
@@ -533,7 +544,7 @@ void checkGlbSize(std::uint64_t vertices, std::uint64_t triangles, bool normals,
                "or write .ply/.obj");
 }
 
-void writeMesh(const std::string& path, const TriMesh& mesh, const Metadata& metadata) {
+void writeMesh(const std::string& path, const TriMesh& mesh, const Metadata& metadata, ProgressSink* progress) {
   const auto format = meshFormatFromPath(path);
   if (!format)
     throw Error(ErrorKind::kUsage, cat(path, ": unknown mesh format (use ", meshExtensions(), ")"));
@@ -541,7 +552,7 @@ void writeMesh(const std::string& path, const TriMesh& mesh, const Metadata& met
   if (*format == MeshFormat::kGlb)
     writeGlb(path, mesh, metadata);
   else
-    writeWithOpenMesh(path, *format, mesh);
+    writeWithOpenMesh(path, *format, mesh, progress);
 }
 
 TriMesh readMesh(const std::string& path) {

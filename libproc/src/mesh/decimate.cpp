@@ -4,6 +4,11 @@
 #include <cmath>
 #include <vector>
 
+// GCC 12 reports false -Wmaybe-uninitialized inside OpenMesh's property
+// vectors (instantiated here); the warning is in the library's template.
+#if defined(__GNUC__) && !defined(__clang__)
+#pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
+#endif
 #include <OpenMesh/Core/Mesh/TriMesh_ArrayKernelT.hh>
 #include <OpenMesh/Tools/Decimater/DecimaterT.hh>
 #include <OpenMesh/Tools/Decimater/ModQuadricT.hh>

@@ -16,6 +16,8 @@
 #include <utility>
 #include <vector>
 
+#include "proc/core/progress.hpp"
+
 namespace proc::io {
 
 enum class ImageFormat { kPng, kExr, kTiff, kRaw16 };
@@ -47,7 +49,8 @@ PixelType resolvePixelType(ImageFormat format, PixelType requested);
 /// Writes atomically (temp file + rename). Throws Error(kUsage) for an
 /// unknown extension or a pixel type the format cannot hold (PNG float, RAW
 /// other than 16-bit or more than one channel), Error(kIo) on failure.
-void writeImage(const std::string& path, const Image& image, PixelType type = PixelType::kAuto);
+void writeImage(const std::string& path, const Image& image, PixelType type = PixelType::kAuto,
+                ProgressSink* progress = nullptr);
 
 /// Reads any format OpenImageIO knows, plus RAW (with its sidecar).
 Image readImage(const std::string& path);

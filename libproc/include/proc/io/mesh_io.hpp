@@ -34,7 +34,8 @@ void checkGlbSize(std::uint64_t vertices, std::uint64_t triangles, bool normals,
 
 /// Writes atomically. Throws Error(kUsage) for an unknown extension,
 /// Error(kInput) for a GLB over 4 GiB, Error(kIo) on failure.
-void writeMesh(const std::string& path, const mesh::TriMesh& mesh, const Metadata& metadata = {});
+void writeMesh(const std::string& path, const mesh::TriMesh& mesh, const Metadata& metadata = {},
+               ProgressSink* progress = nullptr);
 
 /// Reads OBJ/PLY/STL/OFF through OpenMesh (positions, and normals, UVs and
 /// colours where the file has them), GLB through tinygltf. The result has a

@@ -4,3 +4,16 @@ function(proc_bench name)
 endfunction()
 proc_bench(bench_terrain terrain_bench.cpp)
 proc_bench(decimation_study decimation_study.cpp)
+proc_bench(noise_bounds noise_bounds.cpp)
+
+# Peers for the noise benchmark (Debian libstb-dev, libnoise-dev).
+find_path(PROC_STB_INCLUDE stb/stb_perlin.h)
+find_path(PROC_LIBNOISE_INCLUDE libnoise/noise.h)
+find_library(PROC_LIBNOISE noise)
+if(NOT PROC_STB_INCLUDE OR NOT PROC_LIBNOISE_INCLUDE OR NOT PROC_LIBNOISE)
+  message(FATAL_ERROR "bench/ needs stb_perlin and libnoise: install the Debian packages 'libstb-dev' and "
+                      "'libnoise-dev' (scripts/bootstrap installs them), or configure with -DPROC_BUILD_BENCH=OFF")
+endif()
+proc_bench(bench_noise noise_bench.cpp)
+target_include_directories(bench_noise SYSTEM PRIVATE ${PROC_STB_INCLUDE} ${PROC_LIBNOISE_INCLUDE})
+target_link_libraries(bench_noise PRIVATE ${PROC_LIBNOISE})

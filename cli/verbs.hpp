@@ -14,5 +14,6 @@ struct Verb {
 };
 
 Verb registerTerrain(CLI::App& app);
+Verb registerNoise(CLI::App& app);
 
 }  // namespace proc::cli

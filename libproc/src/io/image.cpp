@@ -116,7 +116,7 @@ void writeImage(const std::string& path, const Image& image, PixelType requested
   auto out = OIIO::ImageOutput::create(oiioFormatName(*format));
   if (!out) throwIo(path, ": OpenImageIO has no writer for ", imageFormatName(*format));
   OIIO::ImageSpec spec(int(image.width), int(image.height), image.channels, typeDesc(type));
-  spec.attribute("oiio:ColorSpace", "Linear");
+  spec.attribute("oiio:ColorSpace", image.colorSpace);
   // OpenImageIO stamps EXR (capDate) and TIFF files with the current time
   // unless DateTime is set: an empty one keeps reruns byte-identical.
   spec.attribute("DateTime", "");

@@ -32,6 +32,8 @@ struct Image {
   std::vector<float> pixels;
   Metadata metadata;
   PixelType storedType = PixelType::kAuto;  ///< pixel type found in the file (readImage)
+  /// "Linear" (data: heights, normals) or "sRGB" (colour for display, 8/16-bit only).
+  std::string colorSpace = "Linear";
 
   /// Metadata value or "" if absent.
   std::string get(std::string_view key) const;

@@ -1,0 +1,417 @@
+// proc noise: Perlin / fractal / cellular noise and Perlin-1985 procedural
+// textures as images, height, bump and normal maps; `proc noise sample`
+// evaluates points from stdin.
+#include <algorithm>
+#include <cmath>
+#include <iostream>
+#include <map>
+#include <sstream>
+
+#include "common.hpp"
+#include "proc/core/error.hpp"
+#include "proc/core/memory.hpp"
+#include "proc/core/parallel.hpp"
+#include "proc/io/image.hpp"
+#include "proc/maps/height_maps.hpp"
+#include "proc/noise/grid_fill.hpp"
+#include "proc/noise/texture.hpp"
+#include "verbs.hpp"
+
+namespace proc::cli {
+
+namespace {
+
+struct FractalOptions {
+  FractalOptions(std::string t, int o, double f) : type(std::move(t)), octaves(o), frequency(f) {}
+  std::string type;
+  int dimensions = 3;
+  int octaves;
+  double frequency;
+  double lacunarity = 2.0;
+  std::optional<double> gain;
+  std::optional<double> hurst;
+  std::optional<std::string> seed;
+  double warp = 0;
+  double ridgeOffset = 1.0, ridgeGain = 2.0;
+  std::string distance = "euclidean";
+  std::string cellular = "f1";
+};
+
+struct NoiseOptions {
+  FractalOptions fractal{"fbm", 8, 4.0};
+  std::string size = "1024";
+  bool tileable = false;
+  std::string origin = "0,0";
+  double extent = 1.0;
+  double z = 0, w = 0;
+  std::string preset, ramp;
+  std::string out, height, normal, bump;
+  std::string convention = "opengl";
+  double heightScale = 0.05;
+  int bits = 8;
+  CommonOptions common;
+};
+
+struct SampleOptions {
+  FractalOptions fractal{"perlin", 1, 1.0};
+  CommonOptions common;
+};
+
+const char* kGainHelp =
+    "Amplitude ratio between octaves (0…1). Or give --hurst H: gain = lacunarity^-H; "
+    "gain 0.5 at lacunarity 2 is H = 1, very smooth; H = 0 keeps all octaves at full strength";
+
+void addFractalOptions(CLI::App& cmd, FractalOptions& o) {
+  const auto* g = "Noise";
+  cmd.add_option("--type", o.type, "perlin, fbm, turbulence, billow, ridged, cellular")
+      ->capture_default_str()
+      ->check(CLI::IsMember({"perlin", "fbm", "turbulence", "billow", "ridged", "cellular"}))
+      ->group(g);
+  cmd.add_option("--dimensions", o.dimensions, "Noise dimension: 2, 3 or 4 (images are z/w slices)")
+      ->capture_default_str()
+      ->group(g);
+  cmd.add_option("--octaves", o.octaves, "Octaves (1…64)")->capture_default_str()->group(g);
+  cmd.add_option("--frequency", o.frequency, "Lattice cells per unit at octave 0 (images: per texture width)")
+      ->capture_default_str()
+      ->group(g);
+  cmd.add_option("--lacunarity", o.lacunarity, "Frequency ratio between octaves (>= 1)")->capture_default_str()->group(g);
+  auto* gain = cmd.add_option("--gain", o.gain, kGainHelp)->group(g);
+  cmd.add_option("--hurst", o.hurst, "Hurst exponent H >= 0 instead of --gain (gain = lacunarity^-H)")
+      ->excludes(gain)
+      ->group(g);
+  cmd.add_option("--seed", o.seed, "Seed: a shuffled permutation (default: Perlin's reference permutation)")->group(g);
+  cmd.add_option("--warp", o.warp, "Domain-warp amplitude in input units (0 = none)")->capture_default_str()->group(g);
+  cmd.add_option("--ridge-offset", o.ridgeOffset, "Ridged multifractal offset")->capture_default_str()->group(g);
+  cmd.add_option("--ridge-gain", o.ridgeGain, "Ridged multifractal gain")->capture_default_str()->group(g);
+  cmd.add_option("--distance", o.distance, "Cellular metric: euclidean, manhattan, chebyshev")
+      ->capture_default_str()
+      ->check(CLI::IsMember({"euclidean", "manhattan", "chebyshev"}))
+      ->group(g);
+  cmd.add_option("--cellular", o.cellular, "Cellular value: f1, f2, f2-f1")
+      ->capture_default_str()
+      ->check(CLI::IsMember({"f1", "f2", "f2-f1"}))
+      ->group(g);
+}
+
+noise::FractalParams toParams(const FractalOptions& o) {
+  noise::FractalParams p;
+  p.type = *noise::parseFractalType(o.type);
+  p.dimensions = o.dimensions;
+  p.octaves = o.octaves;
+  p.frequency = o.frequency;
+  p.lacunarity = o.lacunarity;
+  if (o.hurst) {
+    if (!(*o.hurst >= 0 && std::isfinite(*o.hurst)))
+      throw Error(ErrorKind::kUsage, cat("--hurst must be a finite number >= 0, got ", shortest(*o.hurst)));
+    p.gain = std::pow(o.lacunarity, -*o.hurst);
+  } else if (o.gain) {
+    p.gain = *o.gain;
+  }
+  if (o.seed) {
+    p.seed = parseSeed(*o.seed);
+    p.referencePermutation = false;
+  }
+  p.warp = o.warp;
+  p.ridgeOffset = o.ridgeOffset;
+  p.ridgeGain = o.ridgeGain;
+  p.cellularMetric = *noise::parseDistance(o.distance);
+  p.cellularReturn = *noise::parseCellularReturn(o.cellular);
+  try {
+    noise::validate(p);
+  } catch (const Error& e) {
+    throw Error(ErrorKind::kUsage, e.message());
+  }
+  return p;
+}
+
+const char* kNoiseFooter = R"(The image covers [origin, origin + extent] in input units; --frequency counts
+lattice cells across it. --tileable makes it repeat exactly (values and gradients
+match across the seam): each octave's frequency is rounded to whole cells per tile.
+Value ranges are guaranteed bounds (see --json "bound"): perlin3 within +-1.05,
+fbm within +-1.05 * sum of gains^k; images map the bound to [0, 1].
+
+Examples:
+  proc noise --type fbm --octaves 8 --frequency 4 --size 2048 --seed 1 --tileable -o tex.png --normal n.png --height h.exr
+  proc noise --preset marble -o marble.png
+  proc noise --type cellular --cellular f2-f1 --frequency 16 -o cells.png
+  proc noise --type ridged --hurst 0.9 --ramp terrain --size 1024 -o ridges.png
+  echo "3.14 42 7" | proc noise sample)";
+
+const char* kSampleFooter = R"(Reads one point per line from stdin: "x y", "x y z" or "x y z w" (2D, 3D or 4D
+noise), and prints "value dx dy [dz [dw]]" (analytic gradient) in shortest
+round-trip form. With no options: Perlin's reference permutation, improved
+Perlin noise, one octave, frequency 1 — Perlin's reference implementation.
+
+Examples:
+  echo "3.14 42 7" | proc noise sample
+  printf "0.5 0.5\n1.5 2.5\n" | proc noise sample --type fbm --octaves 4)";
+
+io::PixelType pixelType(const std::string& path, int bits) {
+  if (io::imageFormatFromPath(path) == io::ImageFormat::kExr) return io::PixelType::kFloat;
+  return bits == 8 ? io::PixelType::kUInt8 : io::PixelType::kUInt16;
+}
+
+int runNoise(NoiseOptions& o) {
+  Timer total;
+  applyCommonOptions(o.common);
+  Report report("noise", o.common);
+  const auto [width, height] = parseSize(o.size, "--size", 1, std::int64_t{1} << 20);
+  noise::FractalParams params = toParams(o.fractal);
+  std::optional<noise::Preset> preset;
+  if (!o.preset.empty()) {
+    preset = noise::parsePreset(o.preset);
+    if (!preset)
+      throw Error(ErrorKind::kUsage, cat("--preset: unknown preset '", o.preset, "' (known: ", noise::presetNames(), ")"));
+    noise::FractalParams pp = noise::presetFractal(*preset, params.seed);
+    pp.referencePermutation = params.referencePermutation;
+    params = pp;
+  }
+  std::optional<noise::Ramp> ramp;
+  if (!o.ramp.empty()) {
+    ramp = o.ramp.find(':') != std::string::npos ? noise::Ramp::parse(o.ramp) : noise::Ramp::named(o.ramp);
+    if (!ramp)
+      throw Error(ErrorKind::kUsage, cat("--ramp: unknown ramp '", o.ramp, "' (named: ", noise::Ramp::names(),
+                                         "; or stops like 0:#000000,1:#ffffff)"));
+  } else if (preset) {
+    ramp = noise::presetRamp(*preset);
+  }
+  const auto origin = parseNumbers(o.origin, "--origin", 2);
+  if (!(o.extent > 0 && std::isfinite(o.extent))) throw Error(ErrorKind::kUsage, "--extent must be a positive number");
+  if (!(o.heightScale > 0 && std::isfinite(o.heightScale)))
+    throw Error(ErrorKind::kUsage, "--height-scale must be a positive number");
+  const double step = o.extent / double(width);
+  noise::Sampling sampling;
+  sampling.dx = sampling.dy = step;
+  sampling.x0 = origin[0] + 0.5 * step;  // pixel centres
+  sampling.y0 = origin[1] + 0.5 * step;
+  sampling.z = o.z;
+  sampling.w = o.w;
+  if (o.tileable) {
+    params.tile[0] = step * double(width);
+    params.tile[1] = step * double(height);
+  }
+  checkOutputs({{"image", o.out}, {"height", o.height}, {"normal", o.normal}, {"bump", o.bump}});
+  if (o.out.empty() && o.height.empty() && o.normal.empty() && o.bump.empty() && !o.common.json)
+    report.note("no output requested (use -o, --height, --normal or --bump)");
+  const std::uint64_t samples = mulSat(std::uint64_t(width), std::uint64_t(height));
+  checkMemory(mulSat(samples, 4 + 8 + 12 + 12), cat("noise ", width, "x", height));
+
+  const noise::Fractal fractal(params);
+  const std::optional<noise::Texture> texture =
+      preset ? std::optional<noise::Texture>(noise::Texture(*preset, params)) : std::nullopt;
+  auto& pj = report.parameters();
+  pj["type"] = std::string(noise::fractalTypeName(params.type));
+  pj["preset"] = o.preset;
+  pj["dimensions"] = params.dimensions;
+  pj["octaves"] = params.octaves;
+  pj["octaves_used"] = fractal.octavesUsed();
+  pj["frequency"] = params.frequency;
+  pj["lacunarity"] = params.lacunarity;
+  pj["gain"] = params.gain;
+  pj["seed"] = params.referencePermutation ? "reference" : std::to_string(params.seed);
+  pj["size"] = {width, height};
+  pj["tileable"] = o.tileable;
+  pj["bound"] = {fractal.boundMin(), fractal.boundMax()};
+
+  io::Metadata meta = baseMetadata("noise");
+  meta.emplace_back("proc:type", std::string(noise::fractalTypeName(params.type)));
+  if (preset) meta.emplace_back("proc:preset", o.preset);
+  meta.emplace_back("proc:seed", params.referencePermutation ? "reference" : std::to_string(params.seed));
+  meta.emplace_back("proc:octaves", std::to_string(params.octaves));
+  meta.emplace_back("proc:frequency", shortest(params.frequency));
+  meta.emplace_back("proc:lacunarity", shortest(params.lacunarity));
+  meta.emplace_back("proc:gain", shortest(params.gain));
+  meta.emplace_back("proc:tileable", o.tileable ? "true" : "false");
+  meta.emplace_back("proc:bound", cat(shortest(fractal.boundMin()), ",", shortest(fractal.boundMax())));
+
+  auto progress = makeProgressSink(o.common);
+  Stats& stats = report.stats();
+  withThreads(o.common.threads, [&] {
+    // The scalar field: the texture pattern t ∈ [0, 1], or the noise value.
+    Grid<float> field(width, height, step);
+    Grid<vec2> gradient;
+    const bool needGradient = !o.normal.empty();
+    double lo = fractal.boundMin(), hi = fractal.boundMax();
+    if (texture) {
+      lo = 0, hi = 1;
+      if (needGradient) gradient = Grid<vec2>(width, height, step);
+      noise::fillTexture(*texture, sampling, field.view(), needGradient ? &gradient : nullptr, &stats, progress.get());
+    } else if (needGradient) {
+      gradient = Grid<vec2>(width, height, step);
+      noise::fillWithGradient(fractal, sampling, field.view(), gradient.view(), &stats, progress.get());
+    } else {
+      noise::fill(fractal, sampling, field.view(), &stats, progress.get());
+    }
+    auto normalised = [&](float v) { return hi > lo ? float((double(v) - lo) / (hi - lo)) : 0.5f; };
+
+    if (!o.out.empty()) {
+      StageTimer timer(&stats, "write image");
+      io::Image image;
+      image.width = width;
+      image.height = height;
+      const bool exr = io::imageFormatFromPath(o.out) == io::ImageFormat::kExr;
+      image.channels = ramp ? 3 : 1;
+      image.pixels.resize(std::size_t(samples) * std::size_t(image.channels));
+      for (std::int64_t i = 0; i < width * height; ++i) {
+        const float t = std::clamp(normalised(field.data()[i]), 0.0f, 1.0f);
+        if (ramp) {
+          const vec3 c = ramp->at(t);
+          for (int k = 0; k < 3; ++k)
+            image.pixels[std::size_t(i) * 3 + std::size_t(k)] = exr ? c[k] : noise::linearToSrgb(c[k]);
+        } else {
+          image.pixels[std::size_t(i)] = t;
+        }
+      }
+      image.metadata = meta;
+      image.metadata.emplace_back("proc:kind", ramp ? "colour" : "value");
+      if (ramp && !exr) image.colorSpace = "sRGB";
+      io::writeImage(o.out, image, pixelType(o.out, o.bits), progress.get());
+      report.addOutput(ramp ? "colour" : "value", o.out, ramp && !exr ? "sRGB" : "linear", width, height);
+    }
+    if (!o.height.empty()) {
+      StageTimer timer(&stats, "write height");
+      io::Image image;
+      image.width = width, image.height = height, image.channels = 1;
+      const bool floating = io::imageFormatFromPath(o.height) == io::ImageFormat::kExr;
+      image.pixels.resize(std::size_t(samples));
+      for (std::int64_t i = 0; i < width * height; ++i)
+        image.pixels[std::size_t(i)] = floating ? field.data()[i] : std::clamp(normalised(field.data()[i]), 0.0f, 1.0f);
+      image.metadata = meta;
+      image.metadata.emplace_back("proc:kind", "height");
+      if (!floating) {
+        image.metadata.emplace_back("proc:height_min", shortest(lo));
+        image.metadata.emplace_back("proc:height_max", shortest(hi));
+      }
+      io::writeImage(o.height, image, floating ? io::PixelType::kFloat : io::PixelType::kUInt16, progress.get());
+      report.addOutput("height", o.height, floating ? "float" : "16-bit, bound mapped to [0,1]", width, height);
+    }
+    if (!o.bump.empty()) {
+      StageTimer timer(&stats, "write bump");
+      io::Image image;
+      image.width = width, image.height = height, image.channels = 1;
+      image.pixels.resize(std::size_t(samples));
+      for (std::int64_t i = 0; i < width * height; ++i)
+        image.pixels[std::size_t(i)] = std::clamp(normalised(field.data()[i]), 0.0f, 1.0f);
+      image.metadata = meta;
+      image.metadata.emplace_back("proc:kind", "bump");
+      io::writeImage(o.bump, image, pixelType(o.bump, 16), progress.get());
+      report.addOutput("bump", o.bump, "16-bit", width, height);
+    }
+    if (!o.normal.empty()) {
+      StageTimer timer(&stats, "normal map");
+      // Analytic gradient → tangent-space normal; heights are value × height-scale.
+      const double ySign = o.convention == "directx" ? -1.0 : 1.0;
+      io::Image image;
+      image.width = width, image.height = height, image.channels = 3;
+      image.pixels.resize(std::size_t(samples) * 3);
+      for (std::int64_t i = 0; i < width * height; ++i) {
+        const vec2 g = gradient.data()[i];
+        const double nx = -o.heightScale * g.x, ny = ySign * o.heightScale * g.y;
+        const double inv = 1.0 / std::sqrt(nx * nx + ny * ny + 1.0);
+        image.pixels[std::size_t(i) * 3 + 0] = float(0.5 * (nx * inv + 1.0));
+        image.pixels[std::size_t(i) * 3 + 1] = float(0.5 * (ny * inv + 1.0));
+        image.pixels[std::size_t(i) * 3 + 2] = float(0.5 * (inv + 1.0));
+      }
+      image.metadata = meta;
+      image.metadata.emplace_back("proc:kind", "normal");
+      image.metadata.emplace_back("proc:normal_convention", o.convention);
+      image.metadata.emplace_back("proc:height_scale", shortest(o.heightScale));
+      io::writeImage(o.normal, image, pixelType(o.normal, 16), progress.get());
+      report.addOutput("normal", o.normal, o.convention + ", analytic gradient", width, height);
+    }
+  });
+  report.finish(total.seconds());
+  return 0;
+}
+
+int runSample(SampleOptions& o) {
+  applyCommonOptions(o.common);
+  noise::FractalParams base = toParams(o.fractal);
+  std::map<int, std::unique_ptr<noise::Fractal>> byDimension;
+  std::string line, out;
+  int lineNumber = 0;
+  while (std::getline(std::cin, line)) {
+    ++lineNumber;
+    if (line.find_first_not_of(" \t\r") == std::string::npos) continue;
+    std::istringstream in(line);
+    std::vector<double> p;
+    std::string token;
+    while (in >> token) {
+      char* end = nullptr;
+      const double v = std::strtod(token.c_str(), &end);
+      if (*end != '\0' || token.empty())
+        throw Error(ErrorKind::kInput, FileLoc{"<stdin>", lineNumber, 0},
+                    cat("'", token, "' is not a number (expected x y, x y z or x y z w)"));
+      p.push_back(v);
+    }
+    if (p.size() < 2 || p.size() > 4)
+      throw Error(ErrorKind::kInput, FileLoc{"<stdin>", lineNumber, 0},
+                  cat("expected 2, 3 or 4 coordinates, got ", p.size()));
+    const int d = int(p.size());
+    auto& f = byDimension[d];
+    if (!f) {
+      noise::FractalParams params = base;
+      params.dimensions = d;
+      try {
+        f = std::make_unique<noise::Fractal>(params);
+      } catch (const Error& e) {
+        throw Error(ErrorKind::kInput, FileLoc{"<stdin>", lineNumber, 0}, e.message());
+      }
+    }
+    p.resize(4, 0.0);
+    const noise::Sample s = f->sample(p[0], p[1], p[2], p[3]);
+    out = shortest(s.value);
+    for (int i = 0; i < d; ++i) out += " " + shortest(s.gradient[i]);
+    std::cout << out << "\n";
+  }
+  return 0;
+}
+
+}  // namespace
+
+Verb registerNoise(CLI::App& app) {
+  auto options = std::make_shared<NoiseOptions>();
+  auto sampleOptions = std::make_shared<SampleOptions>();
+  CLI::App* cmd = app.add_subcommand("noise", "Perlin, fractal and cellular noise; procedural textures");
+  addFractalOptions(*cmd, options->fractal);
+  NoiseOptions& o = *options;
+  const auto* g = "Image";
+  cmd->add_option("--size", o.size, "Image size N or WxH")->capture_default_str()->group(g);
+  cmd->add_flag("--tileable", o.tileable, "Repeat exactly across the image edges")->group(g);
+  cmd->add_option("--origin", o.origin, "X,Y: input coordinate of the image's top-left corner")->capture_default_str()->group(g);
+  cmd->add_option("--extent", o.extent, "Input units across the image width")->capture_default_str()->group(g);
+  cmd->add_option("--z", o.z, "z of the slice (3D/4D noise)")->capture_default_str()->group(g);
+  cmd->add_option("--w", o.w, "w of the slice (4D noise)")->capture_default_str()->group(g);
+  cmd->add_option("--preset", o.preset, "Procedural texture: marble, wood, clouds, granite")->group(g);
+  cmd->add_option("--ramp", o.ramp, "Colour ramp: a name (grey, marble, wood, clouds, granite, terrain, fire) or stops 0:#000000,1:#ffffff")
+      ->group(g);
+  cmd->add_option("-o,--out", o.out, "Image: colour through the ramp, else the value as grey")->group("Outputs");
+  cmd->add_option("--height", o.height, "Height map: EXR float values, or 16-bit with the bound mapped to [0,1]")
+      ->group("Outputs");
+  cmd->add_option("--normal", o.normal, "Normal map from the analytic gradient")->group("Outputs");
+  cmd->add_option("--normal-convention", o.convention, "opengl (Y+) or directx (Y-)")
+      ->capture_default_str()
+      ->check(CLI::IsMember({"opengl", "directx"}))
+      ->group("Outputs");
+  cmd->add_option("--height-scale", o.heightScale, "Normal map strength: height = value x scale (input units)")
+      ->capture_default_str()
+      ->group("Outputs");
+  cmd->add_option("--bump", o.bump, "Bump map: value normalised to [0,1], 16-bit")->group("Outputs");
+  cmd->add_option("--bits", o.bits, "Bits per channel of PNG/TIFF images (8 or 16)")
+      ->capture_default_str()
+      ->check(CLI::IsMember({8, 16}))
+      ->group("Outputs");
+  addCommonOptions(*cmd, o.common);
+  cmd->footer(kNoiseFooter);
+
+  CLI::App* sample = cmd->add_subcommand("sample", "Evaluate points from stdin: value and gradient per line");
+  addFractalOptions(*sample, sampleOptions->fractal);
+  addCommonOptions(*sample, sampleOptions->common);
+  sample->footer(kSampleFooter);
+
+  return {cmd, [options, sampleOptions, sample] {
+            return sample->parsed() ? runSample(*sampleOptions) : runNoise(*options);
+          }};
+}
+
+}  // namespace proc::cli

@@ -1,0 +1,133 @@
+#include "proc/noise/grid_fill.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstring>
+
+#include "proc/core/parallel.hpp"
+#include "proc/core/simd.hpp"
+#include "proc/noise/texture.hpp"
+
+namespace proc::noise {
+namespace {
+
+FractalParams fbm(int octaves, int dims = 3) {
+  FractalParams p;
+  p.type = FractalType::kFbm;
+  p.octaves = octaves;
+  p.dimensions = dims;
+  p.frequency = 1.0;
+  return p;
+}
+
+Grid<float> run(const Fractal& f, const Sampling& s, std::int64_t w, std::int64_t h, Stats* stats = nullptr,
+                int threads = 2) {
+  Grid<float> g(w, h);
+  withThreads(threads, [&] { fill(f, s, g.view(), stats); });
+  return g;
+}
+
+// The float SIMD path against the double path, at a smooth and a busy
+// frequency (offset half a sample so samples avoid lattice points), for
+// every Perlin-based type, 2D and 3D, plain and tiled.
+TEST(GridFill, SimdWithinToleranceOfTheDoublePath) {
+  for (FractalType t : {FractalType::kPerlin, FractalType::kFbm, FractalType::kTurbulence, FractalType::kBillow,
+                        FractalType::kRidged})
+    for (int dims : {2, 3})
+      for (double step : {0.01, 1.37})
+        for (bool tiled : {false, true}) {
+          FractalParams p = fbm(t == FractalType::kPerlin ? 1 : 8, dims);
+          p.type = t;
+          if (tiled) p.tile[0] = p.tile[1] = step * 97;
+          const Fractal f(p);
+          Sampling s{0.5 * step, 0.5 * step, step, step, 0.37, 0};
+          ASSERT_TRUE(simdApplies(f, s));
+          Stats stats;
+          const Grid<float> simd = run(f, s, 97, 23, &stats);
+          EXPECT_EQ(stats.count("simd"), 1);
+          double worst = 0;
+          for (std::int64_t j = 0; j < 23; ++j)
+            for (std::int64_t i = 0; i < 97; ++i) {
+              const double ref = f.value(s.x0 + double(i) * s.dx, s.y0 + double(j) * s.dy, s.z);
+              worst = std::max(worst, std::fabs(double(simd(i, j)) - ref));
+            }
+          EXPECT_LT(worst, 2e-5) << int(t) << " dims " << dims << " step " << step << " tiled " << tiled;
+          EXPECT_LE(stats.metric("simd_max_deviation"), worst);  // it samples a subset
+        }
+}
+
+TEST(GridFill, ScalarModeUsesTheDoublePathExactly) {
+  const Fractal f(fbm(6));
+  const Sampling s{0.1, 0.2, 0.05, 0.05, 0.3, 0};
+  setSimdMode(SimdMode::kScalar);
+  Stats stats;
+  const Grid<float> g = run(f, s, 40, 10, &stats);
+  setSimdMode(SimdMode::kAuto);
+  EXPECT_EQ(stats.count("simd"), 0);
+  for (std::int64_t j = 0; j < 10; ++j)
+    for (std::int64_t i = 0; i < 40; ++i)
+      EXPECT_EQ(g(i, j), float(f.value(0.1 + double(i) * 0.05, 0.2 + double(j) * 0.05, 0.3)));
+}
+
+TEST(GridFill, DeterministicAcrossThreadCounts) {
+  const Fractal f(fbm(8));
+  const Sampling s{-3.3, 7.1, 0.013, 0.013, 2.0, 0};
+  const Grid<float> a = run(f, s, 301, 203, nullptr, 1), b = run(f, s, 301, 203, nullptr, 2);
+  EXPECT_EQ(std::memcmp(a.data(), b.data(), std::size_t(a.size()) * 4), 0);
+}
+
+// Huge origins on the batch path: finite, and continuous — neighbouring
+// samples 1e-3 apart differ by < 0.01 (both paths).
+TEST(GridFillExtremes, HugeOriginsStayContinuous) {
+  const Fractal f(fbm(1));
+  for (SimdMode mode : {SimdMode::kAuto, SimdMode::kScalar})
+    for (double base : {1e6, 1e9, 1e12, -1e12}) {
+      setSimdMode(mode);
+      const Sampling s{base, base, 1e-3, 1e-3, 0.5, 0};
+      const Grid<float> g = run(f, s, 200, 4);
+      for (std::int64_t j = 0; j < 4; ++j)
+        for (std::int64_t i = 0; i < 200; ++i) {
+          ASSERT_TRUE(std::isfinite(g(i, j)));
+          if (i > 0) {
+            ASSERT_LT(std::fabs(g(i, j) - g(i - 1, j)), 0.01f) << base;
+          }
+        }
+    }
+  setSimdMode(SimdMode::kAuto);
+}
+
+TEST(GridFill, GradientsFillMatchesSample) {
+  FractalParams p = fbm(5, 2);
+  p.warp = 0.2;
+  const Fractal f(p);
+  EXPECT_FALSE(simdApplies(f, Sampling{}));
+  Grid<float> v(16, 8);
+  Grid<vec2> g(16, 8);
+  fillWithGradient(f, Sampling{0, 0, 0.1, 0.1, 0, 0}, v.view(), g.view());
+  const Sample s = f.sample(0.3, 0.5);
+  EXPECT_FLOAT_EQ(v(3, 5), float(s.value));
+  EXPECT_FLOAT_EQ(g(3, 5).x, float(s.gradient[0]));
+}
+
+TEST(Texture, PresetsStayInUnitRangeAndRampsParse) {
+  for (Preset preset : {Preset::kMarble, Preset::kWood, Preset::kClouds, Preset::kGranite}) {
+    const Texture t(preset, presetFractal(preset, 1));
+    for (int k = 0; k < 5000; ++k) {
+      const Sample s = t.pattern(k * 0.0137, k * 0.0071, 0.5);
+      ASSERT_GE(s.value, 0.0);
+      ASSERT_LE(s.value, 1.0);
+    }
+  }
+  const Ramp r = Ramp::parse("0:#000000,1:#ffffff");
+  EXPECT_NEAR(r.at(0.5).x, 0.5f, 1e-6);  // interpolated in linear light
+  EXPECT_NEAR(linearToSrgb(srgbToLinear(0.3f)), 0.3f, 1e-6);
+  EXPECT_TRUE(Ramp::named("terrain").has_value());
+  EXPECT_FALSE(Ramp::named("nope").has_value());
+  for (const char* bad : {"", "0:#000000", "0:#00000,1:#ffffff", "0.5:#000000,0.2:#ffffff", "x:#000000,1:#ffffff",
+                          "0 #000000,1:#ffffff", "0:#000000,2:#ffffff"})
+    EXPECT_THROW(Ramp::parse(bad), Error) << bad;
+}
+
+}  // namespace
+}  // namespace proc::noise

@@ -35,6 +35,7 @@ struct FractalOptions {
   double ridgeOffset = 1.0, ridgeGain = 2.0;
   std::string distance = "euclidean";
   std::string cellular = "f1";
+  std::string period;
 };
 
 struct NoiseOptions {
@@ -49,6 +50,7 @@ struct NoiseOptions {
   std::string convention = "opengl";
   double heightScale = 0.05;
   int bits = 8;
+  std::string range = "bound";
   CommonOptions common;
 };
 
@@ -87,6 +89,9 @@ void addFractalOptions(CLI::App& cmd, FractalOptions& o) {
       ->capture_default_str()
       ->check(CLI::IsMember({"euclidean", "manhattan", "chebyshev"}))
       ->group(g);
+  cmd.add_option("--period", o.period,
+                 "PX,PY[,PZ[,PW]]: integer lattice periods of octave 0 (tileable noise in input space)")
+      ->group(g);
   cmd.add_option("--cellular", o.cellular, "Cellular value: f1, f2, f2-f1")
       ->capture_default_str()
       ->check(CLI::IsMember({"f1", "f2", "f2-f1"}))
@@ -116,6 +121,17 @@ noise::FractalParams toParams(const FractalOptions& o) {
   p.ridgeGain = o.ridgeGain;
   p.cellularMetric = *noise::parseDistance(o.distance);
   p.cellularReturn = *noise::parseCellularReturn(o.cellular);
+  if (!o.period.empty()) {
+    const auto periods = parseIntegers(o.period, "--period", std::size_t(std::count(o.period.begin(), o.period.end(), ',') + 1));
+    if (periods.size() < 2 || periods.size() > 4)
+      throw Error(ErrorKind::kUsage, "--period: expected 2 to 4 comma-separated integers");
+    if (!(p.frequency > 0)) throw Error(ErrorKind::kUsage, "--period needs a positive --frequency");
+    for (std::size_t i = 0; i < periods.size(); ++i) {
+      if (periods[i] < 1)
+        throw Error(ErrorKind::kUsage, cat("--period: periods must be >= 1 lattice cells, got ", periods[i]));
+      p.tile[i] = double(periods[i]) / p.frequency;
+    }
+  }
   try {
     noise::validate(p);
   } catch (const Error& e) {
@@ -242,6 +258,12 @@ int runNoise(NoiseOptions& o) {
     } else {
       noise::fill(fractal, sampling, field.view(), &stats, progress.get());
     }
+    if (o.range == "observed") {
+      const auto [mn, mx] = maps::heightRange(field);
+      lo = mn, hi = mx;
+    }
+    stats.setMetric("range_min", lo);
+    stats.setMetric("range_max", hi);
     auto normalised = [&](float v) { return hi > lo ? float((double(v) - lo) / (hi - lo)) : 0.5f; };
 
     if (!o.out.empty()) {
@@ -264,6 +286,7 @@ int runNoise(NoiseOptions& o) {
       }
       image.metadata = meta;
       image.metadata.emplace_back("proc:kind", ramp ? "colour" : "value");
+      image.metadata.emplace_back("proc:range", cat(shortest(lo), ",", shortest(hi)));
       if (ramp && !exr) image.colorSpace = "sRGB";
       io::writeImage(o.out, image, pixelType(o.out, o.bits), progress.get());
       report.addOutput(ramp ? "colour" : "value", o.out, ramp && !exr ? "sRGB" : "linear", width, height);
@@ -283,7 +306,7 @@ int runNoise(NoiseOptions& o) {
         image.metadata.emplace_back("proc:height_max", shortest(hi));
       }
       io::writeImage(o.height, image, floating ? io::PixelType::kFloat : io::PixelType::kUInt16, progress.get());
-      report.addOutput("height", o.height, floating ? "float" : "16-bit, bound mapped to [0,1]", width, height);
+      report.addOutput("height", o.height, floating ? "float" : cat("16-bit, ", o.range, " mapped to [0,1]"), width, height);
     }
     if (!o.bump.empty()) {
       StageTimer timer(&stats, "write bump");
@@ -294,24 +317,18 @@ int runNoise(NoiseOptions& o) {
         image.pixels[std::size_t(i)] = std::clamp(normalised(field.data()[i]), 0.0f, 1.0f);
       image.metadata = meta;
       image.metadata.emplace_back("proc:kind", "bump");
+      image.metadata.emplace_back("proc:height_min", shortest(lo));
+      image.metadata.emplace_back("proc:height_max", shortest(hi));
       io::writeImage(o.bump, image, pixelType(o.bump, 16), progress.get());
       report.addOutput("bump", o.bump, "16-bit", width, height);
     }
     if (!o.normal.empty()) {
       StageTimer timer(&stats, "normal map");
       // Analytic gradient → tangent-space normal; heights are value × height-scale.
-      const double ySign = o.convention == "directx" ? -1.0 : 1.0;
       io::Image image;
       image.width = width, image.height = height, image.channels = 3;
-      image.pixels.resize(std::size_t(samples) * 3);
-      for (std::int64_t i = 0; i < width * height; ++i) {
-        const vec2 g = gradient.data()[i];
-        const double nx = -o.heightScale * g.x, ny = ySign * o.heightScale * g.y;
-        const double inv = 1.0 / std::sqrt(nx * nx + ny * ny + 1.0);
-        image.pixels[std::size_t(i) * 3 + 0] = float(0.5 * (nx * inv + 1.0));
-        image.pixels[std::size_t(i) * 3 + 1] = float(0.5 * (ny * inv + 1.0));
-        image.pixels[std::size_t(i) * 3 + 2] = float(0.5 * (inv + 1.0));
-      }
+      image.pixels = maps::encodeNormals(maps::normalMapFromGradient(
+          gradient, o.heightScale, o.convention == "directx" ? maps::NormalConvention::kDirectX : maps::NormalConvention::kOpenGL));
       image.metadata = meta;
       image.metadata.emplace_back("proc:kind", "normal");
       image.metadata.emplace_back("proc:normal_convention", o.convention);
@@ -397,6 +414,12 @@ Verb registerNoise(CLI::App& app) {
       ->capture_default_str()
       ->group("Outputs");
   cmd->add_option("--bump", o.bump, "Bump map: value normalised to [0,1], 16-bit")->group("Outputs");
+  cmd->add_option("--range", o.range,
+                  "What integer images map to [0,1]: bound (the guaranteed bound: tiles and runs agree) or "
+                  "observed (this image's min..max: more contrast)")
+      ->capture_default_str()
+      ->check(CLI::IsMember({"bound", "observed"}))
+      ->group("Outputs");
   cmd->add_option("--bits", o.bits, "Bits per channel of PNG/TIFF images (8 or 16)")
       ->capture_default_str()
       ->check(CLI::IsMember({8, 16}))

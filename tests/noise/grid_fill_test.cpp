@@ -57,6 +57,26 @@ TEST(GridFill, SimdWithinToleranceOfTheDoublePath) {
         }
 }
 
+// Large images precompute per-octave code planes (a different table path):
+// the same tolerance holds there, for 2D and 3D, plain and tiled.
+TEST(GridFill, LargeImagesWithinToleranceToo) {
+  for (int dims : {2, 3})
+    for (bool tiled : {false, true}) {
+      FractalParams p = fbm(8, dims);
+      p.type = FractalType::kRidged;
+      const double step = 1.37;
+      if (tiled) p.tile[0] = p.tile[1] = step * 1024;
+      const Fractal f(p);
+      const Sampling s{0.5 * step, 0.5 * step, step, step, 0.37, 0};
+      const Grid<float> g = run(f, s, 1024, 256);
+      double worst = 0;
+      for (std::int64_t j = 0; j < 256; j += 7)
+        for (std::int64_t i = 0; i < 1024; i += 13)
+          worst = std::max(worst, std::fabs(double(g(i, j)) - f.value(s.x0 + double(i) * step, s.y0 + double(j) * step, s.z)));
+      EXPECT_LT(worst, 2e-5) << dims << " " << tiled;
+    }
+}
+
 TEST(GridFill, ScalarModeUsesTheDoublePathExactly) {
   const Fractal f(fbm(6));
   const Sampling s{0.1, 0.2, 0.05, 0.05, 0.3, 0};

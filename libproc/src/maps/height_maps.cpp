@@ -70,6 +70,22 @@ Grid<vec3> normalMap(const Grid<float>& h, const NormalMapOptions& o) {
   return out;
 }
 
+Grid<vec3> normalMapFromGradient(const Grid<vec2>& gradient, double heightScale, NormalConvention convention) {
+  Grid<vec3> out(gradient.width(), gradient.height(), gradient.cellSpacing());
+  out.setOrigin(gradient.origin());
+  const double ySign = convention == NormalConvention::kOpenGL ? 1.0 : -1.0;
+  forRows(gradient.height(), [&](int64_t y) {
+    const vec2* g = gradient.row(y);
+    vec3* row = out.row(y);
+    for (int64_t x = 0; x < gradient.width(); ++x) {
+      const double nx = -heightScale * g[x].x, ny = ySign * heightScale * g[x].y;
+      const double inv = 1.0 / std::sqrt(nx * nx + ny * ny + 1.0);
+      row[x] = vec3(float(nx * inv), float(ny * inv), float(inv));
+    }
+  });
+  return out;
+}
+
 std::vector<float> encodeNormals(const Grid<vec3>& normals) {
   std::vector<float> rgb(static_cast<std::size_t>(normals.size()) * 3);
   const vec3* n = normals.data();

@@ -10,6 +10,7 @@
 #include <tbb/blocked_range.h>
 #include <tbb/enumerable_thread_specific.h>
 #include <tbb/parallel_for.h>
+#include <tbb/parallel_reduce.h>
 
 #include "noise/perlin_impl.hpp"
 #include "noise/perlin_rows.hpp"
@@ -51,7 +52,9 @@ int64_t reduce(double cell, int64_t period) {
 
 // Per-thread buffers of the SIMD path.
 struct RowScratch {
-  std::vector<std::uint64_t> pairs[2][2];
+  std::vector<std::uint32_t> tables[2][2];
+  std::vector<std::uint32_t> codes;
+  std::uint32_t coefficients[64];
   std::vector<detail::Chunk> chunks;
   std::vector<float> octave, acc, signal;
 };
@@ -262,6 +265,30 @@ void fill(const Fractal& f, const Sampling& s, GridView<float> out, Stats* stats
     });
   } else {
     const int lanes = detail::perlinLanes();
+    const bool hasCoded = detail::perlinHasCodedPath();
+    // Large images: precompute, per octave, the gradient codes of its z slice
+    // on the whole 256 × 256 (y, x) lattice (h & 15 of the z0 and z1 corners in
+    // two bytes), so that busy rows read codes instead of hashing.
+    std::vector<std::vector<std::uint16_t>> planes;
+    if (hasCoded && width * out.height() >= (int64_t{1} << 18)) {
+      const auto& octs = f.octaves();
+      planes.resize(octs.size());
+      tbb::parallel_for(std::size_t{0}, octs.size(), [&](std::size_t k) {
+        const Fractal::Octave& o = octs[k];
+        const Split sz = splitCoord(p.dimensions == 3 ? s.z * o.scale[2] + o.offset[2] : 0.0);
+        const int64_t zi = reduce(sz.cell, p.dimensions == 3 ? o.period.z : 0);
+        const int64_t zs[2] = {zi & 255, ((p.dimensions == 3 && o.period.z > 0) ? (zi + 1) % o.period.z : zi + 1) & 255};
+        const Permutation& perm = f.permutation();
+        auto& plane = planes[k];
+        plane.resize(256 * 256);
+        for (int y = 0; y < 256; ++y)
+          for (int x = 0; x < 256; ++x) {
+            const int q = perm[perm[x] + y];
+            plane[std::size_t(y) * 256 + std::size_t(x)] =
+                std::uint16_t((perm[q + int(zs[0])] & 15) | ((perm[q + int(zs[1])] & 15) << 8));
+          }
+      });
+    }
     tbb::enumerable_thread_specific<RowScratch> scratch;
     forRows(out.height(), progress, width, [&](int64_t j) {
       RowScratch& rs = scratch.local();
@@ -301,27 +328,54 @@ void fill(const Fractal& f, const Sampling& s, GridView<float> out, Stats* stats
           for (int c = 0; c < 2; ++c)
             for (int h = 0; h < 16; ++h)
               packedOf[b][c][h] = detail::packCorner(detail::gradX(h), detail::gradYZ(h, dy[b], p.dimensions == 3 ? dz[c] : 0.0));
-        // Pair tables: entry t holds the corners of x index t and of the next.
-        const int64_t entries = masked ? 256 : tableSize - 1;
-        for (int b = 0; b < 2; ++b)
-          for (int c = 0; c < 2; ++c) rs.pairs[b][c].resize(std::size_t(entries));
-        std::uint32_t prev[2][2] = {};
+        // Busy octaves (a vector spans more than 30 cells) take the coded layout
+        // where the target has it; the others take per-corner tables, padded so
+        // a chunk's contiguous reads never wrap.
+        const bool coded = hasCoded && double(lanes - 1) * xs + 1.0 > 30.0;
+        const int64_t entries = (masked ? 256 : tableSize) + detail::kTablePadding;
+        if (coded) {
+          rs.codes.resize(std::size_t(entries));
+          for (int b = 0; b < 2; ++b)
+            for (int c = 0; c < 2; ++c)
+              for (int h = 0; h < 16; ++h) rs.coefficients[16 * (2 * b + c) + h] = packedOf[b][c][h];
+        } else {
+          for (int b = 0; b < 2; ++b)
+            for (int c = 0; c < 2; ++c) rs.tables[b][c].resize(std::size_t(entries));
+        }
         // Masked rows visit only the 8-bit indices they touch (all for busy rows).
-        const int64_t visits = masked ? std::min<int64_t>(cellsInRow + 1, 256) + 1 : tableSize;
+        const int64_t visits = masked ? std::min<int64_t>(cellsInRow + detail::kTablePadding, 256) : tableSize;
+        const std::uint16_t* plane = coded && !planes.empty() ? planes[k].data() : nullptr;
         for (int64_t t = 0; t < visits; ++t) {
           const int64_t xi = masked ? (x0i + t) & 255 : (x0i + t) % per[0];
+          const std::size_t slot = std::size_t(masked ? xi : t);
+          if (plane) {
+            // Precomputed codes of this octave's slice: two rows of the plane.
+            rs.codes[slot] = std::uint32_t(plane[std::size_t(ys[0]) * 256 + std::size_t(xi & 255)]) |
+                             (std::uint32_t(plane[std::size_t(ys[1]) * 256 + std::size_t(xi & 255)]) << 16);
+            continue;
+          }
           const int px = perm[int(xi & 255)];
+          std::uint32_t code = 0;
           for (int b = 0; b < 2; ++b) {
             const int q = perm[px + int(ys[b])];
             for (int c = 0; c < 2; ++c) {
-              const std::uint32_t packed = packedOf[b][c][perm[q + int(zs[c])] & 15];
-              if (t > 0) {
-                const int64_t slot = masked ? (x0i + t - 1) & 255 : t - 1;
-                rs.pairs[b][c][std::size_t(slot)] = std::uint64_t(prev[b][c]) | (std::uint64_t(packed) << 32);
-              }
-              prev[b][c] = packed;
+              const int h = perm[q + int(zs[c])] & 15;
+              if (coded)
+                code |= std::uint32_t(h) << (8 * (2 * b + c));
+              else
+                rs.tables[b][c][slot] = packedOf[b][c][h];
             }
           }
+          if (coded) rs.codes[slot] = code;
+        }
+        if (masked) {
+          if (coded)
+            std::copy(rs.codes.begin(), rs.codes.begin() + detail::kTablePadding, rs.codes.begin() + 256);
+          else
+            for (int b = 0; b < 2; ++b)
+              for (int c = 0; c < 2; ++c)
+                std::copy(rs.tables[b][c].begin(), rs.tables[b][c].begin() + detail::kTablePadding,
+                          rs.tables[b][c].begin() + 256);
         }
 
         // Chunks of one vector: base cell and fraction recomputed in double.
@@ -336,12 +390,16 @@ void fill(const Fractal& f, const Sampling& s, GridView<float> out, Stats* stats
           ch.count = int(std::min<int64_t>(lanes, width - i));
           // Single cell if the last lane (idle ones included) stays below 1,
           // with a margin for float rounding.
-          ch.singleCell = double(ch.frac) + double(lanes - 1) * double(ch.step) < 1.0 - 1e-6 ? 1 : 0;
+          const double reach = double(ch.frac) + double(lanes - 1) * double(ch.step);
+          ch.singleCell = reach < 1.0 - 1e-6 ? 1 : 0;
+          ch.span = reach < 1e6 ? int(reach) + 1 : 1 << 30;
           rs.chunks.push_back(ch);
         }
         detail::PerlinRow row;
         for (int b = 0; b < 2; ++b)
-          for (int c = 0; c < 2; ++c) row.pair[b][c] = rs.pairs[b][c].data();
+          for (int c = 0; c < 2; ++c) row.corner[b][c] = coded ? nullptr : rs.tables[b][c].data();
+        row.codes = coded ? rs.codes.data() : nullptr;
+        row.coefficients = coded ? rs.coefficients : nullptr;
         row.indexMask = masked ? 255u : 0xFFFFFFFFu;
         row.layers = p.dimensions == 3 ? 2 : 1;
         row.v = float(fadeF(sy.frac));
@@ -370,12 +428,19 @@ void fill(const Fractal& f, const Sampling& s, GridView<float> out, Stats* stats
     });
   }
   if (stats) {
-    double lo = std::numeric_limits<double>::infinity(), hi = -lo;
-    for (int64_t j = 0; j < out.height(); ++j)
-      for (int64_t i = 0; i < width; ++i) {
-        lo = std::min(lo, double(out(i, j)));
-        hi = std::max(hi, double(out(i, j)));
-      }
+    using MinMax = std::pair<float, float>;
+    const MinMax range = tbb::parallel_reduce(
+        tbb::blocked_range<int64_t>(0, out.height(), 16),
+        MinMax{std::numeric_limits<float>::infinity(), -std::numeric_limits<float>::infinity()},
+        [&](const tbb::blocked_range<int64_t>& r, MinMax m) {
+          for (int64_t j = r.begin(); j < r.end(); ++j) {
+            const float* row = out.row(j);
+            for (int64_t i = 0; i < width; ++i) m.first = std::min(m.first, row[i]), m.second = std::max(m.second, row[i]);
+          }
+          return m;
+        },
+        [](MinMax a, MinMax b) { return MinMax{std::min(a.first, b.first), std::max(a.second, b.second)}; });
+    const double lo = range.first, hi = range.second;
     stats->setCount("samples", width * out.height());
     stats->setCount("octaves", f.octavesUsed());
     stats->setCount("simd", simd ? 1 : 0);

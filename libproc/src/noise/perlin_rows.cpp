@@ -49,10 +49,6 @@ void PerlinRowImpl(const PerlinRow& row, const Chunk* chunks, int chunkCount, fl
   const hn::ScalableTag<float> df;
   const hn::RebindToUnsigned<decltype(df)> du;
   const hn::RebindToSigned<decltype(df)> di;
-#if HWY_TARGET != HWY_SCALAR
-  const hn::Half<decltype(di)> dih;
-  const hn::Repartition<std::int64_t, decltype(di)> d64;
-#endif
   const int lanes = int(hn::Lanes(df));
   const auto one = hn::Set(df, 1.0f);
   const auto v = hn::Set(df, row.v), w = hn::Set(df, row.w);
@@ -71,46 +67,75 @@ void PerlinRowImpl(const PerlinRow& row, const Chunk* chunks, int chunkCount, fl
         return hn::MulAdd(hn::Set(df, unpackGx(p)), f, hn::Set(df, unpackYz(p)));
       };
       auto layer = [&](int zc) {
-        const std::uint64_t p0 = row.pair[0][zc][i], p1 = row.pair[1][zc][i];
-        return Lerp(v, Lerp(u, corner(std::uint32_t(p0), fx), corner(std::uint32_t(p0 >> 32), fx1)),
-                    Lerp(u, corner(std::uint32_t(p1), fx), corner(std::uint32_t(p1 >> 32), fx1)));
+        const std::uint32_t* t0 = row.corner[0][zc];
+        const std::uint32_t* t1 = row.corner[1][zc];
+        return Lerp(v, Lerp(u, corner(t0[i], fx), corner(t0[i + 1], fx1)),
+                    Lerp(u, corner(t1[i], fx), corner(t1[i + 1], fx1)));
       };
       result = layer(0);
       if (row.layers == 2) result = Lerp(w, result, layer(1));
     } else {
       const auto cell = hn::Floor(t);
       const auto fx = hn::Sub(t, cell), fx1 = hn::Sub(fx, one), u = Fade(df, fx);
-      const auto i = hn::And(hn::Add(hn::ConvertTo(di, cell), hn::Set(di, ch.base)), mask);
-#if HWY_TARGET == HWY_SCALAR
-      // One lane: plain loads.
-      const std::uint32_t index = std::uint32_t(hn::GetLane(i));
-      auto layer = [&](int zc) {
-        hn::Vec<decltype(df)> yCorner[2];
-        for (int b = 0; b < 2; ++b) {
-          const std::uint64_t p = row.pair[b][zc][index];
-          yCorner[b] = Lerp(u, Corner(df, hn::Set(du, std::uint32_t(p)), fx), Corner(df, hn::Set(du, std::uint32_t(p >> 32)), fx1));
+      const auto k = hn::ConvertTo(di, cell);
+      // Fetch the x0 and x1 corners of every lane from one corner table.
+      auto fetch = [&](const std::uint32_t* table, hn::Vec<decltype(du)>& c0, hn::Vec<decltype(du)>& c1) {
+#if HWY_TARGET == HWY_AVX3 || HWY_TARGET == HWY_AVX3_DL
+        if (ch.span <= 30) {
+          // The vector covers at most 31 consecutive entries: two loads and
+          // in-register lookups instead of gathers.
+          const std::uint32_t base = std::uint32_t(ch.base) & row.indexMask;
+          const auto lo = hn::LoadU(du, table + base), hi = hn::LoadU(du, table + base + 16);
+          c0 = hn::Vec<decltype(du)>{_mm512_permutex2var_epi32(lo.raw, k.raw, hi.raw)};
+          c1 = hn::Vec<decltype(du)>{_mm512_permutex2var_epi32(lo.raw, hn::Add(k, hn::Set(di, 1)).raw, hi.raw)};
+          return;
         }
-        return Lerp(v, yCorner[0], yCorner[1]);
-      };
-#else
-      const auto iLo = hn::PromoteTo(d64, hn::LowerHalf(dih, i));
-      const auto iHi = hn::PromoteTo(d64, hn::UpperHalf(dih, i));
-      auto layer = [&](int zc) {
-        // Two 64-bit gathers per corner pair, then split into x0 and x1 corners.
-        hn::Vec<decltype(df)> yCorner[2];
-        for (int b = 0; b < 2; ++b) {
-          const auto* table = reinterpret_cast<const std::int64_t*>(row.pair[b][zc]);
-          const auto lo = hn::BitCast(du, hn::GatherIndex(d64, table, iLo));
-          const auto hi = hn::BitCast(du, hn::GatherIndex(d64, table, iHi));
-          const auto c0 = Corner(df, hn::ConcatEven(du, hi, lo), fx);
-          const auto c1 = Corner(df, hn::ConcatOdd(du, hi, lo), fx1);
-          yCorner[b] = Lerp(u, c0, c1);
-        }
-        return Lerp(v, yCorner[0], yCorner[1]);
-      };
 #endif
-      result = layer(0);
-      if (row.layers == 2) result = Lerp(w, result, layer(1));
+        const auto i0 = hn::And(hn::Add(k, hn::Set(di, ch.base)), mask);
+        const auto* t32 = reinterpret_cast<const std::int32_t*>(table);
+        c0 = hn::BitCast(du, hn::GatherIndex(di, t32, i0));
+        c1 = hn::BitCast(du, hn::GatherIndex(di, t32, hn::Add(i0, hn::Set(di, 1))));
+      };
+#if HWY_TARGET == HWY_AVX3 || HWY_TARGET == HWY_AVX3_DL
+      if (row.codes) {
+        // Two gathers fetch the gradient codes of all four (b, c) corners at
+        // x0 and x1; 16-entry in-register lookups turn codes into coefficients.
+        const auto i0 = hn::And(hn::Add(k, hn::Set(di, ch.base)), mask);
+        const auto* c32 = reinterpret_cast<const std::int32_t*>(row.codes);
+        const auto codes0 = hn::BitCast(du, hn::GatherIndex(di, c32, i0));
+        const auto codes1 = hn::BitCast(du, hn::GatherIndex(di, c32, hn::Add(i0, hn::Set(di, 1))));
+        const auto nibble = hn::Set(du, 15u);
+        auto coef = [&](int slot, hn::Vec<decltype(du)> code) {
+          const auto table = hn::LoadU(du, row.coefficients + 16 * slot);
+          return hn::TableLookupLanes(table, hn::IndicesFromVec(du, hn::And(code, nibble)));
+        };
+        auto pair = [&](int slot, hn::Vec<decltype(du)> a, hn::Vec<decltype(du)> b) {
+          return Lerp(u, Corner(df, coef(slot, a), fx), Corner(df, coef(slot, b), fx1));
+        };
+        // Byte 2b + c: (b, c) = (0, 0) 0, (0, 1) 8, (1, 0) 16, (1, 1) 24.
+        const auto y0 = pair(0, codes0, codes1);
+        const auto y1 = pair(2, hn::ShiftRight<16>(codes0), hn::ShiftRight<16>(codes1));
+        result = Lerp(v, y0, y1);
+        if (row.layers == 2) {
+          const auto z0 = pair(1, hn::ShiftRight<8>(codes0), hn::ShiftRight<8>(codes1));
+          const auto z1 = pair(3, hn::ShiftRight<24>(codes0), hn::ShiftRight<24>(codes1));
+          result = Lerp(w, result, Lerp(v, z0, z1));
+        }
+      } else
+#endif
+      {
+        auto layer = [&](int zc) {
+          hn::Vec<decltype(df)> yCorner[2];
+          for (int b = 0; b < 2; ++b) {
+            hn::Vec<decltype(du)> c0, c1;
+            fetch(row.corner[b][zc], c0, c1);
+            yCorner[b] = Lerp(u, Corner(df, c0, fx), Corner(df, c1, fx1));
+          }
+          return Lerp(v, yCorner[0], yCorner[1]);
+        };
+        result = layer(0);
+        if (row.layers == 2) result = Lerp(w, result, layer(1));
+      }
     }
     if (ch.count == lanes) {
       hn::StoreU(result, df, out);
@@ -124,6 +149,14 @@ void PerlinRowImpl(const PerlinRow& row, const Chunk* chunks, int chunkCount, fl
 
 int LanesImpl() { return int(hn::Lanes(hn::ScalableTag<float>())); }
 
+bool HasCodedImpl() {
+#if HWY_TARGET == HWY_AVX3 || HWY_TARGET == HWY_AVX3_DL
+  return true;
+#else
+  return false;
+#endif
+}
+
 }  // namespace HWY_NAMESPACE
 }  // namespace proc::noise::detail
 HWY_AFTER_NAMESPACE();
@@ -132,10 +165,12 @@ HWY_AFTER_NAMESPACE();
 namespace proc::noise::detail {
 HWY_EXPORT(PerlinRowImpl);
 HWY_EXPORT(LanesImpl);
+HWY_EXPORT(HasCodedImpl);
 
 void perlinRow(const PerlinRow& row, const Chunk* chunks, int chunkCount, float* out) {
   HWY_DYNAMIC_DISPATCH(PerlinRowImpl)(row, chunks, chunkCount, out);
 }
 int perlinLanes() { return HWY_DYNAMIC_DISPATCH(LanesImpl)(); }
+bool perlinHasCodedPath() { return HWY_DYNAMIC_DISPATCH(HasCodedImpl)(); }
 }  // namespace proc::noise::detail
 #endif

@@ -25,13 +25,21 @@ inline std::uint32_t packCorner(double gx, double yz) {
   return (bits & ~3u) | std::uint32_t(int(gx) + 1);
 }
 
+/// Entries every corner table holds beyond its last index, so that a chunk
+/// can read 32 consecutive entries (and index + 1) without wrapping.
+inline constexpr int kTablePadding = 48;
+
 struct PerlinRow {
-  // pair[b][c][i]: packed coefficients of the cell with x lattice index i
-  // (see indexMask) for the y corner b and z corner c — its x0 corner in the
-  // low 32 bits and its x1 corner in the high 32 bits, so one 64-bit load
-  // serves both corners.
-  const std::uint64_t* pair[2][2];
-  std::uint32_t indexMask;  ///< 255: index = (base + k) & 255 into tables of 256; else direct
+  // corner[b][c][i]: packed coefficient of x lattice index i (see indexMask)
+  // for the y corner b and z corner c. Masked tables repeat their first
+  // kTablePadding entries after entry 255.
+  const std::uint32_t* corner[2][2];
+  // Coded layout (AVX-512, octaves too busy for in-register tables): codes[i]
+  // holds h & 15 of the four (b, c) corners of x index i in bytes 2b + c, and
+  // coefficients[16 (2b + c) + h] the packed coefficient of gradient h.
+  const std::uint32_t* codes = nullptr;
+  const std::uint32_t* coefficients = nullptr;
+  std::uint32_t indexMask;  ///< 255: index = (base + k) & 255; else the index is direct
   int layers;               ///< 2 for 3D, 1 for the z = 0 slice (2D)
   float v, w;               ///< fade(fy), fade(fz)
 };
@@ -43,6 +51,7 @@ struct Chunk {
   float step;
   int count;
   int singleCell;  ///< 1 if every sample of the chunk lies in the first cell
+  int span;        ///< cells the chunk's vector covers, idle lanes included (≤ 30: in-register lookup)
 };
 
 /// Evaluates the chunks one after the other into out.
@@ -50,5 +59,8 @@ void perlinRow(const PerlinRow& row, const Chunk* chunks, int chunkCount, float*
 
 /// Lanes per vector of the dispatched target.
 int perlinLanes();
+/// True if the dispatched target evaluates the coded layout (16-entry
+/// in-register lookups: AVX-512).
+bool perlinHasCodedPath();
 
 }  // namespace proc::noise::detail

@@ -35,6 +35,11 @@ struct NormalMapOptions : DerivativeOptions {
 /// Unit tangent-space normals, one per sample (parallel over rows).
 Grid<vec3> normalMap(const Grid<float>& height, const NormalMapOptions& options = {});
 
+/// Unit tangent-space normals from an analytic gradient of a height field:
+/// gradient(x, y) = (∂h/∂x, ∂h/∂y) with y along +row, in world units, heights
+/// multiplied by heightScale. n = normalize(−s·hx, ±s·hy, 1) (OpenGL +, DirectX −).
+Grid<vec3> normalMapFromGradient(const Grid<vec2>& gradient, double heightScale, NormalConvention convention);
+
 /// Encodes normals as RGB (n + 1) / 2 in [0, 1], interleaved, for a linear
 /// 8- or 16-bit image (never sRGB).
 std::vector<float> encodeNormals(const Grid<vec3>& normals);

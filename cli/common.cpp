@@ -186,6 +186,7 @@ void Report::finish(double seconds) {
   j["version"] = kVersion;
   j["parameters"] = parameters_;
   j["outputs"] = outputs_;
+  if (!results_.empty()) j["results"] = results_;
   j["stats"] = nlohmann::ordered_json::parse(stats_.toJson());
   j["seconds"] = seconds;
   const std::string text = j.dump(2) + "\n";

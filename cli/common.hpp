@@ -62,6 +62,8 @@ class Report {
  public:
   Report(std::string command, const CommonOptions& options);
   nlohmann::ordered_json& parameters() { return parameters_; }
+  /// Verb-specific results for --json (e.g. modules per step).
+  nlohmann::ordered_json& results() { return results_; }
   void addOutput(const std::string& kind, const std::string& path, const std::string& detail,
                  std::int64_t width = 0, std::int64_t height = 0);
   void note(const std::string& message);  ///< to stderr now, unless quiet
@@ -74,6 +76,7 @@ class Report {
   const CommonOptions& options_;
   nlohmann::ordered_json parameters_ = nlohmann::ordered_json::object();
   nlohmann::ordered_json outputs_ = nlohmann::ordered_json::array();
+  nlohmann::ordered_json results_ = nlohmann::ordered_json::object();
   std::vector<std::string> lines_;
   Stats stats_;
 };

@@ -21,6 +21,7 @@ int main(int argc, char** argv) {
   std::vector<proc::cli::Verb> verbs;
   verbs.push_back(proc::cli::registerTerrain(app));
   verbs.push_back(proc::cli::registerNoise(app));
+  verbs.push_back(proc::cli::registerLsystem(app));
 
   try {
     app.parse(argc, argv);

@@ -171,7 +171,9 @@ int runNoise(NoiseOptions& o) {
   Timer total;
   applyCommonOptions(o.common);
   Report report("noise", o.common);
-  const auto [width, height] = parseSize(o.size, "--size", 1, std::int64_t{1} << 20);
+  // Plain variables, not a structured binding: clang 14 cannot capture those in lambdas.
+  const auto size = parseSize(o.size, "--size", 1, std::int64_t{1} << 20);
+  const std::int64_t width = size.first, height = size.second;
   noise::FractalParams params = toParams(o.fractal);
   std::optional<noise::Preset> preset;
   if (!o.preset.empty()) {

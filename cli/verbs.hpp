@@ -15,5 +15,6 @@ struct Verb {
 
 Verb registerTerrain(CLI::App& app);
 Verb registerNoise(CLI::App& app);
+Verb registerLsystem(CLI::App& app);
 
 }  // namespace proc::cli

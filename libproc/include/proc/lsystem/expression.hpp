@@ -1,0 +1,76 @@
+// Arithmetic expressions of L-system grammars, compiled once to a small
+// stack bytecode and evaluated per module without re-parsing.
+//
+// Grammar: double values; + − * / ^ (power, right-associative), comparisons
+// < <= > >= == != (1 or 0), && || ! (non-zero is true), unary minus,
+// parentheses; functions sin cos tan asin acos atan atan2 sqrt exp log abs
+// floor ceil min max (trigonometry in degrees, as ABOP's angles), and
+// rand() ∈ [0, 1), rand(a, b) ∈ [a, b), nrand() ~ N(0, 1), nrand(m, s) ~
+// N(m, s²), drawn from the counter-based RNG of (seed, step, module
+// position, draw index) — the same on every machine. Names are the rule's
+// formal parameters or `define:` constants (folded at compile time).
+#pragma once
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "proc/core/error.hpp"
+
+namespace proc::lsystem {
+
+/// Where an expression's random draws come from.
+struct RandomSource {
+  std::uint64_t seed = 0;
+  std::uint64_t step = 0;
+  std::int64_t position = 0;
+  mutable std::uint32_t draws = 0;  ///< advanced by every rand/nrand
+};
+
+class Expression {
+ public:
+  enum class Op : std::uint8_t {
+    kConst, kParam, kAdd, kSub, kMul, kDiv, kPow, kNeg, kNot, kLt, kLe, kGt, kGe, kEq, kNe, kAnd, kOr,
+    kSin, kCos, kTan, kAsin, kAcos, kAtan, kAtan2, kSqrt, kExp, kLog, kAbs, kFloor, kCeil, kMin, kMax,
+    kRand0, kRand2, kNrand0, kNrand2,
+  };
+  struct Instr {
+    Op op;
+    std::uint32_t index;  ///< constant or parameter index
+  };
+
+  /// A constant expression.
+  static Expression constant(double value);
+
+  /// Evaluates with `params` bound to the formal parameters. Throws
+  /// Error(kInput) at the operator's source location for a division by zero
+  /// and for any non-finite result (the caller adds rule and module).
+  double evaluate(const double* params, const RandomSource& random) const;
+
+  bool isConstant() const { return code_.size() == 1 && code_[0].op == Op::kConst; }
+  /// Parameter index if the expression is just a formal parameter, else −1.
+  int asParameter() const { return code_.size() == 1 && code_[0].op == Op::kParam ? int(code_[0].index) : -1; }
+  double constantValue() const { return constants_.at(0); }
+  bool usesRandom() const;
+  const FileLoc& location() const { return where_; }
+
+  // Built by the compiler (expression.cpp).
+  std::vector<Instr> code_;
+  std::vector<double> constants_;
+  std::vector<FileLoc> opLocations_;  ///< per instruction, for runtime errors
+  FileLoc where_;
+  int maxStack_ = 0;
+};
+
+/// Compiles text[begin, end) of a grammar line. `names` are the formal
+/// parameters (index = position); `defines` the constants so far. Errors
+/// are Error(kInput) at file:line:col with what was expected.
+struct ExpressionScope {
+  const std::vector<std::string>* parameters = nullptr;
+  const std::vector<std::pair<std::string, double>>* defines = nullptr;
+};
+
+Expression compileExpression(const std::string& text, std::size_t begin, std::size_t end, const FileLoc& lineStart,
+                             const ExpressionScope& scope);
+
+}  // namespace proc::lsystem

@@ -1,0 +1,45 @@
+// ModuleString: a derived L-system string, stored compactly — one 32-bit
+// word per module (symbol id in the low 24 bits, parameter count in the top
+// 8) and, for parametric grammars, a parameter pool with each module's first
+// index. A grammar without parameters never allocates the pool.
+#pragma once
+
+#include <cstdint>
+#include <ostream>
+#include <string>
+#include <vector>
+
+#include "proc/lsystem/grammar.hpp"
+
+namespace proc::lsystem {
+
+struct ModuleString {
+  std::vector<std::uint32_t> words;       ///< symbol | count << 24
+  std::vector<std::uint32_t> paramStart;  ///< per module (parametric strings only)
+  std::vector<double> params;
+
+  static constexpr std::uint32_t kSymbolMask = 0xFFFFFF;
+  static std::uint32_t word(SymbolId s, int count) { return s | (std::uint32_t(count) << 24); }
+  static SymbolId symbolOf(std::uint32_t w) { return w & kSymbolMask; }
+  static int countOf(std::uint32_t w) { return int(w >> 24); }
+
+  std::size_t size() const { return words.size(); }
+  bool parametric() const { return !paramStart.empty() || !params.empty(); }
+  SymbolId symbol(std::size_t i) const { return symbolOf(words[i]); }
+  int count(std::size_t i) const { return countOf(words[i]); }
+  const double* paramsOf(std::size_t i) const { return params.data() + paramStart[i]; }
+  /// Bytes held (capacity-independent).
+  std::uint64_t bytes() const {
+    return words.size() * 4 + paramStart.size() * 4 + params.size() * 8;
+  }
+};
+
+/// Number of modules per symbol.
+std::vector<std::uint64_t> parikh(const ModuleString& s, std::size_t symbols);
+
+/// Writes the string in the grammar's notation: names concatenated,
+/// parameters as "(a,b)" in shortest round-trip form.
+void writeString(std::ostream& out, const Grammar& g, const ModuleString& s);
+std::string toString(const Grammar& g, const ModuleString& s);
+
+}  // namespace proc::lsystem

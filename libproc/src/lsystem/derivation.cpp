@@ -1,0 +1,596 @@
+#include "proc/lsystem/derivation.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <sstream>
+
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
+
+#include "proc/core/format.hpp"
+#include "proc/core/memory.hpp"
+#include "proc/core/rng.hpp"
+
+namespace proc::lsystem {
+
+namespace {
+
+using std::int64_t;
+using std::uint32_t;
+using std::uint64_t;
+
+constexpr int64_t kChunk = 1 << 15;           // fixed: results never depend on the thread count
+constexpr uint64_t kChoiceLevel = 0x43484F53;  // "CHOS"
+constexpr uint32_t kConditionDraws = 1u << 20;  // conditions draw from their own range
+constexpr int kMaxBound = 64;
+
+uint64_t satAdd(uint64_t a, uint64_t b) { return addSat(a, b); }
+uint64_t satMul(uint64_t a, uint64_t b) { return mulSat(a, b); }
+
+// ---- the rule set of one section, indexed by symbol -------------------------
+
+struct Compiled {
+  const Grammar* g;
+  Section section;
+  std::vector<std::vector<int>> bySymbol;  // rule indices into g->rules, file order
+  bool parametric = false;
+  bool contextual = false;
+  bool stochastic = false;
+  bool conditional = false;
+  bool any = false;
+  // Plain fast path: per symbol the successor words (identity if no rule).
+  bool plain = false;
+  std::vector<uint32_t> flat;
+  std::vector<uint32_t> flatStart, flatLen;
+
+  Compiled(const Grammar& grammar, Section s) : g(&grammar), section(s), bySymbol(grammar.symbols.size()) {
+    for (int i = 0; i < int(grammar.rules.size()); ++i) {
+      const Rule& r = grammar.rules[std::size_t(i)];
+      if (r.section != s) continue;
+      any = true;
+      bySymbol[r.predecessor.symbol].push_back(i);
+      contextual |= r.contextual();
+      stochastic |= r.weight > 0;
+      conditional |= r.condition.has_value();
+      if (r.boundParams > kMaxBound)
+        throw Error(ErrorKind::kInput, r.where, cat("a rule binds at most ", kMaxBound, " parameters"));
+    }
+    parametric = grammar.hasParameters();
+    plain = !parametric && !contextual && !stochastic && !conditional;
+    if (plain) {
+      flatStart.resize(grammar.symbols.size());
+      flatLen.resize(grammar.symbols.size());
+      for (SymbolId sym = 0; sym < grammar.symbols.size(); ++sym) {
+        flatStart[sym] = uint32_t(flat.size());
+        if (bySymbol[sym].empty()) {
+          flat.push_back(ModuleString::word(sym, 0));
+        } else {
+          for (const ModuleTemplate& t : grammar.rules[std::size_t(bySymbol[sym][0])].successor)
+            flat.push_back(ModuleString::word(t.symbol, 0));
+        }
+        flatLen[sym] = uint32_t(flat.size()) - flatStart[sym];
+      }
+    }
+  }
+};
+
+// Bracket match table of a string (only built when contexts need it).
+std::vector<int64_t> bracketTable(const Grammar& g, const ModuleString& s) {
+  std::vector<int64_t> match(s.size(), -1);
+  std::vector<int64_t> stack;
+  for (int64_t i = 0; i < int64_t(s.size()); ++i) {
+    const SymbolId sym = s.symbol(std::size_t(i));
+    if (sym == g.bracketOpen) {
+      stack.push_back(i);
+    } else if (sym == g.bracketClose && !stack.empty()) {
+      match[std::size_t(i)] = stack.back();
+      match[std::size_t(stack.back())] = i;
+      stack.pop_back();
+    }
+  }
+  return match;
+}
+
+struct StepContext {
+  const Compiled* rules;
+  const ModuleString* in;
+  const std::vector<int64_t>* match;  // bracket table, or null
+  uint64_t seed;
+  uint64_t step;
+};
+
+// The bound values of rule r at module i (predecessor params, then contexts);
+// false if a context does not match.
+bool bindRule(const StepContext& c, const Rule& r, int64_t i, double* bound) {
+  const ModuleString& s = *c.in;
+  const Grammar& g = *c.rules->g;
+  int k = 0;
+  const int n = s.count(std::size_t(i));
+  if (n != int(r.predecessor.names.size())) return false;
+  if (n) std::copy_n(s.paramsOf(std::size_t(i)), n, bound + k), k += n;
+  // Left context, matched right to left.
+  if (!r.left.empty()) {
+    int64_t j = i - 1;
+    // Bound slots of the left context, filled from its last module backwards.
+    int leftSlots = 0;
+    for (const auto& m : r.left) leftSlots += int(m.names.size());
+    int slot = k + leftSlots;
+    for (int p = int(r.left.size()) - 1; p >= 0; --p) {
+      const PatternModule& want = r.left[std::size_t(p)];
+      for (;;) {
+        if (j < 0) return false;
+        const SymbolId sym = s.symbol(std::size_t(j));
+        if (sym == g.bracketClose && want.symbol != g.bracketClose) {
+          j = (*c.match)[std::size_t(j)] - 1;  // skip the whole preceding branch
+          if (j < -1) return false;
+          continue;
+        }
+        if (sym == g.bracketOpen && want.symbol != g.bracketOpen) {
+          --j;  // step out of the branch to its parent
+          continue;
+        }
+        if (g.ignored[sym] && sym != want.symbol) {
+          --j;
+          continue;
+        }
+        break;
+      }
+      if (s.symbol(std::size_t(j)) != want.symbol || s.count(std::size_t(j)) != int(want.names.size())) return false;
+      slot -= int(want.names.size());
+      if (!want.names.empty()) std::copy_n(s.paramsOf(std::size_t(j)), want.names.size(), bound + slot);
+      --j;
+    }
+    k += leftSlots;
+  }
+  if (!r.right.empty()) {
+    int64_t j = i + 1;
+    const int64_t size = int64_t(s.size());
+    for (const PatternModule& want : r.right) {
+      for (;;) {
+        if (j >= size) return false;
+        const SymbolId sym = s.symbol(std::size_t(j));
+        if (sym == g.bracketOpen && want.symbol != g.bracketOpen) {
+          j = (*c.match)[std::size_t(j)] + 1;  // skip a branch we do not expect
+          if (j <= 0) return false;
+          continue;
+        }
+        if (sym == g.bracketClose && want.symbol != g.bracketClose) return false;  // end of our branch
+        if (g.ignored[sym] && sym != want.symbol) {
+          ++j;
+          continue;
+        }
+        break;
+      }
+      if (s.symbol(std::size_t(j)) != want.symbol || s.count(std::size_t(j)) != int(want.names.size())) return false;
+      if (!want.names.empty()) std::copy_n(s.paramsOf(std::size_t(j)), want.names.size(), bound + k);
+      k += int(want.names.size());
+      ++j;
+    }
+  }
+  return true;
+}
+
+[[noreturn]] void ruleError(const StepContext& c, const Rule& r, int64_t i, const Error& e) {
+  const Grammar& g = *c.rules->g;
+  const ModuleString& s = *c.in;
+  std::string module = g.name(s.symbol(std::size_t(i)));
+  if (s.count(std::size_t(i))) {
+    module += "(";
+    for (int p = 0; p < s.count(std::size_t(i)); ++p) {
+      if (p) module += ',';
+      module += shortest(s.paramsOf(std::size_t(i))[p]);
+    }
+    module += ')';
+  }
+  const FileLoc where = e.location() ? *e.location() : r.where;
+  throw Error(ErrorKind::kInput, where,
+              cat(e.message(), " in rule '", r.text, "' (step ", c.step, ", module ", i, " '", module, "')"));
+}
+
+bool conditionHolds(const StepContext& c, const Rule& r, int64_t i, const double* bound) {
+  if (!r.condition) return true;
+  try {
+    const RandomSource random{c.seed, c.step, i, kConditionDraws};
+    return r.condition->evaluate(bound, random) != 0;
+  } catch (const Error& e) {
+    ruleError(c, r, i, e);
+  }
+}
+
+// The rule applying to module i, or −1 (identity).
+int choose(const StepContext& c, int64_t i) {
+  const Compiled& rules = *c.rules;
+  const Grammar& g = *rules.g;
+  const auto& candidates = rules.bySymbol[c.in->symbol(std::size_t(i))];
+  double bound[kMaxBound];
+  for (std::size_t n = 0; n < candidates.size(); ++n) {
+    const Rule& r = g.rules[std::size_t(candidates[n])];
+    if (!bindRule(c, r, i, bound) || !conditionHolds(c, r, i, bound)) continue;
+    if (r.weight == 0) return candidates[n];
+    // A stochastic group: every matching weighted alternative for this symbol.
+    int picks[64];
+    double weights[64];
+    int count = 0;
+    double total = 0;
+    for (std::size_t m = n; m < candidates.size() && count < 64; ++m) {
+      const Rule& alt = g.rules[std::size_t(candidates[m])];
+      if (alt.weight == 0) continue;
+      if (m != n && (!bindRule(c, alt, i, bound) || !conditionHolds(c, alt, i, bound))) continue;
+      picks[count] = candidates[m];
+      weights[count] = alt.weight;
+      total += alt.weight;
+      ++count;
+    }
+    const double u = rng::uniform(c.seed, i, int64_t(c.step), kChoiceLevel) * total;
+    double acc = 0;
+    for (int q = 0; q < count; ++q) {
+      acc += weights[q];
+      if (u < acc) return picks[q];
+    }
+    return picks[count - 1];
+  }
+  return -1;
+}
+
+int successorParams(const Rule& r) {
+  int n = 0;
+  for (const auto& t : r.successor) n += int(t.params.size());
+  return n;
+}
+
+// Writes the successor of rule r (or the module itself) for module i.
+void apply(const StepContext& c, int rule, int64_t i, uint32_t* words, uint32_t* starts, double* params,
+           uint32_t paramBase) {
+  const ModuleString& s = *c.in;
+  if (rule < 0) {
+    *words = s.words[std::size_t(i)];
+    if (starts) {
+      *starts = paramBase;
+      const int n = s.count(std::size_t(i));
+      std::copy_n(s.paramsOf(std::size_t(i)), n, params);
+    }
+    return;
+  }
+  const Rule& r = c.rules->g->rules[std::size_t(rule)];
+  double bound[kMaxBound];
+  if (starts) bindRule(c, r, i, bound);
+  const RandomSource random{c.seed, c.step, i, 0};
+  try {
+    for (const ModuleTemplate& t : r.successor) {
+      *words++ = ModuleString::word(t.symbol, int(t.params.size()));
+      if (starts) {
+        *starts++ = paramBase;
+        for (const Expression& e : t.params) {
+          *params++ = e.evaluate(bound, random);
+          ++paramBase;
+        }
+      }
+    }
+  } catch (const Error& e) {
+    ruleError(c, r, i, e);
+  }
+}
+
+struct StepOutcome {
+  ModuleString out;
+  bool changed = false;
+};
+
+// One parallel rewriting pass with `rules` over `in`.
+StepOutcome rewrite(const Compiled& rules, const ModuleString& in, uint64_t seed, uint64_t step,
+                    uint64_t maxModules, const char* what, int iteration, uint64_t& peakBytes) {
+  const int64_t n = int64_t(in.size());
+  const bool parametric = in.parametric() || rules.parametric;
+  std::vector<int64_t> match;
+  if (rules.contextual) match = bracketTable(*rules.g, in);
+  const StepContext c{&rules, &in, rules.contextual ? &match : nullptr, seed, step};
+  const int64_t chunks = (n + kChunk - 1) / kChunk;
+  std::vector<uint64_t> chunkWords(std::size_t(chunks) + 1, 0), chunkParams(std::size_t(chunks) + 1, 0);
+  std::vector<int> chosen;
+  if (!rules.plain) chosen.resize(std::size_t(n));
+  std::vector<char> chunkChanged(std::size_t(chunks), 0);
+
+  // Pass 1: choose and count.
+  tbb::parallel_for(int64_t{0}, chunks, [&](int64_t k) {
+    const int64_t b = k * kChunk, e = std::min(n, b + kChunk);
+    uint64_t words = 0, params = 0;
+    bool changed = false;
+    if (rules.plain) {
+      for (int64_t i = b; i < e; ++i) words += rules.flatLen[in.symbol(std::size_t(i))];
+      for (int64_t i = b; i < e && !changed; ++i) changed = !rules.bySymbol[in.symbol(std::size_t(i))].empty();
+    } else {
+      for (int64_t i = b; i < e; ++i) {
+        const int r = choose(c, i);
+        chosen[std::size_t(i)] = r;
+        if (r < 0) {
+          ++words;
+          params += uint64_t(in.count(std::size_t(i)));
+        } else {
+          const Rule& rule = rules.g->rules[std::size_t(r)];
+          words += rule.successor.size();
+          params += uint64_t(successorParams(rule));
+          changed = true;
+        }
+      }
+    }
+    chunkWords[std::size_t(k) + 1] = words;
+    chunkParams[std::size_t(k) + 1] = params;
+    chunkChanged[std::size_t(k)] = changed;
+  });
+  StepOutcome result;
+  result.changed = std::any_of(chunkChanged.begin(), chunkChanged.end(), [](char x) { return x != 0; });
+  for (int64_t k = 0; k < chunks; ++k) {
+    chunkWords[std::size_t(k) + 1] = satAdd(chunkWords[std::size_t(k) + 1], chunkWords[std::size_t(k)]);
+    chunkParams[std::size_t(k) + 1] = satAdd(chunkParams[std::size_t(k) + 1], chunkParams[std::size_t(k)]);
+  }
+  const uint64_t total = chunkWords.back(), totalParams = chunkParams.back();
+  if (total > maxModules)
+    throw Error(ErrorKind::kLimit, cat(what, " ", iteration, " would produce ", total, " modules, more than the limit of ",
+                                       maxModules, " (--max-modules); stopped before allocating it"));
+  if (totalParams >= (uint64_t{1} << 32))
+    throw Error(ErrorKind::kLimit, cat(what, " ", iteration, " would produce ", totalParams,
+                                       " parameters, more than 2^32; stopped before allocating it"));
+  const uint64_t bytes = satAdd(satMul(total, parametric ? 8 : 4), satMul(totalParams, 8));
+  const uint64_t live = satAdd(bytes, in.bytes() + (rules.plain ? 0 : uint64_t(n) * 4) + uint64_t(match.size()) * 8);
+  try {
+    checkMemory(live, cat(what, " ", iteration, " (", total, " modules)"));
+  } catch (const Error& e) {
+    throw Error(ErrorKind::kLimit, e.message());
+  }
+  peakBytes = std::max(peakBytes, live);
+
+  // Pass 2: write.
+  ModuleString& out = result.out;
+  out.words.resize(std::size_t(total));
+  if (parametric) {
+    out.paramStart.resize(std::size_t(total));
+    out.params.resize(std::size_t(totalParams));
+  }
+  tbb::parallel_for(int64_t{0}, chunks, [&](int64_t k) {
+    const int64_t b = k * kChunk, e = std::min(n, b + kChunk);
+    uint32_t* words = out.words.data() + chunkWords[std::size_t(k)];
+    if (rules.plain) {
+      const uint32_t* flat = rules.flat.data();
+      for (int64_t i = b; i < e; ++i) {
+        const SymbolId sym = in.symbol(std::size_t(i));
+        const uint32_t len = rules.flatLen[sym];
+        const uint32_t* src = flat + rules.flatStart[sym];
+        for (uint32_t q = 0; q < len; ++q) words[q] = src[q];
+        words += len;
+      }
+      return;
+    }
+    uint32_t* starts = parametric ? out.paramStart.data() + chunkWords[std::size_t(k)] : nullptr;
+    double* params = parametric ? out.params.data() + chunkParams[std::size_t(k)] : nullptr;
+    auto paramBase = uint32_t(chunkParams[std::size_t(k)]);
+    for (int64_t i = b; i < e; ++i) {
+      const int r = chosen[std::size_t(i)];
+      apply(c, r, i, words, starts, params, paramBase);
+      const int64_t produced = r < 0 ? 1 : int64_t(rules.g->rules[std::size_t(r)].successor.size());
+      const int64_t paramsProduced = r < 0 ? in.count(std::size_t(i)) : successorParams(rules.g->rules[std::size_t(r)]);
+      words += produced;
+      if (starts) starts += produced, params += paramsProduced, paramBase += uint32_t(paramsProduced);
+    }
+  });
+  return result;
+}
+
+// '%' removes the rest of its branch (up to, not including, the ']' closing it).
+bool usesCut(const Grammar& g) {
+  for (const auto& m : g.axiom)
+    if (m.symbol == g.cut) return true;
+  for (const Rule& r : g.rules)
+    for (const auto& m : r.successor)
+      if (m.symbol == g.cut) return true;
+  return false;
+}
+
+ModuleString applyCut(const Grammar& g, const ModuleString& in) {
+  ModuleString out;
+  const bool parametric = in.parametric();
+  out.words.reserve(in.size());
+  for (std::size_t i = 0; i < in.size(); ++i) {
+    const SymbolId sym = in.symbol(i);
+    if (sym == g.cut) {
+      int depth = 0;
+      std::size_t j = i + 1;
+      for (; j < in.size(); ++j) {
+        const SymbolId t = in.symbol(j);
+        if (t == g.bracketOpen) ++depth;
+        if (t == g.bracketClose && depth-- == 0) break;
+      }
+      i = j - 1;  // continue at the closing ']' (kept) or the end
+      continue;
+    }
+    out.words.push_back(in.words[i]);
+    if (parametric) {
+      out.paramStart.push_back(uint32_t(out.params.size()));
+      out.params.insert(out.params.end(), in.paramsOf(i), in.paramsOf(i) + in.count(i));
+    }
+  }
+  return out;
+}
+
+ModuleString axiomString(const Grammar& g) {
+  ModuleString s;
+  const bool parametric = g.hasParameters();
+  for (const ModuleTemplate& t : g.axiom) {
+    s.words.push_back(ModuleString::word(t.symbol, int(t.params.size())));
+    if (parametric) {
+      s.paramStart.push_back(uint32_t(s.params.size()));
+      for (const Expression& e : t.params) s.params.push_back(e.evaluate(nullptr, RandomSource{}));
+    }
+  }
+  return s;
+}
+
+// Applies `rules` until nothing changes, at most maxDepth passes.
+ModuleString exhaust(const Compiled& rules, ModuleString s, uint64_t seed, uint64_t stepBase, int maxDepth,
+                     uint64_t maxModules, int iteration, const char* what, std::vector<std::string>* warnings,
+                     uint64_t& peakBytes) {
+  if (!rules.any) return s;
+  for (int depth = 0;; ++depth) {
+    // Which rules still apply (for the warning).
+    StepOutcome o = rewrite(rules, s, seed, stepBase + uint64_t(depth) * 0x100000001ull, maxModules, what, iteration, peakBytes);
+    if (!o.changed) return s;
+    s = std::move(o.out);
+    if (depth + 1 >= maxDepth) {
+      // Name the first rule that would still apply.
+      std::vector<int64_t> match;
+      if (rules.contextual) match = bracketTable(*rules.g, s);
+      const StepContext c{&rules, &s, rules.contextual ? &match : nullptr, seed, stepBase};
+      for (int64_t i = 0; i < int64_t(s.size()); ++i) {
+        const int r = choose(c, i);
+        if (r >= 0) {
+          const Rule& rule = rules.g->rules[std::size_t(r)];
+          if (warnings)
+            warnings->push_back(cat(rule.where.str(), ": warning: ", what, " rule '", rule.text, "' still applies after ",
+                                    maxDepth, " passes; stopped at the maximum depth (", what, ": depth N)"));
+          break;
+        }
+      }
+      return s;
+    }
+  }
+}
+
+}  // namespace
+
+GrowthPrediction predictGrowth(const Grammar& g, int iterations) {
+  const Compiled rules(g, Section::kProductions);
+  const Compiled decomposition(g, Section::kDecomposition);
+  GrowthPrediction p;
+  p.exact = rules.plain && !decomposition.any && !usesCut(g) && !rules.contextual && !rules.stochastic &&
+            !rules.conditional;
+  const std::size_t n = g.symbols.size();
+  // Growth matrix: how many of each symbol one module of s produces (for a
+  // bound: the most over its alternatives, identity included when a
+  // condition or context may fail).
+  std::vector<std::vector<uint64_t>> produce(n, std::vector<uint64_t>(n, 0));
+  for (SymbolId s = 0; s < n; ++s) {
+    const auto& cands = rules.bySymbol[s];
+    std::vector<uint64_t> best(n, 0);
+    bool mayKeep = cands.empty();
+    for (int ri : cands) {
+      const Rule& r = g.rules[std::size_t(ri)];
+      std::vector<uint64_t> counts(n, 0);
+      for (const auto& t : r.successor) ++counts[t.symbol];
+      for (std::size_t k = 0; k < n; ++k) best[k] = std::max(best[k], counts[k]);
+      if (r.condition || r.contextual()) mayKeep = true;
+      if (p.exact) break;  // the first rule always applies
+    }
+    if (mayKeep) best[s] = std::max<uint64_t>(best[s], 1);
+    produce[s] = best;
+  }
+  std::vector<uint64_t> counts(n, 0);
+  for (const auto& m : g.axiom) ++counts[m.symbol];
+  auto total = [&] {
+    uint64_t t = 0;
+    for (uint64_t c : counts) t = satAdd(t, c);
+    return t;
+  };
+  p.modules.push_back(total());
+  for (int step = 0; step < iterations; ++step) {
+    std::vector<uint64_t> next(n, 0);
+    for (std::size_t s = 0; s < n; ++s)
+      if (counts[s])
+        for (std::size_t k = 0; k < n; ++k)
+          if (produce[s][k]) next[k] = satAdd(next[k], satMul(counts[s], produce[s][k]));
+    counts = std::move(next);
+    p.modules.push_back(total());
+  }
+  return p;
+}
+
+Derivation derive(const Grammar& g, const DeriveOptions& options, Stats* stats, ProgressSink* progressSink) {
+  StageTimer timer(stats, "derive");
+  const int iterations = options.iterations.value_or(g.iterations);
+  if (iterations < 0 || iterations > 100000) throwInput("iterations must be in [0, 100000], got ", iterations);
+  const uint64_t seed = options.seed.value_or(g.seed);
+  const Compiled productions(g, Section::kProductions);
+  const Compiled decomposition(g, Section::kDecomposition);
+  const bool cut = usesCut(g);
+
+  // Exact prediction up front where the grammar allows it.
+  const GrowthPrediction prediction = predictGrowth(g, iterations);
+  if (prediction.exact)
+    for (int k = 0; k <= iterations; ++k)
+      if (prediction.modules[std::size_t(k)] > options.maxModules)
+        throw Error(ErrorKind::kLimit,
+                    cat("step ", k, " would produce ", prediction.modules[std::size_t(k)],
+                        " modules (exact, from the Parikh vectors), more than the limit of ", options.maxModules,
+                        " (--max-modules); nothing was derived"));
+
+  Derivation d;
+  Progress progress(progressSink, "derive", iterations);
+  ModuleString s = exhaust(decomposition, axiomString(g), seed, 0xDEC0000000ull, g.decompositionDepth,
+                           options.maxModules, 0, "decomposition", &d.warnings, d.peakBytes);
+  if (cut) s = applyCut(g, s);
+  d.modulesPerStep.push_back(s.size());
+  if (options.trace && options.traceSteps >= 0) options.trace(0, s);
+  for (int k = 1; k <= iterations; ++k) {
+    StepOutcome o = rewrite(productions, s, seed, uint64_t(k), options.maxModules, "step", k, d.peakBytes);
+    s = std::move(o.out);
+    if (decomposition.any)
+      s = exhaust(decomposition, std::move(s), seed, 0xDEC0000000ull + uint64_t(k) * 0x1000, g.decompositionDepth,
+                  options.maxModules, k, "decomposition", &d.warnings, d.peakBytes);
+    if (cut) s = applyCut(g, s);
+    d.modulesPerStep.push_back(s.size());
+    if (options.trace && k <= options.traceSteps) options.trace(k, s);
+    progress.advance(1);
+  }
+  d.peakBytes = std::max(d.peakBytes, s.bytes());
+  d.string = std::move(s);
+  if (stats) {
+    stats->setCount("modules", int64_t(d.string.size()));
+    stats->setCount("steps", iterations);
+    stats->setCount("peak_bytes", int64_t(d.peakBytes));
+  }
+  return d;
+}
+
+ModuleString interpret(const Grammar& g, const ModuleString& s, uint64_t seed, std::vector<std::string>* warnings,
+                       uint64_t maxModules) {
+  const Compiled rules(g, Section::kInterpretation);
+  if (!rules.any) return s;
+  uint64_t peak = 0;
+  return exhaust(rules, s, seed, 0x1A7E000000ull, g.interpretationDepth, maxModules, 0, "interpretation", warnings,
+                 peak);
+}
+
+std::vector<uint64_t> parikh(const ModuleString& s, std::size_t symbols) {
+  std::vector<uint64_t> counts(symbols, 0);
+  for (uint32_t w : s.words) ++counts[ModuleString::symbolOf(w)];
+  return counts;
+}
+
+void writeString(std::ostream& out, const Grammar& g, const ModuleString& s) {
+  std::string buffer;
+  buffer.reserve(1 << 16);
+  for (std::size_t i = 0; i < s.size(); ++i) {
+    buffer += g.name(s.symbol(i));
+    const int n = s.count(i);
+    if (n) {
+      buffer += '(';
+      for (int p = 0; p < n; ++p) {
+        if (p) buffer += ',';
+        buffer += shortest(s.paramsOf(i)[p]);
+      }
+      buffer += ')';
+    }
+    if (buffer.size() > (1 << 16) - 256) {
+      out.write(buffer.data(), std::streamsize(buffer.size()));
+      buffer.clear();
+    }
+  }
+  out.write(buffer.data(), std::streamsize(buffer.size()));
+}
+
+std::string toString(const Grammar& g, const ModuleString& s) {
+  std::ostringstream out;
+  writeString(out, g, s);
+  return out.str();
+}
+
+}  // namespace proc::lsystem

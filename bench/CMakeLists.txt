@@ -17,3 +17,6 @@ endif()
 proc_bench(bench_noise noise_bench.cpp)
 target_include_directories(bench_noise SYSTEM PRIVATE ${PROC_STB_INCLUDE} ${PROC_LIBNOISE_INCLUDE})
 target_link_libraries(bench_noise PRIVATE ${PROC_LIBNOISE})
+
+proc_bench(bench_lsystem lsystem_bench.cpp)
+target_compile_definitions(bench_lsystem PRIVATE PROC_GRAMMARS_DIR="${PROJECT_SOURCE_DIR}/grammars")

@@ -8,12 +8,13 @@ function(proc_test_suite name label)
                         kissfft::kissfft-float TBB::tbb)
   target_compile_definitions(${name} PRIVATE
     PROC_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data"
+    PROC_GRAMMARS="${PROJECT_SOURCE_DIR}/grammars"
     PROC_CLI_PATH="$<TARGET_FILE:proc_cli>")
   gtest_discover_tests(${name} PROPERTIES LABELS ${label} DISCOVERY_TIMEOUT 60)
 endfunction()
 
 proc_test_suite(proc_unit_tests unit
-  core/*_test.cpp maps/*_test.cpp mesh/*_test.cpp io/*_test.cpp terrain/*_test.cpp noise/*_test.cpp)
+  core/*_test.cpp maps/*_test.cpp mesh/*_test.cpp io/*_test.cpp terrain/*_test.cpp noise/*_test.cpp lsystem/*_test.cpp)
 proc_test_suite(proc_determinism_tests determinism determinism/*_test.cpp)
 proc_test_suite(proc_slow_tests slow slow/*_test.cpp)
 proc_test_suite(proc_cli_tests cli cli/*_test.cpp)

@@ -1,6 +1,12 @@
 #include "proc/lsystem/derivation.hpp"
 
+#include <sys/mman.h>
+
 #include <algorithm>
+#include <cstdint>
+#include <cstdlib>
+#include <mutex>
+#include <new>
 #include <cmath>
 #include <limits>
 #include <sstream>
@@ -30,8 +36,23 @@ uint64_t satMul(uint64_t a, uint64_t b) { return mulSat(a, b); }
 
 // ---- the rule set of one section, indexed by symbol -------------------------
 
+// A successor ready to copy: its words, and per parameter either a formal
+// parameter to copy, a constant, or an expression to evaluate.
+struct FastParam {
+  int parameter = -1;  // ≥ 0: copy bound[parameter]
+  double constant = 0;
+  const Expression* expression = nullptr;  // general case
+};
+struct Successor {
+  std::vector<uint32_t> words;
+  std::vector<uint32_t> counts;  // parameters per module
+  std::vector<FastParam> params;
+  uint32_t paramCount = 0;
+};
+
 struct Compiled {
   const Grammar* g;
+  std::vector<Successor> successors;  // per rule index (all sections)
   Section section;
   std::vector<std::vector<int>> bySymbol;  // rule indices into g->rules, file order
   bool parametric = false;
@@ -39,15 +60,32 @@ struct Compiled {
   bool stochastic = false;
   bool conditional = false;
   bool any = false;
+  // Per symbol: the rule that always applies when it is the only candidate
+  // (no condition, context or weight), else −1; −2 if the symbol has no rule.
+  std::vector<int> always;
   // Plain fast path: per symbol the successor words (identity if no rule).
   bool plain = false;
   std::vector<uint32_t> flat;
   std::vector<uint32_t> flatStart, flatLen;
 
   Compiled(const Grammar& grammar, Section s) : g(&grammar), section(s), bySymbol(grammar.symbols.size()) {
+    successors.resize(grammar.rules.size());
     for (int i = 0; i < int(grammar.rules.size()); ++i) {
       const Rule& r = grammar.rules[std::size_t(i)];
       if (r.section != s) continue;
+      Successor& succ = successors[std::size_t(i)];
+      for (const ModuleTemplate& t : r.successor) {
+        succ.words.push_back(ModuleString::word(t.symbol, int(t.params.size())));
+        succ.counts.push_back(uint32_t(t.params.size()));
+        for (const Expression& e : t.params) {
+          FastParam f;
+          if (e.asParameter() >= 0) f.parameter = e.asParameter();
+          else if (e.isConstant()) f.constant = e.constantValue();
+          else f.expression = &e;
+          succ.params.push_back(f);
+        }
+      }
+      succ.paramCount = uint32_t(succ.params.size());
       any = true;
       bySymbol[r.predecessor.symbol].push_back(i);
       contextual |= r.contextual();
@@ -58,6 +96,16 @@ struct Compiled {
     }
     parametric = grammar.hasParameters();
     plain = !parametric && !contextual && !stochastic && !conditional;
+    always.assign(grammar.symbols.size(), -1);
+    for (SymbolId sym = 0; sym < grammar.symbols.size(); ++sym) {
+      const auto& c = bySymbol[sym];
+      if (c.empty()) {
+        always[sym] = -2;
+      } else if (c.size() == 1) {
+        const Rule& r = grammar.rules[std::size_t(c[0])];
+        if (!r.condition && !r.contextual() && r.weight == 0) always[sym] = c[0];
+      }
+    }
     if (plain) {
       flatStart.resize(grammar.symbols.size());
       flatLen.resize(grammar.symbols.size());
@@ -171,6 +219,18 @@ bool bindRule(const StepContext& c, const Rule& r, int64_t i, double* bound) {
   return true;
 }
 
+// Bound values for rule r at module i: the module's own parameters when the
+// rule has no context (no copy), else a filled copy in `storage`.
+inline bool bindFor(const StepContext& c, const Rule& r, int64_t i, double* storage, const double*& bound) {
+  if (!r.contextual()) {
+    if (c.in->count(std::size_t(i)) != int(r.predecessor.names.size())) return false;
+    bound = c.in->parametric() ? c.in->paramsOf(std::size_t(i)) : storage;
+    return true;
+  }
+  bound = storage;
+  return bindRule(c, r, i, storage);
+}
+
 [[noreturn]] void ruleError(const StepContext& c, const Rule& r, int64_t i, const Error& e) {
   const Grammar& g = *c.rules->g;
   const ModuleString& s = *c.in;
@@ -188,11 +248,11 @@ bool bindRule(const StepContext& c, const Rule& r, int64_t i, double* bound) {
               cat(e.message(), " in rule '", r.text, "' (step ", c.step, ", module ", i, " '", module, "')"));
 }
 
-bool conditionHolds(const StepContext& c, const Rule& r, int64_t i, const double* bound) {
+inline bool conditionHolds(const StepContext& c, const Rule& r, int64_t i, const double* bound) {
   if (!r.condition) return true;
   try {
     const RandomSource random{c.seed, c.step, i, kConditionDraws};
-    return r.condition->evaluate(bound, random) != 0;
+    return r.condition->fast(bound, random) != 0;
   } catch (const Error& e) {
     ruleError(c, r, i, e);
   }
@@ -203,10 +263,11 @@ int choose(const StepContext& c, int64_t i) {
   const Compiled& rules = *c.rules;
   const Grammar& g = *rules.g;
   const auto& candidates = rules.bySymbol[c.in->symbol(std::size_t(i))];
-  double bound[kMaxBound];
+  double storage[kMaxBound];
+  const double* bound = storage;
   for (std::size_t n = 0; n < candidates.size(); ++n) {
     const Rule& r = g.rules[std::size_t(candidates[n])];
-    if (!bindRule(c, r, i, bound) || !conditionHolds(c, r, i, bound)) continue;
+    if (!bindFor(c, r, i, storage, bound) || !conditionHolds(c, r, i, bound)) continue;
     if (r.weight == 0) return candidates[n];
     // A stochastic group: every matching weighted alternative for this symbol.
     int picks[64];
@@ -216,7 +277,7 @@ int choose(const StepContext& c, int64_t i) {
     for (std::size_t m = n; m < candidates.size() && count < 64; ++m) {
       const Rule& alt = g.rules[std::size_t(candidates[m])];
       if (alt.weight == 0) continue;
-      if (m != n && (!bindRule(c, alt, i, bound) || !conditionHolds(c, alt, i, bound))) continue;
+      if (m != n && (!bindFor(c, alt, i, storage, bound) || !conditionHolds(c, alt, i, bound))) continue;
       picks[count] = candidates[m];
       weights[count] = alt.weight;
       total += alt.weight;
@@ -233,12 +294,6 @@ int choose(const StepContext& c, int64_t i) {
   return -1;
 }
 
-int successorParams(const Rule& r) {
-  int n = 0;
-  for (const auto& t : r.successor) n += int(t.params.size());
-  return n;
-}
-
 // Writes the successor of rule r (or the module itself) for module i.
 void apply(const StepContext& c, int rule, int64_t i, uint32_t* words, uint32_t* starts, double* params,
            uint32_t paramBase) {
@@ -252,43 +307,59 @@ void apply(const StepContext& c, int rule, int64_t i, uint32_t* words, uint32_t*
     }
     return;
   }
+  const Successor& succ = c.rules->successors[std::size_t(rule)];
+  std::copy(succ.words.begin(), succ.words.end(), words);
+  if (!starts) return;
+  for (uint32_t count : succ.counts) {
+    *starts++ = paramBase;
+    paramBase += count;
+  }
+  if (succ.paramCount == 0) return;
   const Rule& r = c.rules->g->rules[std::size_t(rule)];
-  double bound[kMaxBound];
-  if (starts) bindRule(c, r, i, bound);
+  double storage[kMaxBound];
+  const double* bound = storage;
+  bindFor(c, r, i, storage, bound);
   const RandomSource random{c.seed, c.step, i, 0};
-  try {
-    for (const ModuleTemplate& t : r.successor) {
-      *words++ = ModuleString::word(t.symbol, int(t.params.size()));
-      if (starts) {
-        *starts++ = paramBase;
-        for (const Expression& e : t.params) {
-          *params++ = e.evaluate(bound, random);
-          ++paramBase;
-        }
+  for (const FastParam& f : succ.params) {
+    if (f.parameter >= 0) {
+      *params++ = bound[f.parameter];
+    } else if (!f.expression) {
+      *params++ = f.constant;
+    } else {
+      try {
+        *params++ = f.expression->fast(bound, random);
+      } catch (const Error& e) {
+        ruleError(c, r, i, e);
       }
     }
-  } catch (const Error& e) {
-    ruleError(c, r, i, e);
   }
 }
 
-struct StepOutcome {
-  ModuleString out;
-  bool changed = false;
+// Buffers reused from step to step (double buffering: no fresh pages, no
+// zeroing once the strings stop growing).
+struct Workspace {
+  ModuleString spare;
+  PodVector<int> chosen;
+  std::vector<int64_t> match;
 };
 
-// One parallel rewriting pass with `rules` over `in`.
-StepOutcome rewrite(const Compiled& rules, const ModuleString& in, uint64_t seed, uint64_t step,
-                    uint64_t maxModules, const char* what, int iteration, uint64_t& peakBytes) {
+// One parallel rewriting pass with `rules` over `in` into `out` (its storage
+// reused); returns whether any rule applied.
+bool rewrite(const Compiled& rules, const ModuleString& in, ModuleString& out, Workspace& ws, uint64_t seed,
+             uint64_t step, uint64_t maxModules, const char* what, int iteration, uint64_t& peakBytes) {
   const int64_t n = int64_t(in.size());
   const bool parametric = in.parametric() || rules.parametric;
-  std::vector<int64_t> match;
+  std::vector<int64_t>& match = ws.match;
+  match.clear();
   if (rules.contextual) match = bracketTable(*rules.g, in);
   const StepContext c{&rules, &in, rules.contextual ? &match : nullptr, seed, step};
   const int64_t chunks = (n + kChunk - 1) / kChunk;
   std::vector<uint64_t> chunkWords(std::size_t(chunks) + 1, 0), chunkParams(std::size_t(chunks) + 1, 0);
-  std::vector<int> chosen;
-  if (!rules.plain) chosen.resize(std::size_t(n));
+  PodVector<int>& chosen = ws.chosen;
+  if (!rules.plain) {
+    chosen.clear();
+    chosen.resize(std::size_t(n));
+  }
   std::vector<char> chunkChanged(std::size_t(chunks), 0);
 
   // Pass 1: choose and count.
@@ -301,15 +372,23 @@ StepOutcome rewrite(const Compiled& rules, const ModuleString& in, uint64_t seed
       for (int64_t i = b; i < e && !changed; ++i) changed = !rules.bySymbol[in.symbol(std::size_t(i))].empty();
     } else {
       for (int64_t i = b; i < e; ++i) {
-        const int r = choose(c, i);
+        const std::uint32_t w = in.words[std::size_t(i)];
+        const int quick = rules.always[ModuleString::symbolOf(w)];
+        int r;
+        if (quick == -2)
+          r = -1;  // no rule for this symbol
+        else if (quick >= 0)
+          r = ModuleString::countOf(w) == int(rules.g->rules[std::size_t(quick)].predecessor.names.size()) ? quick : -1;
+        else
+          r = choose(c, i);
         chosen[std::size_t(i)] = r;
         if (r < 0) {
           ++words;
           params += uint64_t(in.count(std::size_t(i)));
         } else {
-          const Rule& rule = rules.g->rules[std::size_t(r)];
-          words += rule.successor.size();
-          params += uint64_t(successorParams(rule));
+          const Successor& succ = rules.successors[std::size_t(r)];
+          words += succ.words.size();
+          params += succ.paramCount;
           changed = true;
         }
       }
@@ -318,8 +397,7 @@ StepOutcome rewrite(const Compiled& rules, const ModuleString& in, uint64_t seed
     chunkParams[std::size_t(k) + 1] = params;
     chunkChanged[std::size_t(k)] = changed;
   });
-  StepOutcome result;
-  result.changed = std::any_of(chunkChanged.begin(), chunkChanged.end(), [](char x) { return x != 0; });
+  const bool changed = std::any_of(chunkChanged.begin(), chunkChanged.end(), [](char x) { return x != 0; });
   for (int64_t k = 0; k < chunks; ++k) {
     chunkWords[std::size_t(k) + 1] = satAdd(chunkWords[std::size_t(k) + 1], chunkWords[std::size_t(k)]);
     chunkParams[std::size_t(k) + 1] = satAdd(chunkParams[std::size_t(k) + 1], chunkParams[std::size_t(k)]);
@@ -340,12 +418,17 @@ StepOutcome rewrite(const Compiled& rules, const ModuleString& in, uint64_t seed
   }
   peakBytes = std::max(peakBytes, live);
 
-  // Pass 2: write.
-  ModuleString& out = result.out;
+  // Pass 2: write. clear() first: growing must not copy the stale contents.
+  out.words.clear();
   out.words.resize(std::size_t(total));
   if (parametric) {
+    out.paramStart.clear();
     out.paramStart.resize(std::size_t(total));
+    out.params.clear();
     out.params.resize(std::size_t(totalParams));
+  } else {
+    out.paramStart.clear();
+    out.params.clear();
   }
   tbb::parallel_for(int64_t{0}, chunks, [&](int64_t k) {
     const int64_t b = k * kChunk, e = std::min(n, b + kChunk);
@@ -367,13 +450,13 @@ StepOutcome rewrite(const Compiled& rules, const ModuleString& in, uint64_t seed
     for (int64_t i = b; i < e; ++i) {
       const int r = chosen[std::size_t(i)];
       apply(c, r, i, words, starts, params, paramBase);
-      const int64_t produced = r < 0 ? 1 : int64_t(rules.g->rules[std::size_t(r)].successor.size());
-      const int64_t paramsProduced = r < 0 ? in.count(std::size_t(i)) : successorParams(rules.g->rules[std::size_t(r)]);
+      const int64_t produced = r < 0 ? 1 : int64_t(rules.successors[std::size_t(r)].words.size());
+      const int64_t paramsProduced = r < 0 ? in.count(std::size_t(i)) : rules.successors[std::size_t(r)].paramCount;
       words += produced;
       if (starts) starts += produced, params += paramsProduced, paramBase += uint32_t(paramsProduced);
     }
   });
-  return result;
+  return changed;
 }
 
 // '%' removes the rest of its branch (up to, not including, the ']' closing it).
@@ -426,15 +509,15 @@ ModuleString axiomString(const Grammar& g) {
 }
 
 // Applies `rules` until nothing changes, at most maxDepth passes.
-ModuleString exhaust(const Compiled& rules, ModuleString s, uint64_t seed, uint64_t stepBase, int maxDepth,
-                     uint64_t maxModules, int iteration, const char* what, std::vector<std::string>* warnings,
-                     uint64_t& peakBytes) {
-  if (!rules.any) return s;
+void exhaust(const Compiled& rules, ModuleString& s, Workspace& ws, uint64_t seed, uint64_t stepBase, int maxDepth,
+             uint64_t maxModules, int iteration, const char* what, std::vector<std::string>* warnings,
+             uint64_t& peakBytes) {
+  if (!rules.any) return;
   for (int depth = 0;; ++depth) {
-    // Which rules still apply (for the warning).
-    StepOutcome o = rewrite(rules, s, seed, stepBase + uint64_t(depth) * 0x100000001ull, maxModules, what, iteration, peakBytes);
-    if (!o.changed) return s;
-    s = std::move(o.out);
+    const bool changed = rewrite(rules, s, ws.spare, ws, seed, stepBase + uint64_t(depth) * 0x100000001ull, maxModules,
+                                 what, iteration, peakBytes);
+    if (!changed) return;
+    std::swap(s, ws.spare);
     if (depth + 1 >= maxDepth) {
       // Name the first rule that would still apply.
       std::vector<int64_t> match;
@@ -450,12 +533,86 @@ ModuleString exhaust(const Compiled& rules, ModuleString s, uint64_t seed, uint6
           break;
         }
       }
-      return s;
+      return;
     }
   }
 }
 
 }  // namespace
+
+namespace detail {
+
+namespace {
+// Freed large blocks are kept (at most 16 blocks, 512 MiB) for the next
+// derivation: their pages are already faulted in, which on a virtual machine
+// costs more than the rewriting itself.
+constexpr std::size_t kHuge = std::size_t{2} << 20;
+constexpr std::size_t kCacheBlocks = 16;
+constexpr std::size_t kCacheBytes = std::size_t{512} << 20;
+struct Block {
+  void* p;
+  std::size_t bytes;
+};
+std::mutex g_cacheMutex;
+std::vector<Block> g_cache;
+std::size_t g_cachedBytes = 0;
+
+void* mapAligned(std::size_t rounded) {
+  void* raw = ::mmap(nullptr, rounded + kHuge, PROT_READ | PROT_WRITE, MAP_PRIVATE | MAP_ANONYMOUS, -1, 0);
+  if (raw == MAP_FAILED) throw std::bad_alloc();
+  auto* base = static_cast<char*>(raw);
+  char* aligned = reinterpret_cast<char*>((reinterpret_cast<std::uintptr_t>(base) + kHuge - 1) & ~(kHuge - 1));
+  if (aligned > base) ::munmap(base, std::size_t(aligned - base));
+  const std::size_t tail = std::size_t(base + rounded + kHuge - (aligned + rounded));
+  if (tail) ::munmap(aligned + rounded, tail);
+  ::madvise(aligned, rounded, MADV_HUGEPAGE);  // a hint: ignored where THP is off
+  return aligned;
+}
+}  // namespace
+
+void* allocateLarge(std::size_t bytes) {
+  if (bytes < kHuge / 8) {
+    void* p = std::malloc(bytes ? bytes : 1);
+    if (!p) throw std::bad_alloc();
+    return p;
+  }
+  const std::size_t rounded = (bytes + kHuge - 1) / kHuge * kHuge;
+  {
+    std::lock_guard lock(g_cacheMutex);
+    std::size_t best = g_cache.size();
+    for (std::size_t i = 0; i < g_cache.size(); ++i)
+      if (g_cache[i].bytes == rounded) {  // exact size: the block's size stays known
+        best = i;
+        break;
+      }
+    if (best < g_cache.size()) {
+      void* p = g_cache[best].p;
+      g_cachedBytes -= g_cache[best].bytes;
+      g_cache.erase(g_cache.begin() + std::ptrdiff_t(best));
+      return p;
+    }
+  }
+  return mapAligned(rounded);
+}
+
+void freeLarge(void* p, std::size_t bytes) noexcept {
+  if (bytes < kHuge / 8) {
+    std::free(p);
+    return;
+  }
+  const std::size_t rounded = (bytes + kHuge - 1) / kHuge * kHuge;
+  {
+    std::lock_guard lock(g_cacheMutex);
+    if (g_cache.size() < kCacheBlocks && g_cachedBytes + rounded <= kCacheBytes) {
+      g_cache.push_back({p, rounded});
+      g_cachedBytes += rounded;
+      return;
+    }
+  }
+  ::munmap(p, rounded);
+}
+
+}  // namespace detail
 
 GrowthPrediction predictGrowth(const Grammar& g, int iterations) {
   const Compiled rules(g, Section::kProductions);
@@ -524,17 +681,19 @@ Derivation derive(const Grammar& g, const DeriveOptions& options, Stats* stats, 
 
   Derivation d;
   Progress progress(progressSink, "derive", iterations);
-  ModuleString s = exhaust(decomposition, axiomString(g), seed, 0xDEC0000000ull, g.decompositionDepth,
-                           options.maxModules, 0, "decomposition", &d.warnings, d.peakBytes);
+  Workspace ws;
+  ModuleString s = axiomString(g);
+  exhaust(decomposition, s, ws, seed, 0xDEC0000000ull, g.decompositionDepth, options.maxModules, 0, "decomposition",
+          &d.warnings, d.peakBytes);
   if (cut) s = applyCut(g, s);
   d.modulesPerStep.push_back(s.size());
   if (options.trace && options.traceSteps >= 0) options.trace(0, s);
   for (int k = 1; k <= iterations; ++k) {
-    StepOutcome o = rewrite(productions, s, seed, uint64_t(k), options.maxModules, "step", k, d.peakBytes);
-    s = std::move(o.out);
+    rewrite(productions, s, ws.spare, ws, seed, uint64_t(k), options.maxModules, "step", k, d.peakBytes);
+    std::swap(s, ws.spare);
     if (decomposition.any)
-      s = exhaust(decomposition, std::move(s), seed, 0xDEC0000000ull + uint64_t(k) * 0x1000, g.decompositionDepth,
-                  options.maxModules, k, "decomposition", &d.warnings, d.peakBytes);
+      exhaust(decomposition, s, ws, seed, 0xDEC0000000ull + uint64_t(k) * 0x1000, g.decompositionDepth,
+              options.maxModules, k, "decomposition", &d.warnings, d.peakBytes);
     if (cut) s = applyCut(g, s);
     d.modulesPerStep.push_back(s.size());
     if (options.trace && k <= options.traceSteps) options.trace(k, s);
@@ -555,8 +714,10 @@ ModuleString interpret(const Grammar& g, const ModuleString& s, uint64_t seed, s
   const Compiled rules(g, Section::kInterpretation);
   if (!rules.any) return s;
   uint64_t peak = 0;
-  return exhaust(rules, s, seed, 0x1A7E000000ull, g.interpretationDepth, maxModules, 0, "interpretation", warnings,
-                 peak);
+  Workspace ws;
+  ModuleString out = s;
+  exhaust(rules, out, ws, seed, 0x1A7E000000ull, g.interpretationDepth, maxModules, 0, "interpretation", warnings, peak);
+  return out;
 }
 
 std::vector<uint64_t> parikh(const ModuleString& s, std::size_t symbols) {

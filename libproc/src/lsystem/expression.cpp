@@ -325,9 +325,23 @@ double Expression::evaluate(const double* params, const RandomSource& random) co
   return v;
 }
 
+void Expression::classify() {
+  shape_ = Shape::kGeneral;
+  if (code_.size() == 3 && code_[0].op == Op::kParam && code_[1].op == Op::kConst) {
+    const Op op = code_[2].op;
+    if ((op >= Op::kAdd && op <= Op::kDiv) || (op >= Op::kLt && op <= Op::kNe)) {
+      shape_ = Shape::kParamConst;
+      fastOp_ = op;
+      fastParam_ = code_[0].index;
+      fastConst_ = constants_[code_[1].index];
+    }
+  }
+}
+
 Expression compileExpression(const std::string& text, std::size_t begin, std::size_t end, const FileLoc& lineStart,
                              const ExpressionScope& scope) {
   Expression e = Compiler(text, begin, end, lineStart, scope).run();
+  e.classify();
   if (e.maxStack_ > 64)
     throw Error(ErrorKind::kInput, e.where_, "expression too deeply nested (more than 64 pending values)");
   return e;

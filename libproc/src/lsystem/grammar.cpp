@@ -90,8 +90,11 @@ class Parser {
       const std::size_t hash = line.find('#');
       if (hash != std::string::npos) line.erase(hash);
       if (line.find_first_not_of(" \t") != std::string::npos) lines_.push_back({number, line});
+      if (nl == std::string_view::npos) {
+        lastLine_ = line.empty() && number > 1 ? number - 1 : number;  // no line after a final newline
+        break;
+      }
       lastLine_ = number;
-      if (nl == std::string_view::npos) break;
       start = nl + 1;
     }
   }

@@ -47,10 +47,38 @@ class Expression {
   /// and for any non-finite result (the caller adds rule and module).
   double evaluate(const double* params, const RandomSource& random) const;
 
+  /// evaluate() with the common shapes inlined: a parameter, a constant, or
+  /// "parameter op constant" (s/R, x+1, l >= 0 …).
+  double fast(const double* params, const RandomSource& random) const {
+    if (shape_ == Shape::kParamConst) {
+      const double a = params[fastParam_], b = fastConst_;
+      double v;
+      switch (fastOp_) {
+        case Op::kAdd: v = a + b; break;
+        case Op::kSub: v = a - b; break;
+        case Op::kMul: v = a * b; break;
+        case Op::kDiv:
+          if (b == 0) return evaluate(params, random);  // reports the division by zero
+          v = a / b;
+          break;
+        case Op::kLt: return a < b;
+        case Op::kLe: return a <= b;
+        case Op::kGt: return a > b;
+        case Op::kGe: return a >= b;
+        case Op::kEq: return a == b;
+        case Op::kNe: return a != b;
+        default: return evaluate(params, random);  // division (zero check) and the rest
+      }
+      if (v - v == 0) return v;  // finite
+      return evaluate(params, random);  // reports the error
+    }
+    return evaluate(params, random);
+  }
+
   bool isConstant() const { return code_.size() == 1 && code_[0].op == Op::kConst; }
   /// Parameter index if the expression is just a formal parameter, else −1.
   int asParameter() const { return code_.size() == 1 && code_[0].op == Op::kParam ? int(code_[0].index) : -1; }
-  double constantValue() const { return constants_.at(0); }
+  double constantValue() const { return constants_.at(code_.at(0).index); }
   bool usesRandom() const;
   const FileLoc& location() const { return where_; }
 
@@ -60,6 +88,13 @@ class Expression {
   std::vector<FileLoc> opLocations_;  ///< per instruction, for runtime errors
   FileLoc where_;
   int maxStack_ = 0;
+  enum class Shape : std::uint8_t { kGeneral, kParamConst };
+  Shape shape_ = Shape::kGeneral;
+  Op fastOp_ = Op::kConst;
+  std::uint32_t fastParam_ = 0;
+  double fastConst_ = 0;
+  /// Recognises the fast shapes (called by the compiler).
+  void classify();
 };
 
 /// Compiles text[begin, end) of a grammar line. `names` are the formal

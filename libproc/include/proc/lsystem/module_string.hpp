@@ -5,6 +5,7 @@
 #pragma once
 
 #include <cstdint>
+#include <memory>
 #include <ostream>
 #include <string>
 #include <vector>
@@ -13,10 +14,49 @@
 
 namespace proc::lsystem {
 
+/// An allocator whose resize() leaves new elements uninitialised: the
+/// derivation writes every element, and a zeroing pass would double its
+/// memory traffic.
+namespace detail {
+/// Large blocks (≥ 4 MiB) come 2 MiB-aligned with a transparent-huge-page
+/// hint: a growing string then takes one page fault per 2 MiB, not per 4 KiB
+/// (page faults dominated parametric derivations on virtual machines).
+void* allocateLarge(std::size_t bytes);
+void freeLarge(void* p, std::size_t bytes) noexcept;
+}  // namespace detail
+
+template <class T>
+struct DefaultInitAllocator : std::allocator<T> {
+  using value_type = T;
+  template <class U>
+  struct rebind {
+    using other = DefaultInitAllocator<U>;
+  };
+  DefaultInitAllocator() = default;
+  template <class U>
+  DefaultInitAllocator(const DefaultInitAllocator<U>&) noexcept {}
+  T* allocate(std::size_t n) { return static_cast<T*>(detail::allocateLarge(n * sizeof(T))); }
+  void deallocate(T* p, std::size_t n) noexcept { detail::freeLarge(p, n * sizeof(T)); }
+  template <class U>
+  bool operator==(const DefaultInitAllocator<U>&) const noexcept {
+    return true;
+  }
+  template <class U>
+  void construct(U* p) noexcept {
+    ::new (static_cast<void*>(p)) U;
+  }
+  template <class U, class... Args>
+  void construct(U* p, Args&&... args) {
+    ::new (static_cast<void*>(p)) U(std::forward<Args>(args)...);
+  }
+};
+template <class T>
+using PodVector = std::vector<T, DefaultInitAllocator<T>>;
+
 struct ModuleString {
-  std::vector<std::uint32_t> words;       ///< symbol | count << 24
-  std::vector<std::uint32_t> paramStart;  ///< per module (parametric strings only)
-  std::vector<double> params;
+  PodVector<std::uint32_t> words;       ///< symbol | count << 24
+  PodVector<std::uint32_t> paramStart;  ///< per module (parametric strings only)
+  PodVector<double> params;
 
   static constexpr std::uint32_t kSymbolMask = 0xFFFFFF;
   static std::uint32_t word(SymbolId s, int count) { return s | (std::uint32_t(count) << 24); }

@@ -543,11 +543,11 @@ void exhaust(const Compiled& rules, ModuleString& s, Workspace& ws, uint64_t see
 namespace detail {
 
 namespace {
-// Freed large blocks are kept (at most 16 blocks, 512 MiB) for the next
+// Freed large blocks are kept (at most 64 blocks, 512 MiB) for the next
 // derivation: their pages are already faulted in, which on a virtual machine
 // costs more than the rewriting itself.
 constexpr std::size_t kHuge = std::size_t{2} << 20;
-constexpr std::size_t kCacheBlocks = 16;
+constexpr std::size_t kCacheBlocks = 64;
 constexpr std::size_t kCacheBytes = std::size_t{512} << 20;
 struct Block {
   void* p;

@@ -142,6 +142,9 @@ void checkOutputs(const std::vector<OutputPlan>& outputs) {
     if (o.kind == "mesh") {
       if (!io::meshFormatFromPath(o.path))
         usage(cat(o.path, ": unknown mesh format (use ", io::meshExtensions(), ")"));
+    } else if (o.kind == "svg") {
+      const std::string ext = std::filesystem::path(o.path).extension().string();
+      if (ext != ".svg" && ext != ".SVG") usage(cat(o.path, ": the drawing is written as SVG: use a .svg name"));
     } else if (!io::imageFormatFromPath(o.path)) {
       usage(cat(o.path, ": unknown image format for the ", o.kind, " map (use ", io::imageExtensions(), ")"));
     }

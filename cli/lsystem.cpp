@@ -6,7 +6,11 @@
 #include "proc/core/error.hpp"
 #include "proc/core/parallel.hpp"
 #include "proc/lsystem/derivation.hpp"
+#include "proc/io/mesh_io.hpp"
+#include "proc/io/svg.hpp"
 #include "proc/lsystem/lint.hpp"
+#include "proc/lsystem/plant.hpp"
+#include "proc/lsystem/turtle.hpp"
 #include "verbs.hpp"
 
 namespace proc::cli {
@@ -20,6 +24,9 @@ struct LsystemOptions {
   std::string emit = "none";
   int trace = 0;
   std::uint64_t maxModules = 2000000000;
+  std::string mesh, svg;
+  std::optional<int> sides;
+  std::string parts = "tubes,polygons,surfaces";
   CommonOptions common;
 };
 
@@ -36,11 +43,65 @@ Examples:
   proc lsystem grammars/abop-1.24a.lsys --emit string
   proc lsystem grammars/abop-1.24a.lsys -n 8 --json
   proc lsystem grammars/abop-2.6a.lsys --trace 2
+  proc lsystem grammars/abop-2.6a.lsys --mesh tree.glb --sides 12
+  proc lsystem grammars/abop-1.6.lsys --svg island.svg
   proc lsystem check grammars/abop-1.31a.lsys)FOOTER";
+
+std::vector<std::string> splitList(const std::string& text) {
+  std::vector<std::string> out;
+  std::size_t b = 0;
+  while (b <= text.size()) {
+    const std::size_t e = std::min(text.find(',', b), text.size());
+    if (e > b) out.push_back(text.substr(b, e - b));
+    b = e + 1;
+  }
+  return out;
+}
+
+nlohmann::ordered_json vec(const dvec3& v) { return {v.x, v.y, v.z}; }
+
+// The turtle's 2D drawing (XY plane): strands as polylines, polygons filled.
+std::vector<io::SvgPath> drawing(const lsystem::TurtleResult& t, const lsystem::TurtleSettings& settings) {
+  std::vector<io::SvgPath> paths;
+  const mesh::CurveSet& c = t.skeleton;
+  for (std::size_t s = 0; s < c.segmentCount(); ++s) {
+    const std::uint32_t a = c.segmentStart[s];
+    const double width = 2.0 * double(c.radii[a]);
+    const vec3 colour = lsystem::paletteColor(settings, c.materialIds.empty() ? 0 : int(c.materialIds[s]));
+    const bool continues = s > 0 && a == c.segmentStart[s - 1] + 1 && !paths.empty() &&
+                           paths.back().width == width && paths.back().color == colour;
+    if (!continues) {
+      io::SvgPath p;
+      p.width = width;
+      p.color = colour;
+      p.points.emplace_back(c.points[a].x, c.points[a].y);
+      paths.push_back(std::move(p));
+    }
+    paths.back().points.emplace_back(c.points[a + 1].x, c.points[a + 1].y);
+  }
+  for (const lsystem::TurtlePolygon& poly : t.polygons) {
+    io::SvgPath p;
+    p.filled = true;
+    p.color = lsystem::paletteColor(settings, poly.color);
+    for (const dvec3& v : poly.vertices) p.points.emplace_back(v.x, v.y);
+    paths.push_back(std::move(p));
+  }
+  return paths;
+}
 
 int runDerive(LsystemOptions& o) {
   Timer total;
   applyCommonOptions(o.common);
+  checkOutputs({{"mesh", o.mesh}, {"svg", o.svg}});
+  lsystem::PlantMeshOptions parts;
+  parts.tubes = parts.polygons = parts.surfaces = false;
+  for (const std::string& part : splitList(o.parts)) {
+    if (part == "tubes") parts.tubes = true;
+    else if (part == "polygons") parts.polygons = true;
+    else if (part == "surfaces") parts.surfaces = true;
+    else throw Error(ErrorKind::kUsage, cat("--parts: unknown part '", part, "' (tubes, polygons, surfaces)"));
+  }
+  if (o.sides && (*o.sides < 3 || *o.sides > 256)) throw Error(ErrorKind::kUsage, "--sides must be 3 … 256");
   if (o.emit != "none" && o.common.json && o.common.jsonFile.empty())
     throw Error(ErrorKind::kUsage, "--emit writes the string to stdout: give the statistics a file with --json=FILE");
   Report report("lsystem", o.common);
@@ -80,6 +141,67 @@ int runDerive(LsystemOptions& o) {
     lsystem::writeString(std::cout, g, drawn);
     std::cout << "\n" << std::flush;
   }
+  if (!o.mesh.empty() || !o.svg.empty()) {
+    const lsystem::TurtleSettings settings = lsystem::TurtleSettings::from(g);
+    std::vector<std::string> warnings;
+    lsystem::TurtleResult turtle;
+    {
+      StageTimer t(&report.stats(), "interpret");
+      const lsystem::ModuleString drawn =
+          lsystem::interpret(g, result.string, d.seed.value_or(g.seed), &warnings, o.maxModules);
+      t.stop();
+      turtle = lsystem::interpretTurtle(g, drawn, settings, &report.stats());
+    }
+    for (const std::string& w : warnings) std::cerr << w << "\n";
+    for (const std::string& w : turtle.warnings) std::cerr << o.file << ": " << w << "\n";
+    const double turtleSeconds = report.stats().time("turtle");
+    if (turtleSeconds > 0) report.stats().setMetric("turtle_modules_per_second", double(result.string.size()) / turtleSeconds, "1/s");
+    auto& r = report.results()["turtle"];
+    r["segments"] = turtle.segments;
+    r["polygons"] = turtle.polygons.size();
+    r["instances"] = turtle.instances.size();
+    r["skipped_zero_length"] = turtle.skippedZeroLength;
+    r["skipped_zero_width"] = turtle.skippedZeroWidth;
+    r["end"] = vec(turtle.final.position);
+    r["bounds_min"] = vec(turtle.boundsMin);
+    r["bounds_max"] = vec(turtle.boundsMax);
+    r["max_depth"] = turtle.maxDepth;
+    r["frame_error"] = lsystem::orthonormalityError(turtle.final);
+    io::Metadata meta = baseMetadata("lsystem");
+    meta.emplace_back("proc:grammar", o.file);
+    meta.emplace_back("proc:iterations", std::to_string(iterations));
+    meta.emplace_back("proc:seed", std::to_string(d.seed.value_or(g.seed)));
+    if (!o.svg.empty()) {
+      if (turtle.boundsMax.z - turtle.boundsMin.z > 1e-9 * std::max(1.0, turtle.boundsMax.y - turtle.boundsMin.y))
+        report.note(cat(o.svg, ": the drawing is 3D; the SVG shows its projection onto the XY plane"));
+      StageTimer t(&report.stats(), "write svg");
+      io::writeSvg(o.svg, drawing(turtle, settings), {}, meta);
+      t.stop();
+      report.addOutput("svg", o.svg, cat(turtle.segments, " segments, ", turtle.polygons.size(), " polygons"));
+    }
+    if (!o.mesh.empty()) {
+      parts.sides = o.sides.value_or(settings.sides);
+      lsystem::PlantMesh plant = lsystem::plantMesh(turtle, settings, parts, &report.stats());
+      if (plant.unknownSurfaces)
+        std::cerr << o.file << ": " << plant.unknownSurfaces << " '~' instance(s) name no built-in surface ("
+                  << lsystem::builtinSurfaceNames() << "; declare multi-letter names with 'module:'): skipped\n";
+      r["triangles"] = plant.mesh.triangleCount();
+      r["tube_triangles"] = plant.tubeTriangles;
+      r["polygon_triangles"] = plant.polygonTriangles;
+      r["surface_triangles"] = plant.surfaceTriangles;
+      r["sides"] = parts.sides;
+      if (plant.tubeTriangles) r["cylinder_error"] = plant.cylinderError;
+      auto progress2 = makeProgressSink(o.common);
+      const mesh::TriMesh& m = plant.mesh;
+      if (io::meshFormatFromPath(o.mesh) == io::MeshFormat::kGlb)
+        io::checkGlbSize(m.vertexCount(), m.triangleCount(), true, true, true);
+      StageTimer t(&report.stats(), "write mesh");
+      io::writeMesh(o.mesh, m, meta, progress2.get());
+      t.stop();
+      report.addOutput("mesh", o.mesh, cat(m.vertexCount(), " vertices, ", m.triangleCount(), " triangles, ",
+                                           m.materials.size(), " materials"));
+    }
+  }
   report.finish(total.seconds());
   return 0;
 }
@@ -107,6 +229,11 @@ Verb registerLsystem(CLI::App& app) {
       ->check(CLI::IsMember({"string", "interpreted", "none"}));
   cmd->add_option("--trace", o.trace, "Print the axiom and the first N steps on stderr")->capture_default_str();
   cmd->add_option("--max-modules", o.maxModules, "Refuse a step that would produce more modules (checked before allocating)")
+      ->capture_default_str();
+  cmd->add_option("--mesh", o.mesh, "Write the plant mesh: .obj (+ .mtl), .ply (vertex colours), .stl, .off, .glb (materials)");
+  cmd->add_option("--svg", o.svg, "Write the 2D drawing (the XY plane) as SVG");
+  cmd->add_option("--sides", o.sides, "Sides of the branch tubes, 3 … 256 (default: 'sides:' or 8)");
+  cmd->add_option("--parts", o.parts, "What the mesh contains: tubes, polygons, surfaces (comma-separated)")
       ->capture_default_str();
   addCommonOptions(*cmd, o.common);
   cmd->footer(kFooter);

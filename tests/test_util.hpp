@@ -8,8 +8,10 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <sstream>
 #include <string>
+#include <vector>
 
 namespace proc::test {
 
@@ -63,6 +65,33 @@ inline RunResult runProc(const std::string& args, const std::string& env = "") {
   r.out = readText(capture / "out");
   r.err = readText(capture / "err");
   return r;
+}
+
+/// Rows of tests/data/lsystem-counts.md: figure id ("1.24a"), grammar file
+/// stem ("abop-1.24a"), and the row's cells (0 = figure … 8 = bounding box).
+struct CountsRow {
+  std::string figure, grammar;
+  std::vector<std::string> cells;
+};
+inline std::vector<CountsRow> lsystemCountsTable() {
+  const std::map<std::string, std::string> files = {
+      {"1.24a", "abop-1.24a"}, {"1.24b", "abop-1.24b"}, {"1.24c", "abop-1.24c"}, {"1.24d", "abop-1.24d"},
+      {"1.24e", "abop-1.24e"}, {"1.6", "abop-1.6"},     {"1.7b", "abop-1.7b"},   {"1.9a", "abop-1.9a"},
+      {"1.9b", "abop-1.9b"},   {"1.10a", "abop-1.10a"}, {"3D", "hilbert3d"},     {"2.6a", "abop-2.6a"},
+      {"1.31a", "abop-1.31a"}};
+  std::ifstream in(std::string(PROC_TEST_DATA) + "/lsystem-counts.md");
+  std::vector<CountsRow> rows;
+  for (std::string line; std::getline(in, line);) {
+    if (line.rfind("| ", 0) != 0 || line.find("---") != std::string::npos || line.find("| figure") == 0) continue;
+    CountsRow row;
+    std::stringstream ss(line.substr(1));
+    for (std::string cell; std::getline(ss, cell, '|');) row.cells.push_back(cell);
+    row.figure = row.cells[0].substr(1, row.cells[0].find(' ', 1) - 1);
+    const auto f = files.find(row.figure);
+    row.grammar = f == files.end() ? "" : f->second;
+    rows.push_back(std::move(row));
+  }
+  return rows;
 }
 
 }  // namespace proc::test

@@ -1,6 +1,9 @@
 // The `proc lsystem` command line.
 #include <gtest/gtest.h>
 
+#include <cmath>
+#include <fstream>
+
 #include <nlohmann/json.hpp>
 
 #include "../test_util.hpp"
@@ -71,6 +74,48 @@ TEST(LsystemCli, CheckLintsAndStrictFails) {
   EXPECT_NE(r.out.find(":3:1: warning: rule 'Q -> A' can never apply"), std::string::npos) << r.out;
   EXPECT_EQ(runProc("lsystem check --strict " + (dir / "lint.lsys")).exitCode, 1);
   EXPECT_EQ(runProc("lsystem check --strict " + grammar("abop-1.24a")).exitCode, 0);
+}
+
+TEST(LsystemCli, MeshAndSvgOfTheHondaTree) {
+  TempDir dir;
+  const RunResult r = runProc("lsystem " + grammar("abop-2.6a") + " -n 6 --mesh " + (dir / "plant.glb") + " --svg " +
+                              (dir / "plant.svg") + " --sides 8 --json -q");
+  ASSERT_EQ(r.exitCode, 0) << r.err;
+  const auto j = nlohmann::json::parse(r.out);
+  const auto& t = j["results"]["turtle"];
+  EXPECT_EQ(t["segments"], 63);  // 2^6 − 1
+  EXPECT_EQ(t["triangles"], 63 * 16);
+  EXPECT_EQ(t["sides"], 8);
+  EXPECT_GT(j["stats"]["times"]["turtle"].get<double>(), 0.0);
+  EXPECT_GT(j["stats"]["times"]["branch mesh"].get<double>(), 0.0);
+  EXPECT_NEAR(t["cylinder_error"].get<double>(), 1 - std::cos(3.141592653589793 / 8), 1e-3);
+  EXPECT_EQ(j["outputs"].size(), 2u);
+  const std::string svg = readText(dir / "plant.svg");
+  EXPECT_NE(svg.find("<polyline"), std::string::npos);
+  EXPECT_NE(svg.find("proc_grammar="), std::string::npos);
+  EXPECT_GT(readText(dir / "plant.glb").size(), std::size_t(63 * 16 * 12));
+  // OBJ gets its MTL; PLY its vertex colours.
+  ASSERT_EQ(runProc("lsystem " + grammar("abop-1.25") + " -n 3 --mesh " + (dir / "bush.obj") + " -q").exitCode, 0);
+  EXPECT_NE(readText(dir / "bush.mtl").find("newmtl"), std::string::npos);
+  ASSERT_EQ(runProc("lsystem " + grammar("abop-1.25") + " -n 3 --mesh " + (dir / "bush.ply") + " -q").exitCode, 0);
+  EXPECT_NE(readText(dir / "bush.ply").find("property uchar red"), std::string::npos);
+}
+
+TEST(LsystemCli, BadMeshOptionsFailBeforeWork) {
+  TempDir dir;
+  const std::string base = "lsystem " + grammar("abop-2.6a") + " -q ";
+  const RunResult sides = runProc(base + "--sides 2 --mesh " + (dir / "a.glb"));
+  EXPECT_EQ(sides.exitCode, 2);
+  EXPECT_NE(sides.err.find("--sides"), std::string::npos) << sides.err;
+  EXPECT_EQ(runProc(base + "--mesh " + (dir / "a.xyz")).exitCode, 2);
+  EXPECT_EQ(runProc(base + "--svg " + (dir / "a.png")).exitCode, 2);
+  EXPECT_EQ(runProc(base + "--parts tubes,bark --mesh " + (dir / "a.glb")).exitCode, 2);
+  EXPECT_EQ(runProc(base + "--mesh " + (dir / "no/such/a.glb")).exitCode, 1);
+  // A grammar whose turtle leaves the range of double: a clear error, no file.
+  std::ofstream(dir / "huge.lsys") << "axiom: A\nA -> F(1e300)A\nF(x) -> F(x*1e10)\n";
+  const RunResult huge = runProc("lsystem " + (dir / "huge.lsys") + " -n 3 -q --mesh " + (dir / "h.glb"));
+  EXPECT_NE(huge.exitCode, 0);
+  EXPECT_EQ(dir.listing(), "huge.lsys ");
 }
 
 }  // namespace

@@ -6,6 +6,7 @@
 #include <map>
 #include <sstream>
 
+#include "../test_util.hpp"
 #include "proc/core/error.hpp"
 #include "proc/core/memory.hpp"
 #include "proc/lsystem/derivation.hpp"
@@ -34,29 +35,18 @@ std::uint64_t countOf(const Grammar& g, const ModuleString& s, std::initializer_
 // Every row of tests/data/lsystem-counts.md (two independent expansions):
 // module and F counts at the figure's own n.
 TEST(LsystemCounts, MatchTheReferenceTable) {
-  std::ifstream in(std::string(PROC_TEST_DATA) + "/lsystem-counts.md");
-  const std::map<std::string, std::string> files = {
-      {"1.24a", "abop-1.24a"}, {"1.24b", "abop-1.24b"}, {"1.24c", "abop-1.24c"}, {"1.24d", "abop-1.24d"},
-      {"1.24e", "abop-1.24e"}, {"1.6", "abop-1.6"},     {"1.7b", "abop-1.7b"},   {"1.9a", "abop-1.9a"},
-      {"1.9b", "abop-1.9b"},   {"1.10a", "abop-1.10a"}, {"3D", "hilbert3d"},     {"2.6a", "abop-2.6a"},
-      {"1.31a", "abop-1.31a"}};
-  std::string line;
   int rows = 0;
-  while (std::getline(in, line)) {
-    if (line.rfind("| ", 0) != 0 || line.find("---") != std::string::npos || line.find("| figure") == 0) continue;
-    std::vector<std::string> cells;
-    std::stringstream ss(line.substr(1));
-    for (std::string cell; std::getline(ss, cell, '|');) cells.push_back(cell);
-    std::string figure = cells[0].substr(1, cells[0].find(' ', 1) - 1);
-    const auto file = files.find(figure);
-    ASSERT_NE(file, files.end()) << figure;
+  for (const test::CountsRow& row : test::lsystemCountsTable()) {
+    const std::vector<std::string>& cells = row.cells;
+    const std::string& figure = row.figure;
+    ASSERT_FALSE(row.grammar.empty()) << figure;
     auto number = [](std::string s) {
       s.erase(std::remove(s.begin(), s.end(), ','), s.end());
       return std::stoull(s);
     };
     const std::uint64_t modules = number(cells[5]), f = number(cells[6]);
     const int n = std::stoi(cells[3]);
-    const Grammar g = loadGrammar(grammarPath(file->second));
+    const Grammar g = loadGrammar(grammarPath(row.grammar));
     EXPECT_EQ(g.iterations, n) << figure;
     const Derivation d = run(g);
     EXPECT_EQ(d.string.size(), modules) << figure;

@@ -1,5 +1,7 @@
 #include "proc/io/atomic_file.hpp"
 
+#include <fstream>
+
 #include <sys/stat.h>
 #include <unistd.h>
 
@@ -66,6 +68,17 @@ void AtomicFile::commit() {
 std::uint64_t fileSize(const std::string& path) {
   struct stat st;
   return ::stat(path.c_str(), &st) == 0 ? std::uint64_t(st.st_size) : 0;
+}
+
+void writeFileAtomic(const std::string& path, const std::string& bytes) {
+  AtomicFile file(path);
+  {
+    std::ofstream out(file.tempPath(), std::ios::binary);
+    out.write(bytes.data(), std::streamsize(bytes.size()));
+    out.flush();
+    if (!out) throwIo(path, ": cannot write (disk full?)");
+  }
+  file.commit();
 }
 
 }  // namespace proc::io

@@ -27,17 +27,6 @@ std::string readFile(const std::string& path, bool required) {
   return buffer.str();
 }
 
-void writeFileAtomic(const std::string& path, const std::string& bytes) {
-  AtomicFile file(path);
-  {
-    std::ofstream out(file.tempPath(), std::ios::binary);
-    out.write(bytes.data(), std::streamsize(bytes.size()));
-    out.flush();
-    if (!out) throwIo(path, ": cannot write (disk full?)");
-  }
-  file.commit();
-}
-
 }  // namespace
 
 void writeRaw16(const std::string& path, const Image& image, const RawOptions& options) {

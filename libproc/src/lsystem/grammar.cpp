@@ -19,11 +19,11 @@ constexpr const char* kTurtleSymbols = "FfGg+-&^\\/|$[]{.}!'~%";
 constexpr int kMaxIterations = 100000;
 
 const std::set<std::string, std::less<>> kSettingKeys = {"step", "width", "tropism", "elasticity", "sides",
-                                                         "step-scale", "width-scale"};
+                                                         "step-scale", "width-scale", "width-factor"};
 const char* const kKeys[] = {"axiom",  "iterations",    "n",       "angle",       "seed",    "define",
                              "module", "modules",       "ignore",  "productions", "interpret",
                              "homomorphism", "decomposition", "step", "width", "tropism", "elasticity",
-                             "sides", "step-scale", "width-scale"};
+                             "sides", "step-scale", "width-scale", "width-factor", "color"};
 
 std::size_t editDistance(const std::string& a, const std::string& b) {
   std::vector<std::size_t> d(b.size() + 1);
@@ -367,6 +367,13 @@ class Parser {
         if (!m.args.empty()) fail(at(l, m.pos), "ignore lists module names without parameters");
         ignoreList_.push_back({m.name, at(l, m.pos)});
       }
+    } else if (key == "color" || key == "colour") {
+      // color: INDEX R G B — repeatable, one key per index.
+      std::size_t i = b;
+      while (i < e && std::isdigit(static_cast<unsigned char>(l.text[i]))) ++i;
+      if (i == b || i - b > 3 || std::stoi(l.text.substr(b, i - b)) > 255)
+        fail(at(l, b), "expected 'color: INDEX R G B' with INDEX 0 … 255 and R G B in 0 … 1");
+      g_.settings[cat("color ", std::stoi(l.text.substr(b, i - b)))] = {l.text.substr(i, e - i), at(l, i)};
     } else if (kSettingKeys.count(key)) {
       g_.settings[key] = {l.text.substr(b, e - b), at(l, b)};
     } else {

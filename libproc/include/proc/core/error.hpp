@@ -57,6 +57,10 @@ template <class... Args>
   throw Error(ErrorKind::kIo, cat(args...));
 }
 template <class... Args>
+[[noreturn]] void throwInternal(const Args&... args) {
+  throw Error(ErrorKind::kInternal, cat(args...));
+}
+template <class... Args>
 [[noreturn]] void throwLimit(const Args&... args) {
   throw Error(ErrorKind::kLimit, cat(args...));
 }

@@ -36,6 +36,9 @@ class AtomicFile {
   bool committed_ = false;
 };
 
+/// Writes `bytes` to `path` through an AtomicFile.
+void writeFileAtomic(const std::string& path, const std::string& bytes);
+
 /// Size of a file in bytes (0 if it does not exist).
 std::uint64_t fileSize(const std::string& path);
 

@@ -1,0 +1,331 @@
+#include "proc/lsystem/plant.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <map>
+
+#include <glm/geometric.hpp>
+
+#include "proc/core/error.hpp"
+#include "proc/core/memory.hpp"
+#include "proc/mesh/branch_mesh.hpp"
+
+namespace proc::lsystem {
+
+namespace {
+
+constexpr double kPi = 3.141592653589793;
+
+// A blade: `stations` rows from base to tip along `along`, three vertices
+// across (edge, midrib, edge) between single-vertex base and tip. Half-width
+// w(t) = width·sin(π t^0.8); the edges rise by `fold`·w along `normal` (a V
+// fold at the midrib) and the blade droops by `droop`·t² against `normal`.
+void addBlade(mesh::TriMesh& m, const dvec3& origin, const dvec3& along, const dvec3& across, const dvec3& normal,
+              double length, double width, double fold, double droop, std::uint32_t material) {
+  constexpr int kStations = 8;
+  const auto base = std::uint32_t(m.positions.size());
+  auto push = [&](const dvec3& p, const dvec3& n, vec2 uv) {
+    m.positions.emplace_back(p);
+    m.normals.emplace_back(glm::normalize(n));
+    m.uvs.push_back(uv);
+  };
+  auto at = [&](double t, double x) {  // x ∈ [−1, 1] across
+    const double w = width * std::pow(std::sin(kPi * std::pow(t, 0.8)), 0.9);
+    return origin + along * (length * t) + across * (x * w) + normal * (fold * w * std::fabs(x) - droop * length * t * t);
+  };
+  push(at(0, 0), normal, {0.5f, 0.0f});
+  for (int i = 1; i < kStations; ++i) {
+    const double t = double(i) / kStations;
+    for (int k = 1; k >= -1; --k) push(at(t, k), normal, {float(0.5 + 0.5 * k), float(t)});
+  }
+  push(at(1, 0), normal, {0.5f, 1.0f});
+  auto tri = [&](std::uint32_t a, std::uint32_t b, std::uint32_t c) {
+    m.indices.insert(m.indices.end(), {base + a, base + b, base + c});
+    m.materialIds.push_back(material);
+  };
+  // Row i (1 … kStations−1) has vertices 1 + 3(i−1) + {0, 1, 2} (+across, midrib, −across).
+  auto v = [](int i, int k) { return std::uint32_t(1 + 3 * (i - 1) + k); };
+  // Counter-clockwise seen from +normal: across × along = normal.
+  tri(0, v(1, 0), v(1, 1));
+  tri(0, v(1, 1), v(1, 2));
+  for (int i = 1; i + 1 < kStations; ++i)
+    for (int k = 0; k < 2; ++k) {
+      tri(v(i, k), v(i + 1, k), v(i + 1, k + 1));
+      tri(v(i, k), v(i + 1, k + 1), v(i, k + 1));
+    }
+  const std::uint32_t tip = 1 + 3 * (kStations - 1);
+  tri(v(kStations - 1, 0), tip, v(kStations - 1, 1));
+  tri(v(kStations - 1, 1), tip, v(kStations - 1, 2));
+}
+
+mesh::TriMesh makeLeaf() {
+  mesh::TriMesh m;
+  // across = +x (right), along = +y, normal = +z: x × y = z, counter-clockwise from +z.
+  addBlade(m, dvec3(0), dvec3(0, 1, 0), dvec3(1, 0, 0), dvec3(0, 0, 1), 1.0, 0.28, 0.25, 0.12, 0);
+  return m;
+}
+
+mesh::TriMesh makeFlower() {
+  mesh::TriMesh m;
+  const double tilt = 55.0 * kPi / 180.0;
+  for (int p = 0; p < 5; ++p) {
+    const double a = 2 * kPi * p / 5;
+    const dvec3 radial(std::cos(a), 0, std::sin(a));
+    const dvec3 along = std::cos(tilt) * dvec3(0, 1, 0) + std::sin(tilt) * radial;
+    const dvec3 across = glm::normalize(glm::cross(radial, dvec3(0, 1, 0)));
+    // The petal's face looks inwards and up: normal = across × along.
+    const dvec3 normal = glm::normalize(glm::cross(across, along));
+    addBlade(m, dvec3(0, 0.02, 0) + radial * 0.03, along, across, normal, 0.5, 0.2, 0.1, -0.05, 0);
+  }
+  // The centre: a low cone of 10 triangles facing +y.
+  const auto base = std::uint32_t(m.positions.size());
+  m.positions.emplace_back(0.0f, 0.08f, 0.0f);
+  m.normals.emplace_back(0.0f, 1.0f, 0.0f);
+  m.uvs.emplace_back(0.5f, 0.5f);
+  constexpr int kRim = 10;
+  for (int k = 0; k < kRim; ++k) {
+    const double a = 2 * kPi * k / kRim;
+    m.positions.emplace_back(float(0.08 * std::cos(a)), 0.03f, float(0.08 * std::sin(a)));
+    m.normals.emplace_back(glm::normalize(vec3(float(std::cos(a)), 1.6f, float(std::sin(a)))));
+    m.uvs.emplace_back(float(0.5 + 0.5 * std::cos(a)), float(0.5 + 0.5 * std::sin(a)));
+  }
+  for (int k = 0; k < kRim; ++k) {
+    // Counter-clockwise seen from +y: apex, next, this (the rim runs from +x towards +z, clockwise from above).
+    m.indices.insert(m.indices.end(), {base, base + 1 + std::uint32_t((k + 1) % kRim), base + 1 + std::uint32_t(k)});
+    m.materialIds.push_back(1);
+  }
+  return m;
+}
+
+// sRGB → linear (for Material.diffuse).
+float linear(float c) { return c <= 0.04045f ? c / 12.92f : std::pow((c + 0.055f) / 1.055f, 2.4f); }
+
+vec3 hsv(double h, double s, double v) {
+  const double i = std::floor(h * 6), f = h * 6 - i;
+  const double p = v * (1 - s), q = v * (1 - f * s), t = v * (1 - (1 - f) * s);
+  switch (int(i) % 6) {
+    case 0: return vec3(float(v), float(t), float(p));
+    case 1: return vec3(float(q), float(v), float(p));
+    case 2: return vec3(float(p), float(v), float(t));
+    case 3: return vec3(float(p), float(q), float(v));
+    case 4: return vec3(float(t), float(p), float(v));
+    default: return vec3(float(v), float(p), float(q));
+  }
+}
+
+double signedArea2(const dvec2& a, const dvec2& b, const dvec2& c) {
+  return (b.x - a.x) * (c.y - a.y) - (b.y - a.y) * (c.x - a.x);
+}
+
+}  // namespace
+
+const mesh::TriMesh* builtinSurface(std::string_view name) {
+  static const mesh::TriMesh leaf = makeLeaf(), flower = makeFlower();
+  if (name == "leaf") return &leaf;
+  if (name == "flower") return &flower;
+  return nullptr;
+}
+
+std::string_view builtinSurfaceNames() { return "leaf, flower"; }
+
+vec3 paletteColor(const TurtleSettings& settings, int index) {
+  for (auto it = settings.colors.rbegin(); it != settings.colors.rend(); ++it)
+    if (it->first == index) return it->second;
+  static const vec3 kPalette[] = {
+      {0.40f, 0.26f, 0.13f},  // 0 bark
+      {0.25f, 0.55f, 0.15f},  // 1 leaf green
+      {0.12f, 0.38f, 0.10f},  // 2 dark green
+      {0.58f, 0.72f, 0.20f},  // 3 yellow green
+      {0.96f, 0.72f, 0.84f},  // 4 petal pink
+      {0.98f, 0.82f, 0.15f},  // 5 yellow
+      {0.80f, 0.12f, 0.10f},  // 6 red
+      {0.55f, 0.30f, 0.75f},  // 7 purple
+      {0.95f, 0.55f, 0.10f},  // 8 orange
+      {0.95f, 0.95f, 0.92f},  // 9 white
+  };
+  if (index >= 0 && index < 10) return kPalette[index];
+  return hsv(std::fmod(0.618033988749895 * index, 1.0), 0.65, 0.85);
+}
+
+std::vector<std::uint32_t> triangulatePolygon(const std::vector<dvec3>& v) {
+  std::vector<std::uint32_t> out;
+  if (v.size() < 3) return out;
+  // Newell normal: its length is twice the area.
+  dvec3 n(0);
+  for (std::size_t i = 0; i < v.size(); ++i) {
+    const dvec3& a = v[i];
+    const dvec3& b = v[(i + 1) % v.size()];
+    n += dvec3((a.y - b.y) * (a.z + b.z), (a.z - b.z) * (a.x + b.x), (a.x - b.x) * (a.y + b.y));
+  }
+  double extent = 0;
+  for (const dvec3& p : v) extent = std::max(extent, glm::length(p - v[0]));
+  const double len = glm::length(n);
+  if (!(len > 1e-12 * extent * extent)) return out;
+  n /= len;
+  const dvec3 e1 = glm::normalize(std::fabs(n.x) < 0.9 ? glm::cross(n, dvec3(1, 0, 0)) : glm::cross(n, dvec3(0, 1, 0)));
+  const dvec3 e2 = glm::cross(n, e1);  // (e1, e2, n) right-handed: polygon counter-clockwise in (e1, e2)
+  std::vector<dvec2> p(v.size());
+  for (std::size_t i = 0; i < v.size(); ++i) p[i] = dvec2(glm::dot(v[i] - v[0], e1), glm::dot(v[i] - v[0], e2));
+  const double eps = 1e-12 * extent * extent;
+  std::vector<std::uint32_t> ring(v.size());
+  for (std::size_t i = 0; i < v.size(); ++i) ring[i] = std::uint32_t(i);
+  auto inside = [&](const dvec2& q, const dvec2& a, const dvec2& b, const dvec2& c) {
+    return signedArea2(a, b, q) > eps && signedArea2(b, c, q) > eps && signedArea2(c, a, q) > eps;
+  };
+  std::size_t guard = 0;
+  while (ring.size() >= 3 && guard++ < 4 * v.size() * v.size() + 16) {
+    const std::size_t m = ring.size();
+    bool clipped = false;
+    for (std::size_t i = 0; i < m && !clipped; ++i) {
+      const std::uint32_t ia = ring[(i + m - 1) % m], ib = ring[i], ic = ring[(i + 1) % m];
+      const double area = signedArea2(p[ia], p[ib], p[ic]);
+      if (std::fabs(area) <= eps) {  // collinear or repeated: drop the middle vertex
+        ring.erase(ring.begin() + std::ptrdiff_t(i));
+        clipped = true;
+        break;
+      }
+      if (area < 0) continue;  // reflex
+      bool ear = true;
+      for (std::size_t k = 0; k < m && ear; ++k) {
+        const std::uint32_t q = ring[k];
+        if (q != ia && q != ib && q != ic && inside(p[q], p[ia], p[ib], p[ic])) ear = false;
+      }
+      if (!ear) continue;
+      out.insert(out.end(), {ia, ib, ic});
+      ring.erase(ring.begin() + std::ptrdiff_t(i));
+      clipped = true;
+    }
+    if (!clipped) {
+      // Self-intersecting: clip the most convex vertex to make progress.
+      std::size_t bestI = 0;
+      double best = -1e300;
+      for (std::size_t i = 0; i < m; ++i) {
+        const double a = signedArea2(p[ring[(i + m - 1) % m]], p[ring[i]], p[ring[(i + 1) % m]]);
+        if (a > best) best = a, bestI = i;
+      }
+      if (best > eps)
+        out.insert(out.end(), {ring[(bestI + m - 1) % m], ring[bestI], ring[(bestI + 1) % m]});
+      ring.erase(ring.begin() + std::ptrdiff_t(bestI));
+    }
+  }
+  return out;
+}
+
+PlantMesh plantMesh(const TurtleResult& turtle, const TurtleSettings& settings, const PlantMeshOptions& options,
+                    Stats* stats) {
+  StageTimer timer(stats, "plant mesh");
+  PlantMesh out;
+  mesh::TriMesh& m = out.mesh;
+  // Material slots: one per colour index used, plus the flower centre.
+  std::map<int, std::uint32_t> slot;
+  std::vector<std::pair<vec3, std::string>> materials;
+  auto materialOf = [&](int colour) {
+    auto [it, inserted] = slot.emplace(colour, std::uint32_t(materials.size()));
+    if (inserted) materials.emplace_back(paletteColor(settings, colour), "color" + std::to_string(colour));
+    return it->second;
+  };
+  std::uint32_t centreSlot = ~0u;
+  auto centre = [&] {
+    if (centreSlot == ~0u) {
+      centreSlot = std::uint32_t(materials.size());
+      materials.emplace_back(vec3(0.98f, 0.78f, 0.10f), "flower-centre");
+    }
+    return centreSlot;
+  };
+
+  if (options.tubes && turtle.skeleton.segmentCount() > 0) {
+    std::vector<std::uint32_t> triangleSegment;
+    m = mesh::branchMesh(turtle.skeleton, mesh::BranchMeshOptions{options.sides}, stats, &triangleSegment);
+    out.cylinderError = mesh::cylinderError(turtle.skeleton, m, triangleSegment);
+    for (std::uint32_t& id : m.materialIds) id = materialOf(int(id));
+    m.materials.clear();
+    out.tubeTriangles = std::int64_t(m.triangleCount());
+  }
+  m.origin = dvec3(0);
+  auto reserveMore = [&](std::size_t vertices, std::size_t triangles) {
+    checkMemory(mesh::meshBytes(m.vertexCount() + vertices, m.triangleCount() + triangles, true, true, true, true),
+                "the plant mesh");
+  };
+  if (options.polygons && !turtle.polygons.empty()) {
+    std::size_t vertices = 0;
+    for (const TurtlePolygon& p : turtle.polygons) vertices += p.vertices.size();
+    reserveMore(vertices, vertices);
+    for (const TurtlePolygon& poly : turtle.polygons) {
+      const std::vector<std::uint32_t> tris = triangulatePolygon(poly.vertices);
+      if (tris.empty()) continue;
+      dvec3 n(0);
+      for (std::size_t t = 0; t < tris.size(); t += 3)
+        n += glm::cross(poly.vertices[tris[t + 1]] - poly.vertices[tris[t]], poly.vertices[tris[t + 2]] - poly.vertices[tris[t]]);
+      const vec3 normal(glm::normalize(n));
+      const auto base = std::uint32_t(m.positions.size());
+      for (const dvec3& v : poly.vertices) {
+        m.positions.emplace_back(v);
+        m.normals.push_back(normal);
+        m.uvs.emplace_back(0.0f, 0.0f);
+      }
+      const std::uint32_t mat = materialOf(poly.color);
+      for (std::size_t t = 0; t < tris.size(); t += 3) {
+        const dvec3 a = poly.vertices[tris[t]], b = poly.vertices[tris[t + 1]], c = poly.vertices[tris[t + 2]];
+        if (!(glm::length(glm::cross(vec3(b) - vec3(a), vec3(c) - vec3(a))) > 0)) continue;  // degenerate in float
+        m.indices.insert(m.indices.end(), {base + tris[t], base + tris[t + 1], base + tris[t + 2]});
+        m.materialIds.push_back(mat);
+        ++out.polygonTriangles;
+      }
+    }
+  }
+  if (options.surfaces && !turtle.instances.empty()) {
+    std::size_t vertices = 0, triangles = 0;
+    for (const TurtleInstance& inst : turtle.instances)
+      if (const mesh::TriMesh* s = builtinSurface(inst.surface)) vertices += s->vertexCount(), triangles += s->triangleCount();
+    reserveMore(vertices, triangles);
+    for (const TurtleInstance& inst : turtle.instances) {
+      const mesh::TriMesh* s = builtinSurface(inst.surface);
+      if (!s) {
+        ++out.unknownSurfaces;
+        continue;
+      }
+      const dvec3 right = -inst.frame.left, along = inst.frame.heading, up = inst.frame.up;
+      const auto base = std::uint32_t(m.positions.size());
+      for (std::size_t i = 0; i < s->vertexCount(); ++i) {
+        const dvec3 p(s->positions[i]), n(s->normals[i]);
+        m.positions.emplace_back(inst.frame.position + inst.scale * (p.x * right + p.y * along + p.z * up));
+        m.normals.emplace_back(n.x * right + n.y * along + n.z * up);
+        m.uvs.push_back(s->uvs[i]);
+      }
+      const std::uint32_t own = materialOf(inst.frame.color);
+      for (std::size_t t = 0; t < s->triangleCount(); ++t) {
+        for (int k = 0; k < 3; ++k) m.indices.push_back(base + s->indices[3 * t + std::size_t(k)]);
+        m.materialIds.push_back(s->materialIds[t] == 0 ? own : centre());
+        ++out.surfaceTriangles;
+      }
+    }
+  }
+  // Materials and per-vertex colours (each vertex belongs to one material).
+  for (const auto& [colour, name] : materials) {
+    mesh::Material mat;
+    mat.name = name;
+    mat.diffuse = vec3(linear(colour.r), linear(colour.g), linear(colour.b));
+    mat.specular = vec3(0.04f);
+    mat.shininess = 16.0f;
+    m.materials.push_back(mat);
+  }
+  m.colors.assign(m.vertexCount(), u8vec4(255));
+  for (std::size_t t = 0; t < m.triangleCount(); ++t) {
+    const vec3 c = materials[m.materialIds[t]].first;
+    const u8vec4 rgba(std::uint8_t(std::lround(c.r * 255)), std::uint8_t(std::lround(c.g * 255)),
+                      std::uint8_t(std::lround(c.b * 255)), 255);
+    for (int k = 0; k < 3; ++k) m.colors[m.indices[3 * t + std::size_t(k)]] = rgba;
+  }
+  if (m.materials.empty()) m.materialIds.clear();
+  if (stats) {
+    stats->setCount("triangles", std::int64_t(m.triangleCount()));
+    stats->setCount("tube_triangles", out.tubeTriangles);
+    stats->setCount("polygon_triangles", out.polygonTriangles);
+    stats->setCount("surface_triangles", out.surfaceTriangles);
+    if (out.unknownSurfaces) stats->setCount("unknown_surfaces", out.unknownSurfaces);
+    if (out.tubeTriangles) stats->setMetric("cylinder_error", out.cylinderError, "relative to the radius");
+  }
+  return out;
+}
+
+}  // namespace proc::lsystem

@@ -20,3 +20,6 @@ target_link_libraries(bench_noise PRIVATE ${PROC_LIBNOISE})
 
 proc_bench(bench_lsystem lsystem_bench.cpp)
 target_compile_definitions(bench_lsystem PRIVATE PROC_GRAMMARS_DIR="${PROJECT_SOURCE_DIR}/grammars")
+
+proc_bench(bench_turtle turtle_bench.cpp)
+target_compile_definitions(bench_turtle PRIVATE PROC_GRAMMARS_DIR="${PROJECT_SOURCE_DIR}/grammars")

@@ -303,6 +303,13 @@ TEST(LsystemLint, FindsTheUsualMistakes) {
   EXPECT_TRUE(has("the weights of 'B' sum to 0.9"));
   EXPECT_TRUE(has("'X' occurs but nothing rewrites, interprets or draws it"));
   EXPECT_TRUE(lint(loadGrammar(grammarPath("abop-1.24a"))).empty());
+  // Interpretation rules see what other interpretation rules produce.
+  const auto interp = lint(parseGrammar("axiom: A\nA -> AL\ninterpret:\nL -> [P]\nP -> F\nQ -> F\n", "i.lsys"));
+  ASSERT_EQ(interp.size(), 1u);
+  EXPECT_NE(interp[0].find("'Q -> F' can never apply"), std::string::npos) << interp[0];
+  // Every grammar we ship lints clean.
+  for (const auto& e : std::filesystem::directory_iterator(PROC_GRAMMARS))
+    EXPECT_TRUE(lint(loadGrammar(e.path().string())).empty()) << e.path();
 }
 
 }  // namespace

@@ -397,6 +397,12 @@ TEST(BranchMesh, Figure26TreeIsWatertightAtItsJoints) {
       const vec3 radial = centre - p0 - glm::dot(centre - p0, axis) * axis;
       ASSERT_GT(glm::dot(glm::cross(b - a, c - a), radial), 0.0f) << "inward triangle " << i;
     }
+    // Without recorded parents the tubes are found by position: the same.
+    mesh::CurveSet byPosition = t.skeleton;
+    byPosition.parents.clear();
+    Stats again;
+    EXPECT_EQ(mesh::branchMesh(byPosition, {sides}, &again).triangleCount(), m.triangleCount());
+    EXPECT_EQ(again.count("tubes"), 512);
     // Straight tubes: the chord error of a regular polygon, up to the float
     // rounding of vertex positions (~3 · 2^-24 against tip radii of 0.002).
     EXPECT_NEAR(mesh::cylinderError(t.skeleton, m, segmentOf), 1 - std::cos(kPi / sides), 3e-4) << sides;
@@ -459,6 +465,31 @@ TEST(BranchMesh, MemoryLimitIsCheckedBeforeAllocating) {
   EXPECT_EQ(mesh::branchMesh(t.skeleton, {8}).triangleCount(), std::size_t(16 * 16383));
   EXPECT_THROW(mesh::branchMesh(t.skeleton, {2}), Error);
   EXPECT_THROW(mesh::branchMesh(t.skeleton, {257}), Error);
+}
+
+TEST(Plants, OurThreeGrammarsHaveWhatTheirHeadersPromise) {
+  struct Expect {
+    const char* name;
+    bool leaves, polygons, flowers;
+  };
+  for (const Expect& e : {Expect{"tree", true, false, false}, Expect{"shrub", false, true, false},
+                          Expect{"flower", true, false, true}}) {
+    const Grammar g = loadGrammar(grammarPath(e.name));
+    const TurtleResult t = draw(g);
+    EXPECT_TRUE(t.warnings.empty()) << e.name;
+    const PlantMesh p = plantMesh(t, TurtleSettings::from(g), {});
+    EXPECT_EQ(p.unknownSurfaces, 0) << e.name;
+    EXPECT_GT(p.tubeTriangles, 0) << e.name;
+    EXPECT_EQ(p.surfaceTriangles > 0, e.leaves) << e.name;
+    EXPECT_EQ(p.polygonTriangles > 0, e.polygons) << e.name;
+    bool centre = false;
+    for (const mesh::Material& m : p.mesh.materials) centre = centre || m.name == "flower-centre";
+    EXPECT_EQ(centre, e.flowers) << e.name;
+    // Upright: taller than wide, standing on the origin.
+    EXPECT_NEAR(t.boundsMin.y, 0.0, 1e-9) << e.name;
+    EXPECT_GT(t.boundsMax.y, 0.5 * (t.boundsMax.x - t.boundsMin.x)) << e.name;
+    EXPECT_NO_THROW(mesh::validateMesh(p.mesh));
+  }
 }
 
 // ---- SVG -----------------------------------------------------------------------

@@ -29,14 +29,28 @@ std::vector<std::string> lint(const Grammar& g) {
     }
   }
 
+  // Interpretation rules apply recursively to the derived string: what they
+  // can see is `occurs` closed under interpretation successors.
+  std::vector<bool> drawn = occurs;
+  for (bool grew = true; grew;) {
+    grew = false;
+    for (const Rule& r : g.rules) {
+      if (r.section != Section::kInterpretation || !drawn[r.predecessor.symbol]) continue;
+      for (const auto& t : r.successor)
+        if (!drawn[t.symbol]) drawn[t.symbol] = grew = true;
+    }
+  }
+
   std::vector<bool> rewritten(n, false);
   for (const Rule& r : g.rules) rewritten[r.predecessor.symbol] = true;
 
   for (std::size_t i = 0; i < g.rules.size(); ++i) {
     const Rule& r = g.rules[i];
     const std::string& pred = g.name(r.predecessor.symbol);
-    if (!occurs[r.predecessor.symbol]) {
-      found.push_back({r.where, cat("rule '", r.text, "' can never apply: '", pred, "' never occurs in the derivation")});
+    const bool interpretation = r.section == Section::kInterpretation;
+    if (!(interpretation ? drawn : occurs)[r.predecessor.symbol]) {
+      found.push_back({r.where, cat("rule '", r.text, "' can never apply: '", pred, "' never occurs in the derivation",
+                                    interpretation ? " or its interpretation" : "")});
       continue;
     }
     // Shadowed: an earlier rule of the same section, predecessor and arity

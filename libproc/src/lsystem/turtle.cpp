@@ -187,14 +187,14 @@ TurtleResult interpretTurtle(const Grammar& g, const ModuleString& s, const Turt
   t.width = settings.width;
   struct Saved {
     TurtleState state;
-    std::int64_t strandEnd, strandDepth;
+    std::int64_t strandEnd, strandDepth, strandSegment;
   };
   std::vector<Saved> stack;
   std::vector<TurtlePolygon> openPolygons;
   // The point the next drawn segment may continue from (the end of the last
   // one), −1 if none, and the bracket depth it was drawn at; `started` marks
   // points a segment already starts from (their radius is fixed).
-  std::int64_t strandEnd = -1, strandDepth = 0;
+  std::int64_t strandEnd = -1, strandDepth = 0, strandSegment = -1;
   std::vector<std::uint8_t> started;
   dvec3 lo = t.position, hi = t.position;
   const dvec3 vertical(0.0, 1.0, 0.0);
@@ -224,6 +224,20 @@ TurtleResult interpretTurtle(const Grammar& g, const ModuleString& s, const Turt
   };
 
   const std::size_t n = s.size();
+  {
+    // Reserve the skeleton at once: one pass counting drawing modules.
+    std::vector<std::uint8_t> draws(actions.size());
+    for (std::size_t id = 0; id < actions.size(); ++id)
+      draws[id] = actions[id] == Action::kForward || actions[id] == Action::kForwardNoVertex;
+    std::size_t segments = 0;
+    for (std::size_t i = 0; i < n; ++i) segments += draws[s.symbol(i)];
+    sk.points.reserve(2 * segments);
+    sk.radii.reserve(2 * segments);
+    started.reserve(2 * segments);
+    sk.segmentStart.reserve(segments);
+    sk.materialIds.reserve(segments);
+    sk.parents.reserve(segments);
+  }
   for (std::size_t i = 0; i < n; ++i) {
     const SymbolId sym = s.symbol(i);
     if (surfaceNext) {
@@ -271,7 +285,8 @@ TurtleResult interpretTurtle(const Grammar& g, const ModuleString& s, const Turt
             // unless something already starts there. Branches get their own
             // start point (the mesher joins tubes by position and radius).
             const auto depth = std::int64_t(stack.size());
-            const bool same = strandEnd >= 0 && strandDepth == depth && sk.points[std::size_t(strandEnd)] == p0;
+            const bool joined = strandEnd >= 0 && sk.points[std::size_t(strandEnd)] == p0;
+            const bool same = joined && strandDepth == depth;
             if (same && sk.radii[std::size_t(strandEnd)] != radius && !started[std::size_t(strandEnd)])
               sk.radii[std::size_t(strandEnd)] = radius;
             if (same) started[std::size_t(strandEnd)] = 1;
@@ -283,6 +298,8 @@ TurtleResult interpretTurtle(const Grammar& g, const ModuleString& s, const Turt
               started.push_back(1);
             }
             sk.segmentStart.push_back(std::uint32_t(sk.points.size() - 1));
+            sk.parents.push_back(joined ? std::uint32_t(strandSegment) : mesh::CurveSet::kNoParent);
+            strandSegment = std::int64_t(sk.segmentStart.size()) - 1;
             sk.materialIds.push_back(std::uint32_t(std::max(t.color, 0)));
             sk.points.push_back(p1);
             sk.radii.push_back(radius);
@@ -327,7 +344,7 @@ TurtleResult interpretTurtle(const Grammar& g, const ModuleString& s, const Turt
         break;
       }
       case Action::kPush:
-        stack.push_back({t, strandEnd, strandDepth});
+        stack.push_back({t, strandEnd, strandDepth, strandSegment});
         out.maxDepth = std::max(out.maxDepth, std::int64_t(stack.size()));
         break;
       case Action::kPop:
@@ -339,6 +356,7 @@ TurtleResult interpretTurtle(const Grammar& g, const ModuleString& s, const Turt
         t = stack.back().state;
         strandEnd = stack.back().strandEnd;
         strandDepth = stack.back().strandDepth;
+        strandSegment = stack.back().strandSegment;
         stack.pop_back();
         break;
       case Action::kPolygonBegin: {

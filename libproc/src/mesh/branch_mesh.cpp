@@ -61,17 +61,31 @@ Chains chainsOf(const CurveSet& c) {
   Chains ch;
   ch.next.assign(n, kNone);
   std::vector<std::uint8_t> ok(n);
-  // Segment ends by (position, radius) bits; the first segment ending there wins.
-  std::unordered_map<JointKey, std::uint32_t, JointHash> ends;
-  ends.reserve(n);
   for (std::size_t s = 0; s < n; ++s) {
     ok[s] = usable(c, s);
-    if (!ok[s]) {
-      ++ch.skipped;
-      continue;
-    }
-    ends.emplace(keyOf(c, c.segmentStart[s] + 1), std::uint32_t(s));
+    ch.skipped += !ok[s];
   }
+  // The segment each one may continue: the recorded parent (same radius at
+  // the joint), or else the first segment ending at its start's position and
+  // radius.
+  const bool recorded = c.parents.size() == n;
+  if (!c.parents.empty() && !recorded) throwInternal("CurveSet: ", c.parents.size(), " parents for ", n, " segments");
+  std::unordered_map<JointKey, std::uint32_t, JointHash> ends;
+  if (!recorded) {
+    ends.reserve(n);
+    for (std::size_t s = 0; s < n; ++s)
+      if (ok[s]) ends.emplace(keyOf(c, c.segmentStart[s] + 1), std::uint32_t(s));
+  }
+  auto incoming = [&](std::size_t s) -> std::uint32_t {
+    if (recorded) {
+      const std::uint32_t p = c.parents[s];
+      if (p == CurveSet::kNoParent || p >= n || !ok[p]) return kNone;
+      const std::uint32_t a = c.segmentStart[s], e = c.segmentStart[p] + 1;
+      return c.points[a] == c.points[e] && c.radii[a] == c.radii[e] ? p : kNone;
+    }
+    const auto it = ends.find(keyOf(c, c.segmentStart[s]));
+    return it == ends.end() || it->second == s ? kNone : it->second;
+  };
   auto dir = [&](std::size_t s) {
     const std::uint32_t a = c.segmentStart[s];
     return glm::normalize(dvec3(c.points[a + 1]) - dvec3(c.points[a]));
@@ -80,9 +94,8 @@ Chains chainsOf(const CurveSet& c) {
   std::vector<std::uint8_t> hasPrev(n);
   for (std::size_t s = 0; s < n; ++s) {
     if (!ok[s]) continue;
-    const auto it = ends.find(keyOf(c, c.segmentStart[s]));
-    if (it == ends.end() || it->second == s) continue;
-    const std::uint32_t i = it->second;
+    const std::uint32_t i = incoming(s);
+    if (i == kNone) continue;
     const double d = glm::dot(dir(i), dir(s));
     if (d > best[i]) best[i] = d, ch.next[i] = std::uint32_t(s);
   }

@@ -1,8 +1,9 @@
 // Generalized cylinders around a CurveSet skeleton: the branch meshes of
 // plants.
 //
-// Segments that continue one another form a tube: where a segment ends at
-// the position and radius another starts from, the straightest such
+// Segments that continue one another form a tube: where a segment starts at
+// the end of its parent (CurveSet::parents; without them, of the first
+// segment ending at the same position) with the same radius, the straightest such
 // continuation (turning by less than 100°) carries the tube on; other
 // segments from that point start tubes of their own — the branches, whose
 // open bases sit inside the parent. Each tube has one ring of `sides`

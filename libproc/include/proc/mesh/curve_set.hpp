@@ -19,6 +19,10 @@ struct CurveSet {
   std::vector<float> radii;                  ///< one per point
   std::vector<std::uint32_t> segmentStart;   ///< one per segment
   std::vector<std::uint32_t> materialIds;    ///< empty or one per segment
+  /// Empty or one per segment: the segment whose end this one starts from
+  /// (the turtle knows; a tube may continue it), or kNoParent.
+  std::vector<std::uint32_t> parents;
+  static constexpr std::uint32_t kNoParent = 0xFFFFFFFFu;
 
   std::size_t segmentCount() const { return segmentStart.size(); }
 };

@@ -1,5 +1,6 @@
 // proc lsystem: derive an L-system grammar (and, with the turtle, draw it);
 // `proc lsystem check` lints a grammar.
+#include <algorithm>
 #include <iostream>
 
 #include "common.hpp"
@@ -145,12 +146,17 @@ int runDerive(LsystemOptions& o) {
     const lsystem::TurtleSettings settings = lsystem::TurtleSettings::from(g);
     std::vector<std::string> warnings;
     lsystem::TurtleResult turtle;
-    {
+    const bool interpretation = std::any_of(g.rules.begin(), g.rules.end(), [](const lsystem::Rule& r) {
+      return r.section == lsystem::Section::kInterpretation;
+    });
+    if (interpretation) {
       StageTimer t(&report.stats(), "interpret");
       const lsystem::ModuleString drawn =
           lsystem::interpret(g, result.string, d.seed.value_or(g.seed), &warnings, o.maxModules);
       t.stop();
       turtle = lsystem::interpretTurtle(g, drawn, settings, &report.stats());
+    } else {
+      turtle = lsystem::interpretTurtle(g, result.string, settings, &report.stats());
     }
     for (const std::string& w : warnings) std::cerr << w << "\n";
     for (const std::string& w : turtle.warnings) std::cerr << o.file << ": " << w << "\n";

@@ -145,21 +145,10 @@ int runDerive(LsystemOptions& o) {
   if (!o.mesh.empty() || !o.svg.empty()) {
     const lsystem::TurtleSettings settings = lsystem::TurtleSettings::from(g);
     std::vector<std::string> warnings;
-    lsystem::TurtleResult turtle;
-    const bool interpretation = std::any_of(g.rules.begin(), g.rules.end(), [](const lsystem::Rule& r) {
-      return r.section == lsystem::Section::kInterpretation;
-    });
-    if (interpretation) {
-      StageTimer t(&report.stats(), "interpret");
-      const lsystem::ModuleString drawn =
-          lsystem::interpret(g, result.string, d.seed.value_or(g.seed), &warnings, o.maxModules);
-      t.stop();
-      turtle = lsystem::interpretTurtle(g, drawn, settings, &report.stats());
-    } else {
-      turtle = lsystem::interpretTurtle(g, result.string, settings, &report.stats());
-    }
-    for (const std::string& w : warnings) std::cerr << w << "\n";
-    for (const std::string& w : turtle.warnings) std::cerr << o.file << ": " << w << "\n";
+    lsystem::TurtleResult turtle = lsystem::drawDerivation(g, result.string, settings, d.seed.value_or(g.seed),
+                                                           o.maxModules, &warnings, &report.stats());
+    for (const std::string& w : warnings)
+      std::cerr << (w.rfind(o.file, 0) == 0 ? "" : o.file + ": ") << w << "\n";
     const double turtleSeconds = report.stats().time("turtle");
     if (turtleSeconds > 0) report.stats().setMetric("turtle_modules_per_second", double(result.string.size()) / turtleSeconds, "1/s");
     auto& r = report.results()["turtle"];

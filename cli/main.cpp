@@ -22,6 +22,8 @@ int main(int argc, char** argv) {
   verbs.push_back(proc::cli::registerTerrain(app));
   verbs.push_back(proc::cli::registerNoise(app));
   verbs.push_back(proc::cli::registerLsystem(app));
+  verbs.push_back(proc::cli::registerRender(app));
+  verbs.push_back(proc::cli::registerPreview(app));
 
   try {
     app.parse(argc, argv);

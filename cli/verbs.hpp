@@ -16,5 +16,7 @@ struct Verb {
 Verb registerTerrain(CLI::App& app);
 Verb registerNoise(CLI::App& app);
 Verb registerLsystem(CLI::App& app);
+Verb registerRender(CLI::App& app);
+Verb registerPreview(CLI::App& app);
 
 }  // namespace proc::cli

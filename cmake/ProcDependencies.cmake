@@ -23,6 +23,7 @@ proc_require_package(TinyGLTF libtinygltf-dev)
 proc_require_package(tomlplusplus libtomlplusplus-dev)
 proc_require_package(CLI11 libcli11-dev)
 proc_require_package(hwy libhwy-dev)
+proc_require_package(embree libembree-dev 3)
 proc_require_package(kissfft libkissfft-dev COMPONENTS SHARED)
 
 # Debian's OpenImageIO CMake config lists /usr/include/opencv4, which exists

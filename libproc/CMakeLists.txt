@@ -12,7 +12,7 @@ target_link_libraries(proc
   PUBLIC glm::glm TBB::tbb
   PRIVATE $<BUILD_INTERFACE:proc_warnings> $<BUILD_INTERFACE:proc_fp>
           nlohmann_json::nlohmann_json OpenMeshCore OpenMeshTools TinyGLTF::TinyGLTF
-          PkgConfig::OIIO PkgConfig::OPENEXR kissfft::kissfft-float hwy::hwy)
+          PkgConfig::OIIO PkgConfig::OPENEXR kissfft::kissfft-float hwy::hwy embree)
 target_link_libraries(proc PUBLIC $<BUILD_INTERFACE:proc_sanitize>)
 set_target_properties(proc PROPERTIES POSITION_INDEPENDENT_CODE ON)
 

@@ -1,10 +1,21 @@
 #include "proc/core/format.hpp"
+#include "proc/core/color.hpp"
 
+#include <algorithm>
 #include <charconv>
 #include <cmath>
 #include <cstdio>
 
 namespace proc {
+
+float srgbToLinear(float c) {
+  return c <= 0.04045f ? c / 12.92f : std::pow((c + 0.055f) / 1.055f, 2.4f);
+}
+
+float linearToSrgb(float c) {
+  c = std::clamp(c, 0.0f, 1.0f);
+  return c <= 0.0031308f ? c * 12.92f : 1.055f * std::pow(c, 1.0f / 2.4f) - 0.055f;
+}
 
 std::string shortest(double value) {
   if (std::isnan(value)) return "nan";
@@ -44,6 +55,31 @@ std::string formatSeconds(double seconds) {
     std::snprintf(buffer, sizeof buffer, "%d min %02d s", static_cast<int>(seconds / 60),
                   static_cast<int>(std::fmod(seconds, 60.0)));
   return buffer;
+}
+
+std::size_t editDistance(std::string_view a, std::string_view b) {
+  std::vector<std::size_t> d(b.size() + 1);
+  for (std::size_t j = 0; j <= b.size(); ++j) d[j] = j;
+  for (std::size_t i = 1; i <= a.size(); ++i) {
+    std::size_t prev = d[0];
+    d[0] = i;
+    for (std::size_t j = 1; j <= b.size(); ++j) {
+      const std::size_t cur = d[j];
+      d[j] = std::min({d[j] + 1, d[j - 1] + 1, prev + (a[i - 1] == b[j - 1] ? 0 : 1)});
+      prev = cur;
+    }
+  }
+  return d[b.size()];
+}
+
+std::string didYouMean(std::string_view key, const std::vector<std::string_view>& candidates) {
+  std::string_view best;
+  std::size_t bestDistance = 3;
+  for (std::string_view k : candidates) {
+    const std::size_t dist = editDistance(key, k);
+    if (dist < bestDistance) bestDistance = dist, best = k;
+  }
+  return best.empty() ? "" : cat(" (did you mean '", best, "'?)");
 }
 
 }  // namespace proc

@@ -25,29 +25,9 @@ const char* const kKeys[] = {"axiom",  "iterations",    "n",       "angle",     
                              "homomorphism", "decomposition", "step", "width", "tropism", "elasticity",
                              "sides", "step-scale", "width-scale", "width-factor", "color"};
 
-std::size_t editDistance(const std::string& a, const std::string& b) {
-  std::vector<std::size_t> d(b.size() + 1);
-  for (std::size_t j = 0; j <= b.size(); ++j) d[j] = j;
-  for (std::size_t i = 1; i <= a.size(); ++i) {
-    std::size_t prev = d[0];
-    d[0] = i;
-    for (std::size_t j = 1; j <= b.size(); ++j) {
-      const std::size_t cur = d[j];
-      d[j] = std::min({d[j] + 1, d[j - 1] + 1, prev + (a[i - 1] == b[j - 1] ? 0 : 1)});
-      prev = cur;
-    }
-  }
-  return d[b.size()];
-}
-
 std::string didYouMean(const std::string& key) {
-  std::string best;
-  std::size_t bestDistance = 3;
-  for (const char* k : kKeys) {
-    const std::size_t dist = editDistance(key, k);
-    if (dist < bestDistance) bestDistance = dist, best = k;
-  }
-  return best.empty() ? "" : cat(" (did you mean '", best, "'?)");
+  static const std::vector<std::string_view> keys(std::begin(kKeys), std::end(kKeys));
+  return proc::didYouMean(key, keys);
 }
 
 struct Line {

@@ -1,5 +1,7 @@
 #include "proc/lsystem/plant.hpp"
 
+#include "proc/lsystem/derivation.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <map>
@@ -326,6 +328,24 @@ PlantMesh plantMesh(const TurtleResult& turtle, const TurtleSettings& settings, 
     if (out.tubeTriangles) stats->setMetric("cylinder_error", out.cylinderError, "relative to the radius");
   }
   return out;
+}
+
+TurtleResult drawDerivation(const Grammar& g, const ModuleString& derived, const TurtleSettings& settings,
+                            std::uint64_t seed, std::uint64_t maxModules, std::vector<std::string>* warnings,
+                            Stats* stats) {
+  const bool interpretation = std::any_of(g.rules.begin(), g.rules.end(),
+                                          [](const Rule& r) { return r.section == Section::kInterpretation; });
+  TurtleResult turtle;
+  if (interpretation) {
+    StageTimer t(stats, "interpret");
+    const ModuleString drawn = interpret(g, derived, seed, warnings, maxModules);
+    t.stop();
+    turtle = interpretTurtle(g, drawn, settings, stats);
+  } else {
+    turtle = interpretTurtle(g, derived, settings, stats);
+  }
+  if (warnings) warnings->insert(warnings->end(), turtle.warnings.begin(), turtle.warnings.end());
+  return turtle;
 }
 
 }  // namespace proc::lsystem

@@ -28,14 +28,6 @@ Ramp fromStops(std::initializer_list<std::pair<double, unsigned>> stops) {
 }
 }  // namespace
 
-float srgbToLinear(float c) {
-  return c <= 0.04045f ? c / 12.92f : std::pow((c + 0.055f) / 1.055f, 2.4f);
-}
-float linearToSrgb(float c) {
-  c = std::clamp(c, 0.0f, 1.0f);
-  return c <= 0.0031308f ? c * 12.92f : 1.055f * std::pow(c, 1.0f / 2.4f) - 0.055f;
-}
-
 std::string_view Ramp::names() { return "grey, marble, wood, clouds, granite, terrain, fire"; }
 
 std::optional<Ramp> Ramp::named(std::string_view name) {

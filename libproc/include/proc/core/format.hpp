@@ -6,6 +6,7 @@
 #include <sstream>
 #include <string>
 #include <string_view>
+#include <vector>
 
 namespace proc {
 
@@ -26,5 +27,12 @@ std::string formatBytes(std::uint64_t bytes);
 
 /// Seconds as "12.3 ms", "4.56 s", "2 min 03 s".
 std::string formatSeconds(double seconds);
+
+/// Levenshtein distance between two strings.
+std::size_t editDistance(std::string_view a, std::string_view b);
+
+/// " (did you mean 'x'?)" for the candidate closest to `key` within edit
+/// distance 2, or "" if none is that close.
+std::string didYouMean(std::string_view key, const std::vector<std::string_view>& candidates);
 
 }  // namespace proc

@@ -60,4 +60,11 @@ struct PlantMesh {
 PlantMesh plantMesh(const TurtleResult& turtle, const TurtleSettings& settings, const PlantMeshOptions& options,
                     Stats* stats = nullptr);
 
+/// Draws a derived string: applies the grammar's interpretation rules (if it
+/// has any; stage "interpret") and runs the turtle over the result. Warnings
+/// of both go to `warnings`.
+TurtleResult drawDerivation(const Grammar& g, const ModuleString& derived, const TurtleSettings& settings,
+                            std::uint64_t seed, std::uint64_t maxModules, std::vector<std::string>* warnings,
+                            Stats* stats = nullptr);
+
 }  // namespace proc::lsystem

@@ -7,6 +7,7 @@
 // The same scalar drives height, bump and normal maps (its analytic
 // gradient gives the normals), so a texture and its relief always agree.
 #pragma once
+#include "proc/core/color.hpp"
 
 #include <optional>
 #include <string>
@@ -43,8 +44,8 @@ class Ramp {
   std::vector<Stop> stops_;
 };
 
-float srgbToLinear(float c);
-float linearToSrgb(float c);
+using proc::linearToSrgb;
+using proc::srgbToLinear;
 
 enum class Preset { kMarble, kWood, kClouds, kGranite };
 std::optional<Preset> parsePreset(std::string_view name);

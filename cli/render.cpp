@@ -1,0 +1,204 @@
+// proc render: renders a scene file; proc preview: renders any mesh, height
+// map or grammar with an automatic camera and a sun.
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+#include <iostream>
+#include <sstream>
+
+#include "common.hpp"
+#include "proc/core/color.hpp"
+#include "proc/core/error.hpp"
+#include "proc/core/format.hpp"
+#include "proc/core/parallel.hpp"
+#include "proc/io/atomic_file.hpp"
+#include "proc/io/image.hpp"
+#include "proc/render/renderer.hpp"
+#include "proc/scene/scene.hpp"
+#include "verbs.hpp"
+
+namespace proc::cli {
+
+namespace {
+
+struct RenderOptions {
+  std::string input;
+  std::string output;
+  std::optional<int> spp;
+  std::string size;
+  std::string shading;
+  bool noShadows = false;
+  bool fast = false;
+  std::string aov;
+  std::string saveScene;
+  CommonOptions common;
+};
+
+void addRenderFlags(CLI::App& cmd, RenderOptions& o) {
+  cmd.add_option("-o,--output", o.output, "Image to write: .png (sRGB 8-bit), .exr (linear float), .tif (sRGB 16-bit)")
+      ->required();
+  cmd.add_option("--spp", o.spp, "Samples per pixel, a square (1, 4, 9, 16, …): n×n stratified supersampling");
+  cmd.add_option("--size", o.size, "Image size WIDTHxHEIGHT (e.g. 1920x1080)");
+  cmd.add_option("--shading", o.shading, "Force one shading mode on every material: phong, gouraud or flat");
+  cmd.add_flag("--no-shadows", o.noShadows, "Cast no shadow rays");
+  cmd.add_flag("--fast", o.fast, "LOW BVH build quality: faster build, slower rays (large one-off previews)");
+  cmd.add_option("--aov", o.aov,
+                 "Also write debugging images, comma-separated: depth, normal, id — as OUTPUT-stem.depth.exr etc.");
+  addCommonOptions(cmd, o.common);
+}
+
+std::string aovPath(const std::string& output, const std::string& aov) {
+  const std::filesystem::path p(output);
+  return (p.parent_path() / (p.stem().string() + "." + aov + ".exr")).string();
+}
+
+io::Image colorImage(const render::Frame& f, bool linear) {
+  io::Image img;
+  img.width = f.width, img.height = f.height, img.channels = 3;
+  img.pixels = f.color;
+  if (!linear) {
+    for (float& v : img.pixels) v = linearToSrgb(v);
+    img.colorSpace = "sRGB";
+  }
+  return img;
+}
+
+io::Image aovImage(const render::Frame& f, const std::vector<float>& data, int channels) {
+  io::Image img;
+  img.width = f.width, img.height = f.height, img.channels = channels;
+  img.pixels = data;
+  return img;
+}
+
+int run(scene::SceneDesc desc, RenderOptions& o, const std::string& command) {
+  Timer total;
+  applyCommonOptions(o.common);
+  scene::Overrides ov;
+  ov.spp = o.spp;
+  if (!o.size.empty()) {
+    const auto [w, h] = parseSize(o.size, "--size", 1, 65536);
+    ov.size = std::pair<int, int>(int(w), int(h));
+  }
+  if (!o.shading.empty()) {
+    ov.shading = render::parseShading(o.shading);
+    if (!ov.shading) throw Error(ErrorKind::kUsage, cat("--shading ", o.shading, ": use phong, gouraud or flat"));
+  }
+  ov.noShadows = o.noShadows;
+  ov.fast = o.fast;
+  try {
+    scene::applyOverrides(desc, ov);
+  } catch (const Error& e) {
+    throw Error(ErrorKind::kUsage, e.what());
+  }
+  std::vector<std::string> aovs;
+  {
+    std::stringstream in(o.aov);
+    std::string a;
+    while (std::getline(in, a, ',')) {
+      if (a.empty()) continue;
+      if (a != "depth" && a != "normal" && a != "id")
+        throw Error(ErrorKind::kUsage, cat("--aov ", a, ": use depth, normal or id"));
+      if (std::find(aovs.begin(), aovs.end(), a) == aovs.end()) aovs.push_back(a);
+    }
+  }
+  desc.settings.aovDepth = std::find(aovs.begin(), aovs.end(), "depth") != aovs.end();
+  desc.settings.aovNormal = std::find(aovs.begin(), aovs.end(), "normal") != aovs.end();
+  desc.settings.aovId = std::find(aovs.begin(), aovs.end(), "id") != aovs.end();
+
+  const auto format = io::imageFormatFromPath(o.output);
+  if (format == io::ImageFormat::kRaw16)
+    throw Error(ErrorKind::kUsage, cat(o.output, ": a rendered image has three channels; use .png, .exr or .tif"));
+  std::vector<OutputPlan> plan = {{"image", o.output}};
+  for (const std::string& a : aovs) plan.push_back({a, aovPath(o.output, a)});
+  if (!o.saveScene.empty()) {
+    const std::string ext = std::filesystem::path(o.saveScene).extension().string();
+    if (ext != ".toml") throw Error(ErrorKind::kUsage, cat(o.saveScene, ": --save-scene writes TOML: use a .toml name"));
+    io::checkWritable(o.saveScene);
+  }
+  checkOutputs(plan);
+
+  Report report(command, o.common);
+  auto& p = report.parameters();
+  p["input"] = o.input;
+  p["size"] = {desc.settings.width, desc.settings.height};
+  p["spp"] = desc.settings.spp;
+  p["shadows"] = desc.settings.shadows;
+  p["quality"] = render::buildQualityName(desc.quality);
+  auto progress = makeProgressSink(o.common);
+  Stats& stats = report.stats();
+  render::Scene rs;
+  render::Frame frame;
+  withThreads(o.common.threads, [&] {
+    scene::buildScene(desc, rs, &stats, progress.get());
+    rs.commit(desc.quality, &stats);
+    if (!o.saveScene.empty()) {
+      const render::Bounds b = rs.bounds();
+      io::writeFileAtomic(o.saveScene, scene::saveScene(desc, &b));
+    }
+    const render::Camera camera = scene::resolveCamera(desc, rs.bounds());
+    frame = rs.render(camera, scene::resolveLights(desc), desc.settings, &stats, progress.get());
+  });
+  if (stats.count("nan_samples") > 0)
+    report.note(cat(stats.count("nan_samples"), " samples were not finite and were written as black"));
+  {
+    StageTimer t(&stats, "write image");
+    const bool linear = format == io::ImageFormat::kExr;
+    io::writeImage(o.output, colorImage(frame, linear),
+                   linear ? io::PixelType::kFloat
+                          : (format == io::ImageFormat::kPng ? io::PixelType::kUInt8 : io::PixelType::kUInt16));
+    for (const std::string& a : aovs) {
+      const std::string path = aovPath(o.output, a);
+      if (a == "depth") io::writeImage(path, aovImage(frame, frame.depth, 1), io::PixelType::kFloat);
+      if (a == "normal") io::writeImage(path, aovImage(frame, frame.normal, 3), io::PixelType::kFloat);
+      if (a == "id") io::writeImage(path, aovImage(frame, frame.id, 1), io::PixelType::kFloat);
+    }
+  }
+  report.addOutput("image", o.output, cat(frame.width, "x", frame.height, ", ", desc.settings.spp, " spp"), frame.width,
+                   frame.height);
+  for (const std::string& a : aovs) report.addOutput(a, aovPath(o.output, a), "linear float AOV", frame.width, frame.height);
+  if (!o.saveScene.empty()) report.addOutput("scene", o.saveScene, "resolved scene");
+  auto& r = report.results();
+  r["rays_primary"] = stats.count("rays.primary");
+  r["rays_shadow"] = stats.count("rays.shadow");
+  r["mrays_per_s"] = stats.metric("mrays_per_s");
+  r["bvh_seconds"] = stats.time("bvh");
+  r["render_seconds"] = stats.time("render");
+  report.finish(total.seconds());
+  return 0;
+}
+
+}  // namespace
+
+Verb registerRender(CLI::App& app) {
+  auto o = std::make_shared<RenderOptions>();
+  CLI::App* cmd = app.add_subcommand("render", "Render a scene file (TOML) with the Embree ray caster");
+  cmd->add_option("scene", o->input, "Scene file (.toml); see docs/FORMATS.md")->required();
+  addRenderFlags(*cmd, *o);
+  cmd->add_option("--save-scene", o->saveScene,
+                  "Also write the scene with every default explicit (rendering it gives the same image)");
+  cmd->footer(
+      "Lighting follows OpenGL's fixed-function model (global ambient; per-light ambient, diffuse, specular;\n"
+      "directional, point and spot lights; Phong or Blinn highlights). Stats at the end: BVH build time,\n"
+      "rays by kind, Mrays/s, time per stage; --json for all of it.\n\n"
+      "Examples:\n"
+      "  proc render gallery/terrain.toml -o terrain.png --spp 4\n"
+      "  proc render scene.toml -o s.exr --aov depth,normal,id --size 1920x1080\n"
+      "  proc render scene.toml -o s.png --save-scene resolved.toml");
+  return {cmd, [o] { return run(scene::loadScene(o->input), *o, "proc render"); }};
+}
+
+Verb registerPreview(CLI::App& app) {
+  auto o = std::make_shared<RenderOptions>();
+  CLI::App* cmd = app.add_subcommand("preview", "Render any mesh, height map or grammar with an automatic camera");
+  cmd->add_option("file", o->input, "A mesh (.obj .ply .stl .off .glb), height map (.png .exr .tif .r16) or grammar (.lsys)")
+      ->required();
+  addRenderFlags(*cmd, *o);
+  cmd->footer(
+      "Frames the object's bounding sphere from a three-quarter view under a sun, 960x720, 4 spp.\n\n"
+      "Examples:\n"
+      "  proc preview out/terrain/height.png -o terrain.png\n"
+      "  proc preview grammars/tree.lsys -o tree.png --size 1280x960");
+  return {cmd, [o] { return run(scene::sceneForFile(o->input), *o, "proc preview"); }};
+}
+
+}  // namespace proc::cli

@@ -1,0 +1,12 @@
+// sRGB transfer functions (IEC 61966-2-1), for colours that cross between
+// linear light (where shading and interpolation happen) and display files.
+#pragma once
+
+namespace proc {
+
+/// sRGB-encoded value in [0, 1] → linear light.
+float srgbToLinear(float c);
+/// Linear light → sRGB-encoded value, clamped to [0, 1] first.
+float linearToSrgb(float c);
+
+}  // namespace proc

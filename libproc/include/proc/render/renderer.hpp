@@ -1,0 +1,183 @@
+// The preview renderer: an Embree 3 ray caster with OpenGL's fixed-function
+// lighting model (global ambient; per-light ambient, diffuse and specular;
+// directional, point and spot lights with attenuation; Phong or Blinn
+// highlights), flat / Gouraud / Phong shading, and one shadow ray per
+// shadow-casting light per shaded point.
+//
+// Geometry is handed over as arrays (TriMesh, a height Grid, CurveSet,
+// spheres) with a double-precision world transform. commit() re-centres the
+// whole scene on its bounding-box centre in double before anything becomes
+// float, so a terrain tile at 1e6 m keeps the precision it has near the
+// origin. render() casts rays tile by tile in parallel on the caller's TBB
+// arena; the image depends only on the scene and the settings, never on the
+// thread count.
+#pragma once
+#include <cstdint>
+#include <memory>
+#include <optional>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include <glm/mat4x4.hpp>
+
+#include "proc/core/grid.hpp"
+#include "proc/core/progress.hpp"
+#include "proc/core/stats.hpp"
+#include "proc/core/types.hpp"
+#include "proc/mesh/curve_set.hpp"
+#include "proc/mesh/tri_mesh.hpp"
+
+namespace proc::render {
+
+using glm::dmat4;
+
+enum class Shading { kFlat, kGouraud, kPhong };
+enum class Highlight { kPhong, kBlinn };
+enum class LightType { kDirectional, kPoint, kSpot };
+enum class BuildQuality { kLow, kMedium, kHigh };
+
+std::optional<Shading> parseShading(std::string_view name);
+std::string_view shadingName(Shading s);
+std::optional<Highlight> parseHighlight(std::string_view name);
+std::string_view highlightName(Highlight h);
+std::optional<LightType> parseLightType(std::string_view name);
+std::string_view lightTypeName(LightType t);
+std::optional<BuildQuality> parseBuildQuality(std::string_view name);
+std::string_view buildQualityName(BuildQuality q);
+
+/// OpenGL's material (glMaterial): colours are linear RGB.
+struct Material {
+  vec3 ambient{0.2f, 0.2f, 0.2f};
+  vec3 diffuse{0.8f, 0.8f, 0.8f};
+  vec3 specular{0.0f, 0.0f, 0.0f};
+  vec3 emission{0.0f, 0.0f, 0.0f};
+  float shininess = 0.0f;  ///< 0 … 10000 (OpenGL caps it at 128; we do not)
+  /// Back faces are lit with the normal flipped towards the viewer
+  /// (GL_LIGHT_MODEL_TWO_SIDE). Off: a back face keeps its normal and sees
+  /// only ambient light, as in OpenGL's default.
+  bool twoSided = true;
+  /// Per-material shading mode; unset: the render's Settings::shading.
+  std::optional<Shading> shading;
+  /// Multiply ambient and diffuse by the mesh's per-vertex colours, if any.
+  bool vertexColors = true;
+};
+
+/// OpenGL's light (glLight). Positions and directions are world coordinates.
+struct Light {
+  LightType type = LightType::kDirectional;
+  /// kDirectional: the direction the light travels (OpenGL's position with
+  /// w = 0 is its negation). kSpot: the spot axis.
+  dvec3 direction{0.0, -1.0, 0.0};
+  dvec3 position{0.0, 0.0, 0.0};  ///< kPoint, kSpot
+  vec3 ambient{0.0f, 0.0f, 0.0f};
+  vec3 diffuse{1.0f, 1.0f, 1.0f};
+  vec3 specular{1.0f, 1.0f, 1.0f};
+  /// Attenuation 1 / (constant + linear·d + quadratic·d²) (point and spot).
+  double constant = 1.0, linear = 0.0, quadratic = 0.0;
+  double cutoff = 180.0;  ///< spot half-angle in degrees, 0 … 90, or 180 (= point light)
+  double exponent = 0.0;  ///< spot exponent, 0 … 128
+  bool shadows = true;    ///< casts shadows
+};
+
+struct Camera {
+  bool orthographic = false;
+  dvec3 position{0.0, 0.0, 5.0};
+  dvec3 lookAt{0.0, 0.0, 0.0};
+  dvec3 up{0.0, 1.0, 0.0};
+  double fov = 40.0;    ///< vertical field of view in degrees (perspective)
+  double height = 2.0;  ///< height of the view in world units (orthographic)
+};
+
+struct Settings {
+  int width = 640;
+  int height = 480;
+  int spp = 1;  ///< samples per pixel: a square n², stratified n × n
+  Shading shading = Shading::kPhong;  ///< for materials that set none
+  bool forceShading = false;          ///< use `shading` even where a material sets one
+  Highlight highlight = Highlight::kPhong;
+  bool shadows = true;
+  vec3 globalAmbient{0.2f, 0.2f, 0.2f};  ///< GL_LIGHT_MODEL_AMBIENT
+  vec3 background{0.0f, 0.0f, 0.0f};
+  bool aovDepth = false, aovNormal = false, aovId = false;
+  /// 4×4 ray packets for primary rays (false: one ray at a time; same image).
+  bool packets = true;
+  /// Fix the shadow terminator of smooth normals on coarse meshes
+  /// (Hanika 2021: shadow rays start from the interpolated tangent planes).
+  bool terminatorFix = true;
+};
+
+/// Throws Error(kInput) naming the first bad value.
+void validate(const Settings& settings);
+void validate(const Light& light);
+void validate(const Material& material);
+void validate(const Camera& camera);
+
+/// A rendered image and the AOVs asked for; all linear float, row-major,
+/// row 0 at the top.
+struct Frame {
+  int width = 0, height = 0;
+  std::vector<float> color;   ///< RGB
+  std::vector<float> depth;   ///< distance along the ray; +inf where nothing is hit
+  std::vector<float> normal;  ///< XYZ shading normal (world), 0 where nothing is hit
+  std::vector<float> id;      ///< object id, −1 where nothing is hit
+};
+
+/// Axis-aligned world bounds.
+struct Bounds {
+  dvec3 lo{0.0}, hi{0.0};
+  bool empty = true;
+};
+
+class Scene {
+ public:
+  Scene();
+  ~Scene();
+  Scene(const Scene&) = delete;
+  Scene& operator=(const Scene&) = delete;
+
+  /// A triangle mesh; `materials` indexed by mesh.materialIds (a mesh without
+  /// them uses materials[0]; empty: one default material). Missing normals
+  /// are computed; NaN or zero ones fall back to the face normal (counted).
+  /// Returns the object id.
+  int addMesh(mesh::TriMesh mesh, const dmat4& transform, std::vector<Material> materials = {});
+  /// A height field as an Embree GRID: sample (x, y) at local
+  /// (x·s, h·heightScale, y·s) + the grid's origin (X, Z), s its cell spacing.
+  int addHeightfield(Grid<float> heights, double heightScale, const dmat4& transform, Material material);
+  /// Round linear curves; materials by curves.materialIds as for meshes.
+  int addCurves(mesh::CurveSet curves, const dmat4& transform, std::vector<Material> materials = {});
+  /// Spheres (centre xyz, radius w), exact (Embree sphere points).
+  int addSpheres(std::vector<glm::dvec4> spheres, const dmat4& transform, Material material);
+
+  int objectCount() const;
+  /// World bounds of everything added.
+  Bounds bounds() const;
+  /// Builds the BVH. Stats: time "bvh", counts "triangles", "grid_quads",
+  /// "curve_segments", "spheres", "invalid_normals".
+  void commit(BuildQuality quality = BuildQuality::kMedium, Stats* stats = nullptr);
+
+  /// Renders. Stats: time "render", counts "rays.primary", "rays.shadow",
+  /// "pixels", "nan_samples" (replaced by 0), metric "mrays_per_s" and, for
+  /// spp > 1, "aa_standard_error" (RMS over pixels of the standard error of
+  /// each pixel's mean luminance: the convergence of the estimate).
+  Frame render(const Camera& camera, const std::vector<Light>& lights, const Settings& settings,
+               Stats* stats = nullptr, ProgressSink* progress = nullptr) const;
+
+  struct Impl;
+
+ private:
+  std::unique_ptr<Impl> impl_;
+};
+
+/// A camera that frames a bounding box: looks at its centre from a
+/// three-quarter view (azimuth 35° from +Z towards +X, elevation 25°) far
+/// enough for the bounding sphere to fit the vertical fov with a margin.
+Camera frameBounds(const Bounds& bounds, double aspect, double fov = 35.0);
+/// The sun for frameBounds: from behind the viewer's left shoulder, high.
+Light defaultSun();
+
+/// World transform from translation, rotation (XYZ Euler degrees, applied X
+/// first) and per-axis scale.
+dmat4 makeTransform(const dvec3& translate, const dvec3& rotateDegrees, const dvec3& scale);
+
+}  // namespace proc::render

@@ -142,14 +142,22 @@ Camera frameBounds(const Bounds& b, double aspect, double fov) {
   Camera c;
   c.fov = fov;
   const dvec3 centre = b.empty ? dvec3(0) : 0.5 * (b.lo + b.hi);
-  double radius = b.empty ? 1.0 : 0.5 * glm::length(b.hi - b.lo);
-  if (!(radius > 0)) radius = 1.0;
+  dvec3 half = b.empty ? dvec3(1) : 0.5 * (b.hi - b.lo);
+  if (!(glm::length(half) > 0)) half = dvec3(1);
   const double az = glm::radians(35.0), el = glm::radians(25.0);
-  const dvec3 dir(std::sin(az) * std::cos(el), std::sin(el), std::cos(az) * std::cos(el));
-  const double half = glm::radians(fov) / 2;
-  const double halfH = std::atan(std::tan(half) * std::min(aspect, 1.0));
-  const double dist = radius / std::sin(halfH) * 1.05;
-  c.position = centre + dir * dist;
+  const dvec3 w(std::sin(az) * std::cos(el), std::sin(el), std::cos(az) * std::cos(el));  // towards the camera
+  const dvec3 u = glm::normalize(glm::cross(c.up, w)), v = glm::cross(w, u);
+  const double tanH = std::tan(glm::radians(fov) / 2), tanW = tanH * aspect;
+  // The nearest distance at which every corner of the box projects inside
+  // the frame, plus a 5% margin.
+  double dist = 0;
+  for (int k = 0; k < 8; ++k) {
+    const dvec3 p((k & 1) ? half.x : -half.x, (k & 2) ? half.y : -half.y, (k & 4) ? half.z : -half.z);
+    const double z = glm::dot(p, w);
+    dist = std::max({dist, z + std::abs(glm::dot(p, u)) / tanW, z + std::abs(glm::dot(p, v)) / tanH});
+  }
+  dist = std::max(dist * 1.05, 1e-3 * glm::length(half));
+  c.position = centre + w * dist;
   c.lookAt = centre;
   return c;
 }
@@ -665,7 +673,11 @@ vec3 light(const Ctx& ctx, const vec3& p, const vec3& n, const vec3& v, const Ma
     if (ndl > 0.0f) {
       bool visible = true;
       if (L.shadows) {
-        const vec3 off = offsetRay(shadowFrom, glm::dot(ng, l) >= 0 ? ng : -ng);
+        // Always to the lit side of the geometric normal (ng is oriented with
+        // the shading normal, and ndl > 0 here): in the terminator region,
+        // where the facet faces away but the smooth normal does not, an offset
+        // towards the light would start the ray inside the surface.
+        const vec3 off = offsetRay(shadowFrom, ng);
         const float tfar = std::isinf(dist) ? dist : glm::length(L.pos - off) * (1.0f - 1.0f / 65536.0f);
         visible = !occluded(ctx, off, l, tfar, k);
       }

@@ -4,7 +4,9 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <cstdio>
 #include <limits>
+#include <map>
 #include <sstream>
 
 #include <toml++/toml.h>
@@ -48,8 +50,15 @@ class Parser {
   explicit Parser(std::string path) : path_(std::move(path)) {}
 
   std::string where(const toml::source_region& s) const {
-    return cat(path_, ":", s.begin.line, ":", s.begin.column);
+    int column = int(s.begin.column);
+    if (columns_) {
+      const auto it = columns_->find(int(s.begin.line));
+      if (it != columns_->end() && column >= 1 && std::size_t(column) <= it->second.size())
+        column = it->second[std::size_t(column) - 1];
+    }
+    return cat(path_, ":", s.begin.line, ":", column);
   }
+  void setColumns(const std::map<int, std::vector<int>>* columns) { columns_ = columns; }
   template <class... A>
   [[noreturn]] void fail(const toml::source_region& s, const A&... a) const {
     throwInput(where(s), ": ", a...);
@@ -137,6 +146,7 @@ class Parser {
 
  private:
   std::string path_;
+  const std::map<int, std::vector<int>>* columns_ = nullptr;
 };
 
 void parseRender(const Parser& P, const toml::table& t, SceneDesc& s) {
@@ -355,16 +365,110 @@ void parseObject(const Parser& P, const std::string& name, const toml::table& t,
   s.objects.push_back(std::move(o));
 }
 
+// toml++ 3.3 reaches __builtin_unreachable on some non-ASCII code points
+// (found by fuzz_scene), so toml++ only ever sees ASCII: non-ASCII characters
+// in basic strings become \u escapes, in comments '?'; elsewhere (TOML allows
+// them nowhere else) and in literal strings they are refused with their
+// position. `columns` maps each changed line's columns back to the original.
+struct AsciiText {
+  std::string text;
+  std::map<int, std::vector<int>> columns;  // line → original column of each new column
+};
+
+AsciiText toAscii(std::string_view t, const std::string& path) {
+  AsciiText out;
+  out.text.reserve(t.size());
+  int line = 1, col = 1;
+  std::vector<int> map;  // for the current line
+  bool changed = false;
+  enum { kCode, kComment, kBasic, kLiteral, kMultiBasic, kMultiLiteral } state = kCode;
+  auto emit = [&](std::string_view s, int origCol) {
+    out.text += s;
+    for (std::size_t k = 0; k < s.size(); ++k) map.push_back(origCol);
+  };
+  for (std::size_t i = 0; i < t.size();) {
+    const unsigned char c = static_cast<unsigned char>(t[i]);
+    const auto starts = [&](std::string_view s) { return t.substr(i, s.size()) == s; };
+    if (c == '\n') {
+      if (changed) out.columns[line] = map;
+      map.clear(), changed = false;
+      out.text += '\n';
+      ++line, col = 1, ++i;
+      if (state == kComment || state == kBasic || state == kLiteral) state = kCode;
+      continue;
+    }
+    if (c >= 0x80) {
+      // Decode one UTF-8 sequence.
+      const int len = c >= 0xF0 ? 4 : c >= 0xE0 ? 3 : c >= 0xC0 ? 2 : 0;
+      std::uint32_t cp = len == 4 ? c & 7u : len == 3 ? c & 15u : c & 31u;
+      bool ok = len > 0 && i + std::size_t(len) <= t.size();
+      for (int k = 1; ok && k < len; ++k) {
+        const unsigned char d = static_cast<unsigned char>(t[i + std::size_t(k)]);
+        ok = (d & 0xC0) == 0x80;
+        cp = (cp << 6) | (d & 63u);
+      }
+      ok = ok && cp <= 0x10FFFF && !(cp >= 0xD800 && cp <= 0xDFFF) &&
+           cp >= (len == 2 ? 0x80u : len == 3 ? 0x800u : 0x10000u);
+      if (!ok) throwInput(path, ":", line, ":", col, ": invalid UTF-8");
+      if (state == kBasic || state == kMultiBasic) {
+        char buf[16];
+        std::snprintf(buf, sizeof buf, cp > 0xFFFF ? "\\U%08X" : "\\u%04X", unsigned(cp));
+        emit(buf, col);
+      } else if (state == kComment) {
+        emit("?", col);
+      } else if (state == kCode) {
+        throwInput(path, ":", line, ":", col,
+                   ": unexpected non-ASCII character (allowed only in strings and comments; quote the key)");
+      } else {
+        throwInput(path, ":", line, ":", col, ": non-ASCII characters are not supported in 'literal' strings: use a \"basic\" string");
+      }
+      changed = true;
+      i += std::size_t(len), ++col;
+      continue;
+    }
+    std::size_t take = 1;
+    switch (state) {
+      case kCode:
+        if (c == '#') state = kComment;
+        else if (starts("\"\"\"")) state = kMultiBasic, take = 3;
+        else if (starts("'''")) state = kMultiLiteral, take = 3;
+        else if (c == '"') state = kBasic;
+        else if (c == '\'') state = kLiteral;
+        break;
+      case kComment: break;
+      case kBasic:
+      case kMultiBasic:
+        if (c == '\\' && i + 1 < t.size() && static_cast<unsigned char>(t[i + 1]) >= 0x80)
+          throwInput(path, ":", line, ":", col, ": invalid escape sequence in a string");
+        if (c == '\\' && i + 1 < t.size() && t[i + 1] != '\n') take = 2;
+        else if (state == kBasic && c == '"') state = kCode;
+        else if (state == kMultiBasic && starts("\"\"\"")) state = kCode, take = 3;
+        break;
+      case kLiteral:
+        if (c == '\'') state = kCode;
+        break;
+      case kMultiLiteral:
+        if (starts("'''")) state = kCode, take = 3;
+        break;
+    }
+    for (std::size_t k = 0; k < take && i < t.size() && t[i] != '\n'; ++k, ++i, ++col) emit(t.substr(i, 1), col);
+  }
+  if (changed) out.columns[line] = map;
+  return out;
+}
+
 }  // namespace
 
 SceneDesc parseScene(std::string_view text, const std::string& path) {
   SceneDesc s;
   s.path = path;
   s.dir = std::filesystem::path(path).parent_path().string();
-  const Parser P(path);
+  Parser P(path);
+  const AsciiText ascii = toAscii(text, path);
+  P.setColumns(&ascii.columns);
   toml::table root;
   try {
-    root = toml::parse(text, path);
+    root = toml::parse(ascii.text, path);
   } catch (const toml::parse_error& e) {
     throwInput(P.where(e.source()), ": ", e.description());
   }

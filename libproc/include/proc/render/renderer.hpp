@@ -170,8 +170,8 @@ class Scene {
 };
 
 /// A camera that frames a bounding box: looks at its centre from a
-/// three-quarter view (azimuth 35° from +Z towards +X, elevation 25°) far
-/// enough for the bounding sphere to fit the vertical fov with a margin.
+/// three-quarter view (azimuth 35° from +Z towards +X, elevation 25°) from
+/// the nearest distance at which all eight corners fit the frame (+5%).
 Camera frameBounds(const Bounds& bounds, double aspect, double fov = 35.0);
 /// The sun for frameBounds: from behind the viewer's left shoulder, high.
 Light defaultSun();

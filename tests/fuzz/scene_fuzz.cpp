@@ -1,0 +1,28 @@
+// libFuzzer target for the scene loader: any text either parses or throws
+// proc::Error; a scene that parses saves to TOML that parses again and saves
+// to the same text (the --save-scene round trip). Nothing may crash or hang.
+#include <cstddef>
+#include <cstdint>
+#include <cstdlib>
+#include <string>
+
+#include "proc/core/error.hpp"
+#include "proc/scene/scene.hpp"
+
+extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
+  const std::string text(reinterpret_cast<const char*>(data), size);
+  proc::scene::SceneDesc scene;
+  try {
+    scene = proc::scene::parseScene(text, "fuzz.toml");
+  } catch (const proc::Error&) {
+    return 0;
+  }
+  const std::string saved = proc::scene::saveScene(scene);
+  try {
+    const proc::scene::SceneDesc again = proc::scene::parseScene(saved, "fuzz.toml");
+    if (proc::scene::saveScene(again) != saved) std::abort();
+  } catch (const proc::Error&) {
+    std::abort();  // what we write must read back
+  }
+  return 0;
+}

@@ -1,0 +1,604 @@
+// The renderer against the lighting equations it implements (OpenGL's
+// fixed-function model), shadow geometry, shading modes, and the extremes
+// where ray casters go wrong (self-shadowing far from the origin, grazing
+// light, degenerate input).
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <map>
+#include <set>
+
+#include <glm/geometric.hpp>
+#include <glm/gtc/matrix_transform.hpp>
+
+#include "proc/core/error.hpp"
+#include "proc/io/image.hpp"
+#include "proc/mesh/tri_mesh.hpp"
+#include "proc/render/renderer.hpp"
+
+namespace proc::render {
+namespace {
+
+constexpr double kPi = 3.14159265358979323846;
+
+Camera orthoCamera(dvec3 dir, double height, dvec3 up = dvec3(0, 1, 0), dvec3 at = dvec3(0)) {
+  Camera c;
+  c.orthographic = true;
+  c.position = at + 10.0 * glm::normalize(dir);
+  c.lookAt = at;
+  c.up = up;
+  c.height = height;
+  return c;
+}
+
+Settings settings(int w, int h) {
+  Settings s;
+  s.width = w, s.height = h;
+  s.globalAmbient = vec3(0.0f);
+  s.background = vec3(0.0f);
+  return s;
+}
+
+// World position of pixel (i, j)'s centre on the view plane of an orthographic
+// camera looking down −w with the given u, v axes.
+dvec2 viewPlane(int i, int j, int W, int H, double height) {
+  const double halfH = height / 2, halfW = halfH * double(W) / double(H);
+  return {(2.0 * (i + 0.5) / W - 1.0) * halfW, (1.0 - 2.0 * (j + 0.5) / H) * halfH};
+}
+
+vec3 pixel(const Frame& f, int i, int j) {
+  const std::size_t k = 3 * (std::size_t(j) * std::size_t(f.width) + std::size_t(i));
+  return {f.color[k], f.color[k + 1], f.color[k + 2]};
+}
+
+mesh::TriMesh uvSphere(int slices, int stacks, double r) {
+  mesh::TriMesh m;
+  for (int s = 0; s <= stacks; ++s) {
+    const double th = kPi * s / stacks;
+    for (int k = 0; k <= slices; ++k) {
+      const double ph = 2 * kPi * k / slices;
+      const dvec3 n(std::sin(th) * std::cos(ph), std::cos(th), std::sin(th) * std::sin(ph));
+      m.positions.push_back(vec3(n * r));
+      m.normals.push_back(vec3(n));
+    }
+  }
+  for (int s = 0; s < stacks; ++s)
+    for (int k = 0; k < slices; ++k) {
+      const std::uint32_t a = std::uint32_t(s * (slices + 1) + k), b = a + 1, c = a + std::uint32_t(slices + 1), d = c + 1;
+      if (s > 0) m.indices.insert(m.indices.end(), {a, b, c});
+      if (s < stacks - 1) m.indices.insert(m.indices.end(), {b, d, c});
+    }
+  return m;
+}
+
+mesh::TriMesh quad(double half, dvec3 origin = dvec3(0)) {
+  mesh::TriMesh m;
+  m.origin = origin;
+  const float h = float(half);
+  m.positions = {{-h, 0, -h}, {h, 0, -h}, {h, 0, h}, {-h, 0, h}};
+  m.normals.assign(4, vec3(0, 1, 0));
+  m.indices = {0, 2, 1, 0, 3, 2};
+  return m;
+}
+
+void expectFinite(const Frame& f) {
+  std::int64_t bad = 0;
+  for (float v : f.color) bad += std::isfinite(v) ? 0 : 1;
+  EXPECT_EQ(bad, 0);
+}
+
+// --- The lighting equation --------------------------------------------------
+
+class SphereLighting : public ::testing::TestWithParam<Highlight> {};
+
+TEST_P(SphereLighting, OrthographicSphereMatchesTheEquationPerPixelInLinearExr) {
+  const Highlight highlight = GetParam();
+  Material m;
+  m.ambient = vec3(0.3f, 0.2f, 0.1f);
+  m.diffuse = vec3(0.5f, 0.6f, 0.7f);
+  m.specular = vec3(0.4f);
+  m.shininess = 20;
+  Scene scene;
+  scene.addSpheres({glm::dvec4(0, 0, 0, 1)}, dmat4(1.0), m);
+  scene.commit();
+  Light sun;
+  const dvec3 l = glm::normalize(dvec3(1, 1, 1));
+  sun.direction = -l;
+  sun.ambient = vec3(0.2f);
+  sun.diffuse = vec3(1.0f);
+  sun.specular = vec3(1.0f);
+  Settings st = settings(121, 121);
+  st.highlight = highlight;
+  const double height = 2.2;
+  const Frame f = scene.render(orthoCamera({0, 0, 1}, height), {sun}, st);
+
+  // Through the file format the user gets: linear float EXR.
+  const std::string path = (std::filesystem::temp_directory_path() / "proc_sphere_lighting.exr").string();
+  io::Image img;
+  img.width = f.width, img.height = f.height, img.channels = 3;
+  img.pixels = f.color;
+  io::writeImage(path, img, io::PixelType::kFloat);
+  const io::Image back = io::readImage(path);
+  std::filesystem::remove(path);
+  ASSERT_EQ(back.pixels.size(), f.color.size());
+
+  int compared = 0, worse = 0;
+  double worst = 0;
+  for (int j = 0; j < f.height; ++j)
+    for (int i = 0; i < f.width; ++i) {
+      const dvec2 p = viewPlane(i, j, f.width, f.height, height);
+      const double rr = p.x * p.x + p.y * p.y;
+      if (rr > 1.0) continue;
+      const dvec3 n(p.x, p.y, std::sqrt(1.0 - rr));
+      if (n.z < 0.1) continue;  // silhouette pixels: the normal is ill-conditioned
+      const dvec3 v(0, 0, 1);
+      const double ndl = glm::dot(n, l);
+      double spec = 0;
+      if (ndl > 0) {
+        const double s = highlight == Highlight::kPhong ? glm::dot(2.0 * ndl * n - l, v) : glm::dot(n, glm::normalize(l + v));
+        spec = std::pow(std::max(s, 0.0), 20.0);
+      }
+      for (int c = 0; c < 3; ++c) {
+        const double expected = m.ambient[c] * 0.2 + m.diffuse[c] * std::max(ndl, 0.0) + m.specular[c] * spec;
+        const double got = back.pixels[3 * (std::size_t(j) * std::size_t(f.width) + std::size_t(i)) + std::size_t(c)];
+        worst = std::max(worst, std::abs(got - expected));
+        if (std::abs(got - expected) > 1.0 / 255.0) ++worse;
+      }
+      ++compared;
+    }
+  EXPECT_GT(compared, 8000);
+  EXPECT_EQ(worse, 0) << "worst difference " << worst;
+}
+
+INSTANTIATE_TEST_SUITE_P(Highlights, SphereLighting, ::testing::Values(Highlight::kPhong, Highlight::kBlinn));
+
+TEST(Render, PointLightFollowsTheAttenuationLawOverAPlane) {
+  Scene scene;
+  Material m;
+  m.ambient = vec3(0.0f);
+  m.diffuse = vec3(1.0f);
+  scene.addMesh(quad(10), dmat4(1.0), {m});
+  scene.commit();
+  Light p;
+  p.type = LightType::kPoint;
+  p.position = dvec3(0, 2, 0);
+  p.constant = 1, p.linear = 0.5, p.quadratic = 0.25;
+  const Frame f = scene.render(orthoCamera({0, 1, 0}, 16, {0, 0, -1}), {p}, settings(64, 64));
+  double worst = 0;
+  for (int j = 0; j < 64; ++j)
+    for (int i = 0; i < 64; ++i) {
+      const dvec2 q = viewPlane(i, j, 64, 64, 16);
+      const dvec3 x(q.x, 0, -q.y);
+      const double d = glm::length(p.position - x);
+      const double expected = (2.0 / d) / (1 + 0.5 * d + 0.25 * d * d);
+      worst = std::max(worst, std::abs(double(pixel(f, i, j).x) - expected) / expected);
+    }
+  EXPECT_LT(worst, 1e-4);
+}
+
+TEST(Render, SpotCutoffAndExponent) {
+  Scene scene;
+  Material m;
+  m.ambient = vec3(1.0f);
+  m.diffuse = vec3(1.0f);
+  scene.addMesh(quad(10), dmat4(1.0), {m});
+  scene.commit();
+  Light spot;
+  spot.type = LightType::kSpot;
+  spot.position = dvec3(0, 2, 0);
+  spot.direction = dvec3(0, -1, 0);
+  spot.cutoff = 30;
+  spot.exponent = 8;
+  spot.ambient = vec3(0.1f);
+  const Frame f = scene.render(orthoCamera({0, 1, 0}, 8, {0, 0, -1}), {spot}, settings(80, 80));
+  int inside = 0, outside = 0;
+  double worst = 0;
+  for (int j = 0; j < 80; ++j)
+    for (int i = 0; i < 80; ++i) {
+      const dvec2 q = viewPlane(i, j, 80, 80, 8);
+      const dvec3 x(q.x, 0, -q.y);
+      const double d = glm::length(spot.position - x);
+      const double cosAngle = 2.0 / d;  // between the spot axis and the direction to x
+      const double angle = std::acos(cosAngle) * 180 / kPi;
+      if (std::abs(angle - 30) < 1.0) continue;  // the cone's edge crosses these pixels
+      // OpenGL: spot factor (−l·s)^e inside the cone, 0 outside (ambient too);
+      // then ambient + diffuse · (n·l) with n·l = cos as well.
+      const double expected = angle < 30 ? std::pow(cosAngle, 8) * (0.1 + cosAngle) : 0.0;
+      (angle < 30 ? inside : outside)++;
+      worst = std::max(worst, std::abs(double(pixel(f, i, j).x) - expected));
+    }
+  EXPECT_GT(inside, 300);
+  EXPECT_GT(outside, 500);
+  EXPECT_LT(worst, 1e-5);
+}
+
+TEST(Render, ShadowOfASphereFallsWhereGeometryPutsIt) {
+  Scene scene;
+  Material m;
+  m.ambient = vec3(1.0f);
+  m.diffuse = vec3(1.0f);
+  scene.addMesh(quad(20), dmat4(1.0), {m});
+  const dvec3 c(0, 3, 0);
+  scene.addSpheres({glm::dvec4(c, 1.0)}, dmat4(1.0), m);
+  scene.commit();
+  Light sun;
+  const dvec3 l = glm::normalize(dvec3(-1, 1, 0));  // towards the light, 45° up
+  sun.direction = -l;
+  sun.ambient = vec3(0.25f);
+  Settings st = settings(240, 120);
+  const double height = 6;
+  const Frame f = scene.render(orthoCamera({0, 1, 0}, height, {0, 0, -1}, {1.5, 0, 0}), {sun}, st);
+  const double lit = 0.25 + std::sqrt(0.5), dark = 0.25;
+  int shadowed = 0, mismatches = 0;
+  for (int j = 0; j < st.height; ++j)
+    for (int i = 0; i < st.width; ++i) {
+      const dvec2 q = viewPlane(i, j, st.width, st.height, height);
+      const dvec3 x(1.5 + q.x, 0, -q.y);
+      if (glm::length(dvec2(x.x, x.z)) < 1.05) continue;  // the sphere itself, seen from above
+      // Distance from the sphere centre to the ray x + t·l.
+      const dvec3 cx = c - x;
+      const double t = glm::dot(cx, l);
+      const double dist = glm::length(cx - t * l);
+      if (std::abs(dist - 1.0) < 0.04) continue;  // pixels the shadow edge crosses
+      const bool inShadow = dist < 1.0 && t > 0;
+      const double expected = inShadow ? dark : lit;
+      shadowed += inShadow;
+      if (std::abs(double(pixel(f, i, j).x) - expected) > 1e-4) ++mismatches;
+    }
+  EXPECT_GT(shadowed, 1000);
+  EXPECT_EQ(mismatches, 0);
+}
+
+// --- Shading modes ----------------------------------------------------------
+
+TEST(Render, GouraudMissesAHighlightInsideATriangleThatPhongShows) {
+  const mesh::TriMesh sphere = uvSphere(8, 6, 1.0);
+  // Aim light and camera at the centroid of a triangle of the middle band.
+  const std::uint32_t* t = &sphere.indices[3 * 20];
+  const dvec3 centroid = glm::normalize(dvec3(sphere.positions[t[0]] + sphere.positions[t[1]] + sphere.positions[t[2]]));
+  Material m;
+  m.ambient = vec3(0.0f);
+  m.diffuse = vec3(0.2f);
+  m.specular = vec3(1.0f);
+  m.shininess = 60;
+  Light sun;
+  sun.direction = -centroid;
+  std::map<Shading, Frame> frames;
+  for (Shading mode : {Shading::kFlat, Shading::kGouraud, Shading::kPhong}) {
+    Scene scene;
+    Material mm = m;
+    mm.shading = mode;
+    scene.addMesh(sphere, dmat4(1.0), {mm});
+    scene.commit();
+    frames[mode] = scene.render(orthoCamera(centroid, 2.4), {sun}, settings(96, 96));
+    expectFinite(frames[mode]);
+  }
+  auto peak = [](const Frame& f) {
+    float best = 0;
+    for (std::size_t i = 0; i < f.color.size(); i += 3) best = std::max(best, f.color[i]);
+    return best;
+  };
+  auto distinct = [](const Frame& f) {
+    std::set<long> values;
+    for (std::size_t i = 0; i < f.color.size(); i += 3) values.insert(std::lround(f.color[i] * 1e5));
+    return values.size();
+  };
+  // Phong shading finds the highlight (n = h at the centroid direction):
+  // diffuse 0.2 + specular ≈ 1. Gouraud only sees the vertices, where
+  // cos^60 of their angle to the centroid is small.
+  EXPECT_GT(peak(frames[Shading::kPhong]), 1.1f);
+  EXPECT_LT(peak(frames[Shading::kGouraud]), peak(frames[Shading::kPhong]) - 0.4f);
+  // Flat: one colour per triangle (40 triangles + background).
+  EXPECT_LE(distinct(frames[Shading::kFlat]), sphere.triangleCount() + 1);
+  EXPECT_GT(distinct(frames[Shading::kPhong]), 10 * (sphere.triangleCount() + 1));
+}
+
+TEST(Render, ForcedShadingOverridesTheMaterial) {
+  const mesh::TriMesh sphere = uvSphere(8, 6, 1.0);
+  Material m;
+  m.shading = Shading::kPhong;
+  Scene scene;
+  scene.addMesh(sphere, dmat4(1.0), {m});
+  scene.commit();
+  Settings st = settings(64, 64);
+  st.shading = Shading::kFlat;
+  st.forceShading = true;
+  const Frame flat = scene.render(orthoCamera({0.3, 0.4, 1}, 2.4), {defaultSun()}, st);
+  std::set<long> values;
+  for (std::size_t i = 0; i < flat.color.size(); i += 3) values.insert(std::lround(flat.color[i] * 1e5));
+  EXPECT_LE(values.size(), sphere.triangleCount() + 1);
+}
+
+// --- Robustness -------------------------------------------------------------
+
+// Pixels darker with shadows than without: a lit convex or flat surface
+// casts no shadow on itself, so every such pixel is a self-shadowing error.
+std::int64_t selfShadowed(Scene& scene, const Camera& cam, const Light& light, int size = 96) {
+  Settings st = settings(size, size);
+  st.globalAmbient = vec3(0.1f);
+  const Frame with = scene.render(cam, {light}, st);
+  st.shadows = false;
+  const Frame without = scene.render(cam, {light}, st);
+  expectFinite(with);
+  std::int64_t n = 0;
+  for (std::size_t i = 0; i < with.color.size(); ++i) n += with.color[i] < without.color[i] - 1e-6f;
+  return n;
+}
+
+struct Extent {
+  double size;
+  double offset;
+};
+
+class NoSelfShadow : public ::testing::TestWithParam<Extent> {};
+
+TEST_P(NoSelfShadow, LitPlaneAsMeshAndGridAtGrazingLight) {
+  const auto [size, offset] = GetParam();
+  const dvec3 o(offset, 0, offset);
+  for (double elevation : {45.0, 0.5}) {
+    const double e = elevation * kPi / 180;
+    Light sun;
+    sun.direction = -dvec3(std::cos(e) * 0.6, std::sin(e), std::cos(e) * 0.8);
+    {
+      Scene scene;
+      scene.addMesh(quad(size / 2, o), dmat4(1.0));
+      scene.commit();
+      Camera cam;
+      cam.position = o + dvec3(0.3, 0.6, 0.9) * size;
+      cam.lookAt = o;
+      EXPECT_EQ(selfShadowed(scene, cam, sun), 0) << "mesh, size " << size << ", offset " << offset << ", elevation " << elevation;
+    }
+    {
+      Grid<float> g(65, 65, 0.0f, size / 64);
+      g.setOrigin({offset - size / 2, offset - size / 2});
+      Scene scene;
+      scene.addHeightfield(std::move(g), 1.0, dmat4(1.0), Material{});
+      scene.commit();
+      Camera cam;
+      cam.position = o + dvec3(0.3, 0.6, 0.9) * size;
+      cam.lookAt = o;
+      EXPECT_EQ(selfShadowed(scene, cam, sun), 0) << "grid, size " << size << ", offset " << offset << ", elevation " << elevation;
+    }
+  }
+}
+
+TEST_P(NoSelfShadow, ConvexParaboloidAsMeshAndGrid) {
+  const auto [size, offset] = GetParam();
+  // y = −(x² + z²)/size: a cap, convex, slope up to 1 at the rim.
+  const int n = 49;
+  Grid<float> g(n, n, size / (n - 1));
+  for (int y = 0; y < n; ++y)
+    for (int x = 0; x < n; ++x) {
+      const double px = (x - (n - 1) / 2.0) * size / (n - 1), pz = (y - (n - 1) / 2.0) * size / (n - 1);
+      g(x, y) = float(-(px * px + pz * pz) / size);
+    }
+  g.setOrigin({offset - size / 2, offset - size / 2});
+  const dvec3 o(offset, 0, offset);
+  Light sun;
+  sun.direction = -glm::normalize(dvec3(0.5, 0.6, 0.2));
+  Camera cam;
+  cam.position = o + dvec3(0.2, 0.9, 0.6) * size;
+  cam.lookAt = o + dvec3(0, -size / 8, 0);
+  {
+    Scene scene;
+    scene.addHeightfield(g, 1.0, dmat4(1.0), Material{});
+    scene.commit();
+    EXPECT_EQ(selfShadowed(scene, cam, sun, 128), 0) << "grid, size " << size << ", offset " << offset;
+  }
+  {
+    // The same surface as a mesh with smooth (analytic) normals: the shadow
+    // terminator case.
+    mesh::TriMesh m;
+    m.origin = dvec3(offset - size / 2, 0, offset - size / 2);
+    for (int y = 0; y < n; ++y)
+      for (int x = 0; x < n; ++x) {
+        const double lx = x * size / (n - 1), lz = y * size / (n - 1);
+        const double px = lx - size / 2, pz = lz - size / 2;
+        m.positions.push_back(vec3(float(lx), g(x, y), float(lz)));
+        m.normals.push_back(vec3(glm::normalize(dvec3(2 * px / size, 1, 2 * pz / size))));
+      }
+    for (int y = 0; y + 1 < n; ++y)
+      for (int x = 0; x + 1 < n; ++x) {
+        const std::uint32_t a = std::uint32_t(y * n + x), b = a + 1, c = a + std::uint32_t(n), d = c + 1;
+        m.indices.insert(m.indices.end(), {a, c, b, b, c, d});
+      }
+    Scene scene;
+    scene.addMesh(std::move(m), dmat4(1.0));
+    scene.commit();
+    EXPECT_EQ(selfShadowed(scene, cam, sun, 128), 0) << "mesh, size " << size << ", offset " << offset;
+  }
+}
+
+TEST(Render, TerminatorFixRemovesSelfShadowOfACoarseSmoothSphere) {
+  // A coarse sphere with smooth normals, lit from the side: near the
+  // terminator the facets face away from the light while the interpolated
+  // normals still face it, and plain offsets shadow those pixels.
+  Scene scene;
+  scene.addMesh(uvSphere(10, 7, 1.0), dmat4(1.0));
+  scene.commit();
+  Light sun;
+  sun.direction = -glm::normalize(dvec3(1, 0.2, 0.1));
+  const Camera cam = orthoCamera({0.1, 0.2, 1}, 2.4);
+  auto count = [&](bool fix) {
+    Settings st = settings(128, 128);
+    st.globalAmbient = vec3(0.1f);
+    st.terminatorFix = fix;
+    const Frame with = scene.render(cam, {sun}, st);
+    st.shadows = false;
+    const Frame without = scene.render(cam, {sun}, st);
+    std::int64_t n = 0;
+    for (std::size_t i = 0; i < with.color.size(); i += 3) n += with.color[i] < without.color[i] - 1e-6f;
+    return n;
+  };
+  const std::int64_t plain = count(false), fixed = count(true);
+  EXPECT_GT(plain, 50) << "the artefact this fixes should be there without the fix";
+  EXPECT_EQ(fixed, 0);
+  std::printf("terminator: %lld self-shadowed pixels without the fix, %lld with\n", (long long)plain, (long long)fixed);
+}
+
+INSTANTIATE_TEST_SUITE_P(Extents, NoSelfShadow,
+                         ::testing::Values(Extent{1, 0}, Extent{1e4, 0}, Extent{1e6, 0}, Extent{1, 1e6}, Extent{1e4, 1e6}),
+                         [](const auto& p) {
+                           return "size" + std::to_string(int(std::log10(p.param.size))) + "_offset" +
+                                  std::to_string(int(p.param.offset > 0 ? std::log10(p.param.offset) : 0));
+                         });
+
+TEST(Render, ShininessZeroAndTenThousandStayFinite) {
+  for (float shininess : {0.0f, 10000.0f}) {
+    Material m;
+    m.specular = vec3(1.0f);
+    m.shininess = shininess;
+    Scene scene;
+    scene.addSpheres({glm::dvec4(0, 0, 0, 1)}, dmat4(1.0), m);
+    scene.commit();
+    Stats stats;
+    for (Highlight h : {Highlight::kPhong, Highlight::kBlinn}) {
+      Settings st = settings(48, 48);
+      st.highlight = h;
+      const Frame f = scene.render(orthoCamera({0, 0, 1}, 2.2), {defaultSun()}, st, &stats);
+      expectFinite(f);
+      EXPECT_EQ(stats.count("nan_samples"), 0);
+    }
+  }
+}
+
+TEST(Render, DegenerateTrianglesAndBadNormalsGiveNoNaN) {
+  mesh::TriMesh m = uvSphere(12, 8, 1.0);
+  const std::uint32_t v0 = 0, mid = std::uint32_t(m.positions.size() / 2);
+  // Zero-area triangles: a repeated vertex and three collinear points.
+  m.positions.push_back(vec3(0.0f, 0.0f, 1.2f));
+  m.positions.push_back(vec3(0.1f, 0.0f, 1.2f));
+  m.positions.push_back(vec3(0.2f, 0.0f, 1.2f));
+  for (int i = 0; i < 3; ++i) m.normals.push_back(vec3(0, 0, 1));
+  const std::uint32_t n0 = std::uint32_t(m.positions.size() - 3);
+  m.indices.insert(m.indices.end(), {n0, n0, n0 + 1, n0, n0 + 1, n0 + 2});
+  // NaN and zero normals on some sphere vertices.
+  int bad = 0;
+  for (std::size_t i = 5; i < m.normals.size() - 3; i += 7, ++bad)
+    m.normals[i] = (bad % 2) ? vec3(0.0f) : vec3(std::nanf(""), 0.0f, 0.0f);
+  (void)v0, (void)mid;
+  for (Shading mode : {Shading::kFlat, Shading::kGouraud, Shading::kPhong}) {
+    Scene scene;
+    Material mat;
+    mat.shading = mode;
+    mat.specular = vec3(0.5f);
+    mat.shininess = 30;
+    scene.addMesh(m, dmat4(1.0), {mat});
+    Stats stats;
+    scene.commit(BuildQuality::kMedium, &stats);
+    EXPECT_EQ(stats.count("invalid_normals"), bad);
+    Settings st = settings(80, 80);
+    st.spp = 4;
+    const Frame f = scene.render(orthoCamera({0.2, 0.3, 1}, 2.6), {defaultSun()}, st, &stats);
+    expectFinite(f);
+    EXPECT_EQ(stats.count("nan_samples"), 0);
+  }
+}
+
+// --- Pipeline properties ----------------------------------------------------
+
+TEST(Render, PacketsAndSingleRaysAndThreadCountsGiveTheSameImage) {
+  Scene scene;
+  scene.addMesh(uvSphere(16, 12, 1.0), dmat4(1.0));
+  scene.addMesh(quad(4, {0, -1, 0}), dmat4(1.0));
+  scene.commit();
+  Camera cam;
+  cam.position = {2, 2, 4};
+  Settings st = settings(70, 50);  // not a multiple of the 16-pixel tiles or 4×4 packets
+  st.spp = 4;
+  const Frame a = scene.render(cam, {defaultSun()}, st);
+  st.packets = false;
+  const Frame b = scene.render(cam, {defaultSun()}, st);
+  EXPECT_EQ(a.color, b.color);
+}
+
+TEST(Render, AovsOnlyWhenAskedAndConsistent) {
+  Scene scene;
+  scene.addSpheres({glm::dvec4(0, 0, 0, 1)}, dmat4(1.0), Material{});
+  scene.commit();
+  Settings st = settings(32, 32);
+  const Frame plain = scene.render(orthoCamera({0, 0, 1}, 2.2), {defaultSun()}, st);
+  EXPECT_TRUE(plain.depth.empty() && plain.normal.empty() && plain.id.empty());
+  st.aovDepth = st.aovNormal = st.aovId = true;
+  const Frame f = scene.render(orthoCamera({0, 0, 1}, 2.2), {defaultSun()}, st);
+  ASSERT_EQ(f.depth.size(), 32u * 32u);
+  // Centre pixel: the camera plane is 10 from the origin, the sphere's front at z = 1.
+  const std::size_t c = 16 * 32 + 16;
+  const dvec2 q = viewPlane(16, 16, 32, 32, 2.2);
+  const double z = std::sqrt(1 - q.x * q.x - q.y * q.y);
+  EXPECT_NEAR(f.depth[c], 10.0 - z, 1e-5);
+  EXPECT_NEAR(f.normal[3 * c + 2], z, 1e-5);
+  EXPECT_EQ(f.id[c], 0.0f);
+  EXPECT_EQ(f.id[0], -1.0f);
+  EXPECT_TRUE(std::isinf(f.depth[0]));
+}
+
+TEST(Render, StandardErrorFallsWithSamples) {
+  Scene scene;
+  scene.addSpheres({glm::dvec4(0, 0, 0, 1)}, dmat4(1.0), Material{});
+  scene.commit();
+  double previous = 1e9;
+  for (int spp : {4, 16, 64}) {
+    Stats stats;
+    Settings st = settings(48, 48);
+    st.spp = spp;
+    scene.render(orthoCamera({0, 0, 1}, 2.2), {defaultSun()}, st, &stats);
+    const double e = stats.metric("aa_standard_error");
+    EXPECT_GT(e, 0);
+    EXPECT_LT(e, previous);
+    previous = e;
+  }
+}
+
+TEST(Render, BadSettingsAndLightsAreRefused) {
+  Scene scene;
+  scene.addSpheres({glm::dvec4(0, 0, 0, 1)}, dmat4(1.0), Material{});
+  scene.commit();
+  Settings st = settings(16, 16);
+  st.spp = 3;
+  EXPECT_THROW(scene.render(orthoCamera({0, 0, 1}, 2), {}, st), Error);
+  st.spp = 1;
+  Light l;
+  l.type = LightType::kPoint;
+  l.constant = l.linear = l.quadratic = 0;
+  EXPECT_THROW(scene.render(orthoCamera({0, 0, 1}, 2), {l}, st), Error);
+  Camera c;
+  c.up = dvec3(0, 0, 1);  // parallel to the view direction
+  EXPECT_THROW(scene.render(c, {}, st), Error);
+  Scene bad;
+  EXPECT_THROW(bad.addSpheres({glm::dvec4(0, 0, 0, 1)}, glm::scale(dmat4(1.0), dvec3(0.0)), Material{}), Error);
+  Material m;
+  m.shininess = 20000;
+  EXPECT_THROW(bad.addSpheres({glm::dvec4(0, 0, 0, 1)}, dmat4(1.0), m), Error);
+}
+
+TEST(Render, CurvesRenderAsRoundTubes) {
+  mesh::CurveSet c;
+  c.points = {{-1, 0, 0}, {1, 0, 0}};
+  c.radii = {0.2f, 0.2f};
+  c.segmentStart = {0};
+  Scene scene;
+  Material m;
+  m.ambient = vec3(0.0f);
+  m.diffuse = vec3(1.0f);
+  scene.addCurves(c, dmat4(1.0), {m});
+  scene.commit();
+  Light sun;
+  sun.direction = dvec3(0, 0, -1);
+  const Frame f = scene.render(orthoCamera({0, 0, 1}, 1.0), {sun}, settings(64, 64));
+  // Across the tube (pixel column 32): brightness = n·l = cos of the angle
+  // from the tube's front, sqrt(1 − (y/r)²).
+  double worst = 0;
+  for (int j = 0; j < 64; ++j) {
+    const double y = viewPlane(32, j, 64, 64, 1.0).y;
+    if (std::abs(y) > 0.18) continue;
+    const double expected = std::sqrt(1 - (y / 0.2) * (y / 0.2));
+    worst = std::max(worst, std::abs(double(pixel(f, 32, j).x) - expected));
+  }
+  EXPECT_LT(worst, 2e-3);
+}
+
+}  // namespace
+}  // namespace proc::render

@@ -23,3 +23,6 @@ target_compile_definitions(bench_lsystem PRIVATE PROC_GRAMMARS_DIR="${PROJECT_SO
 
 proc_bench(bench_turtle turtle_bench.cpp)
 target_compile_definitions(bench_turtle PRIVATE PROC_GRAMMARS_DIR="${PROJECT_SOURCE_DIR}/grammars")
+
+proc_bench(bench_render render_bench.cpp)
+target_link_libraries(bench_render PRIVATE embree)

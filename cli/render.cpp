@@ -6,6 +6,9 @@
 #include <iostream>
 #include <sstream>
 
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
+
 #include "common.hpp"
 #include "proc/core/color.hpp"
 #include "proc/core/error.hpp"
@@ -52,14 +55,34 @@ std::string aovPath(const std::string& output, const std::string& aov) {
   return (p.parent_path() / (p.stem().string() + "." + aov + ".exr")).string();
 }
 
-io::Image colorImage(const render::Frame& f, bool linear) {
+// Linear → sRGB for display files. For 8-bit output the encoded value is
+// found among the 255 code boundaries (in linear light) by binary search —
+// exactly the code that rounding linearToSrgb(v)·255 gives, without a pow per
+// channel.
+io::Image colorImage(render::Frame& f, bool linear, bool eightBit) {
   io::Image img;
   img.width = f.width, img.height = f.height, img.channels = 3;
-  img.pixels = f.color;
-  if (!linear) {
+  img.pixels = std::move(f.color);
+  if (linear) return img;
+  img.colorSpace = "sRGB";
+  if (!eightBit) {
     for (float& v : img.pixels) v = linearToSrgb(v);
-    img.colorSpace = "sRGB";
+    return img;
   }
+  static const std::vector<float> bounds = [] {
+    std::vector<float> b(255);
+    for (int k = 1; k <= 255; ++k) b[std::size_t(k - 1)] = srgbToLinear((float(k) - 0.5f) / 255.0f);
+    return b;
+  }();
+  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, img.pixels.size(), 1 << 16),
+                    [&](const tbb::blocked_range<std::size_t>& r) {
+                      for (std::size_t i = r.begin(); i < r.end(); ++i) {
+                        const float v = img.pixels[i];
+                        const auto code = std::upper_bound(bounds.begin(), bounds.end(), std::isnan(v) ? 0.0f : v) -
+                                          bounds.begin();
+                        img.pixels[i] = float(code) / 255.0f;
+                      }
+                    });
   return img;
 }
 
@@ -143,7 +166,7 @@ int run(scene::SceneDesc desc, RenderOptions& o, const std::string& command) {
   {
     StageTimer t(&stats, "write image");
     const bool linear = format == io::ImageFormat::kExr;
-    io::writeImage(o.output, colorImage(frame, linear),
+    io::writeImage(o.output, colorImage(frame, linear, format == io::ImageFormat::kPng),
                    linear ? io::PixelType::kFloat
                           : (format == io::ImageFormat::kPng ? io::PixelType::kUInt8 : io::PixelType::kUInt16));
     for (const std::string& a : aovs) {

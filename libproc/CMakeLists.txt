@@ -12,8 +12,19 @@ target_link_libraries(proc
   PUBLIC glm::glm TBB::tbb
   PRIVATE $<BUILD_INTERFACE:proc_warnings> $<BUILD_INTERFACE:proc_fp>
           nlohmann_json::nlohmann_json OpenMeshCore OpenMeshTools TinyGLTF::TinyGLTF
-          PkgConfig::OIIO PkgConfig::OPENEXR kissfft::kissfft-float hwy::hwy embree)
+          PkgConfig::OPENEXR PNG::PNG ${CMAKE_DL_LIBS} kissfft::kissfft-float hwy::hwy embree)
 target_link_libraries(proc PUBLIC $<BUILD_INTERFACE:proc_sanitize>)
+
+# OpenImageIO as a plugin loaded on first use (see src/io/oiio_plugin_api.hpp):
+# linking it costs every process ~0.4 s of relocations.
+include(GNUInstallDirs)
+add_library(proc_oiio MODULE plugin/oiio_plugin.cpp)
+target_link_libraries(proc_oiio PRIVATE PkgConfig::OIIO $<BUILD_INTERFACE:proc_warnings> $<BUILD_INTERFACE:proc_sanitize>)
+set_target_properties(proc_oiio PROPERTIES PREFIX "lib" CXX_VISIBILITY_PRESET hidden)
+add_dependencies(proc proc_oiio)
+set_source_files_properties(src/io/image.cpp PROPERTIES COMPILE_DEFINITIONS
+  "PROC_OIIO_PLUGIN_BUILD=\"$<TARGET_FILE:proc_oiio>\";PROC_OIIO_PLUGIN_INSTALL=\"${CMAKE_INSTALL_FULL_LIBDIR}/libproc_oiio.so\"")
+install(TARGETS proc_oiio LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
 set_target_properties(proc PROPERTIES POSITION_INDEPENDENT_CODE ON)
 
 include(GNUInstallDirs)

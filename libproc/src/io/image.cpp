@@ -6,12 +6,18 @@
 #include <memory>
 #include <sstream>
 
-#include <OpenImageIO/imageio.h>
+#include <dlfcn.h>
+#include <png.h>
+
+#include <cmath>
+#include <cstring>
+#include <mutex>
 
 #include "proc/core/error.hpp"
 #include "proc/core/memory.hpp"
 #include "proc/io/atomic_file.hpp"
 #include "proc/io/raw.hpp"
+#include "oiio_plugin_api.hpp"
 
 namespace proc::io {
 
@@ -23,20 +29,17 @@ std::string lowerExtension(const std::string& path) {
   return ext;
 }
 
-OIIO::TypeDesc typeDesc(PixelType t) {
+int typeCode(PixelType t) {
   switch (t) {
-    case PixelType::kUInt8: return OIIO::TypeDesc::UINT8;
-    case PixelType::kUInt16: return OIIO::TypeDesc::UINT16;
-    case PixelType::kHalf: return OIIO::TypeDesc::HALF;
-    default: return OIIO::TypeDesc::FLOAT;
+    case PixelType::kUInt8: return 0;
+    case PixelType::kUInt16: return 1;
+    case PixelType::kHalf: return 2;
+    default: return 3;
   }
 }
 
-PixelType pixelTypeOf(OIIO::TypeDesc t) {
-  if (t == OIIO::TypeDesc::UINT8) return PixelType::kUInt8;
-  if (t == OIIO::TypeDesc::UINT16) return PixelType::kUInt16;
-  if (t == OIIO::TypeDesc::HALF) return PixelType::kHalf;
-  return PixelType::kFloat;
+PixelType pixelTypeOf(int code) {
+  return code == 0 ? PixelType::kUInt8 : code == 1 ? PixelType::kUInt16 : code == 2 ? PixelType::kHalf : PixelType::kFloat;
 }
 
 const char* oiioFormatName(ImageFormat f) {
@@ -83,6 +86,46 @@ PixelType resolvePixelType(ImageFormat format, PixelType requested) {
 }
 
 namespace {
+
+// --- The OpenImageIO plugin -------------------------------------------------
+
+struct Plugin {
+  ProcOiioWrite write = nullptr;
+  ProcOiioRead read = nullptr;
+  std::string error;
+};
+
+const Plugin& plugin() {
+  static const Plugin p = [] {
+    Plugin r;
+    std::vector<std::string> candidates;
+    if (const char* env = std::getenv("PROC_OIIO_PLUGIN")) candidates.push_back(env);
+#ifdef PROC_OIIO_PLUGIN_BUILD
+    candidates.push_back(PROC_OIIO_PLUGIN_BUILD);
+#endif
+#ifdef PROC_OIIO_PLUGIN_INSTALL
+    candidates.push_back(PROC_OIIO_PLUGIN_INSTALL);
+#endif
+    candidates.push_back("libproc_oiio.so");
+    std::string tried;
+    for (const std::string& c : candidates) {
+      void* h = dlopen(c.c_str(), RTLD_NOW | RTLD_LOCAL);
+      if (!h) {
+        tried += cat("\n  ", c, ": ", dlerror());
+        continue;
+      }
+      r.write = reinterpret_cast<ProcOiioWrite>(dlsym(h, "proc_oiio_write"));
+      r.read = reinterpret_cast<ProcOiioRead>(dlsym(h, "proc_oiio_read"));
+      if (r.write && r.read) return r;
+      tried += cat("\n  ", c, ": not a libproc OpenImageIO plugin");
+    }
+    r.error = cat("cannot load libproc's OpenImageIO plugin (set PROC_OIIO_PLUGIN to libproc_oiio.so):", tried);
+    return r;
+  }();
+  if (!p.write) throwIo(p.error);
+  return p;
+}
+
 // OpenImageIO's progress callback → a Progress of 1000 steps.
 bool reportProgress(void* opaque, float done) {
   auto* progress = static_cast<std::pair<Progress*, std::int64_t>*>(opaque);
@@ -93,6 +136,138 @@ bool reportProgress(void* opaque, float done) {
   }
   return false;  // false = keep going
 }
+
+// --- PNG through libpng -----------------------------------------------------
+
+[[noreturn]] void pngError(png_structp png, png_const_charp message) {
+  const std::string* path = static_cast<const std::string*>(png_get_error_ptr(png));
+  throwIo(*path, ": PNG: ", message);
+}
+void pngWarning(png_structp, png_const_charp) {}
+
+struct PngWrite {
+  png_structp png = nullptr;
+  png_infop info = nullptr;
+  ~PngWrite() { png_destroy_write_struct(&png, &info); }
+};
+struct PngRead {
+  png_structp png = nullptr;
+  png_infop info = nullptr;
+  ~PngRead() { png_destroy_read_struct(&png, &info, nullptr); }
+};
+struct CFile {
+  FILE* f = nullptr;
+  ~CFile() {
+    if (f) std::fclose(f);
+  }
+};
+
+void writePng(const std::string& path, const std::string& tempPath, const Image& image, PixelType type,
+              ProgressSink* sink) {
+  if (image.channels < 1 || image.channels > 4) throw Error(ErrorKind::kUsage, cat(path, ": PNG holds 1 to 4 channels"));
+  if (image.width > 0x7FFFFFFF || image.height > 0x7FFFFFFF) throwInput(path, ": image too large for PNG");
+  CFile file;
+  file.f = std::fopen(tempPath.c_str(), "wb");
+  if (!file.f) throwIo(path, ": cannot write: ", std::strerror(errno));
+  PngWrite w;
+  w.png = png_create_write_struct(PNG_LIBPNG_VER_STRING, const_cast<std::string*>(&path), pngError, pngWarning);
+  if (!w.png) throwIo(path, ": PNG: out of memory");
+  w.info = png_create_info_struct(w.png);
+  png_init_io(w.png, file.f);
+  const bool sixteen = type == PixelType::kUInt16;
+  const int colorType = image.channels == 1   ? PNG_COLOR_TYPE_GRAY
+                        : image.channels == 2 ? PNG_COLOR_TYPE_GRAY_ALPHA
+                        : image.channels == 3 ? PNG_COLOR_TYPE_RGB
+                                              : PNG_COLOR_TYPE_RGB_ALPHA;
+  png_set_IHDR(w.png, w.info, png_uint_32(image.width), png_uint_32(image.height), sixteen ? 16 : 8, colorType,
+               PNG_INTERLACE_NONE, PNG_COMPRESSION_TYPE_DEFAULT, PNG_FILTER_TYPE_DEFAULT);
+  // zlib level 2 and the SUB filter alone: about 15% larger than the
+  // defaults (level 6, adaptive filters) at under half the time.
+  png_set_compression_level(w.png, 2);
+  png_set_filter(w.png, 0, PNG_FILTER_SUB);
+  if (image.colorSpace == "sRGB") png_set_sRGB(w.png, w.info, PNG_sRGB_INTENT_PERCEPTUAL);
+  else png_set_gAMA(w.png, w.info, 1.0);
+  std::vector<png_text> texts(image.metadata.size());
+  for (std::size_t i = 0; i < image.metadata.size(); ++i) {
+    texts[i].compression = PNG_TEXT_COMPRESSION_NONE;
+    texts[i].key = const_cast<char*>(image.metadata[i].first.c_str());
+    texts[i].text = const_cast<char*>(image.metadata[i].second.c_str());
+    texts[i].text_length = image.metadata[i].second.size();
+  }
+  if (!texts.empty()) png_set_text(w.png, w.info, texts.data(), int(texts.size()));
+  png_write_info(w.png, w.info);
+  if (sixteen) png_set_swap(w.png);  // our rows are little-endian
+  const std::size_t rowValues = std::size_t(image.width) * std::size_t(image.channels);
+  std::vector<std::uint8_t> row(rowValues * (sixteen ? 2 : 1));
+  Progress progress(sink, "write", image.height);
+  const float scale = sixteen ? 65535.0f : 255.0f;
+  for (std::int64_t y = 0; y < image.height; ++y) {
+    const float* src = image.pixels.data() + std::size_t(y) * rowValues;
+    if (sixteen) {
+      auto* dst = reinterpret_cast<std::uint16_t*>(row.data());
+      for (std::size_t i = 0; i < rowValues; ++i) {
+        const float v = std::isnan(src[i]) ? 0.0f : std::clamp(src[i], 0.0f, 1.0f);
+        dst[i] = static_cast<std::uint16_t>(v * scale + 0.5f);
+      }
+    } else {
+      for (std::size_t i = 0; i < rowValues; ++i) {
+        const float v = std::isnan(src[i]) ? 0.0f : std::clamp(src[i], 0.0f, 1.0f);
+        row[i] = static_cast<std::uint8_t>(v * scale + 0.5f);
+      }
+    }
+    png_write_row(w.png, row.data());
+    progress.advance();
+  }
+  png_write_end(w.png, nullptr);
+  if (std::fflush(file.f) != 0) throwIo(path, ": cannot write: ", std::strerror(errno));
+}
+
+Image readPng(const std::string& path) {
+  CFile file;
+  file.f = std::fopen(path.c_str(), "rb");
+  if (!file.f) throwIo(path, ": cannot read image: ", std::strerror(errno));
+  PngRead r;
+  r.png = png_create_read_struct(PNG_LIBPNG_VER_STRING, const_cast<std::string*>(&path), pngError, pngWarning);
+  if (!r.png) throwIo(path, ": PNG: out of memory");
+  r.info = png_create_info_struct(r.png);
+  png_init_io(r.png, file.f);
+  png_read_info(r.png, r.info);
+  png_set_expand(r.png);  // palette → RGB, gray < 8 bits → 8, tRNS → alpha
+  png_set_swap(r.png);    // 16-bit samples little-endian
+  png_read_update_info(r.png, r.info);
+  Image image;
+  image.width = png_get_image_width(r.png, r.info);
+  image.height = png_get_image_height(r.png, r.info);
+  image.channels = png_get_channels(r.png, r.info);
+  const int depth = png_get_bit_depth(r.png, r.info);
+  image.storedType = depth == 16 ? PixelType::kUInt16 : PixelType::kUInt8;
+  checkMemory(mulSat(mulSat(std::uint64_t(image.width), std::uint64_t(image.height)),
+                     std::uint64_t(image.channels) * sizeof(float)),
+              cat("reading ", path));
+  const std::size_t rowValues = std::size_t(image.width) * std::size_t(image.channels);
+  image.pixels.resize(rowValues * std::size_t(image.height));
+  std::vector<std::uint8_t> row(png_get_rowbytes(r.png, r.info));
+  const float inv = depth == 16 ? 1.0f / 65535.0f : 1.0f / 255.0f;
+  for (std::int64_t y = 0; y < image.height; ++y) {
+    png_read_row(r.png, row.data(), nullptr);
+    float* dst = image.pixels.data() + std::size_t(y) * rowValues;
+    if (depth == 16) {
+      const auto* src = reinterpret_cast<const std::uint16_t*>(row.data());
+      for (std::size_t i = 0; i < rowValues; ++i) dst[i] = float(src[i]) * inv;
+    } else {
+      for (std::size_t i = 0; i < rowValues; ++i) dst[i] = float(row[i]) * inv;
+    }
+  }
+  png_read_end(r.png, r.info);
+  png_textp texts = nullptr;
+  int count = 0;
+  png_get_text(r.png, r.info, &texts, &count);
+  for (int i = 0; i < count; ++i) image.metadata.emplace_back(texts[i].key, std::string(texts[i].text, texts[i].text_length));
+  int intent = 0;
+  image.colorSpace = png_get_sRGB(r.png, r.info, &intent) ? "sRGB" : "Linear";
+  return image;
+}
+
 }  // namespace
 
 void writeImage(const std::string& path, const Image& image, PixelType requested, ProgressSink* sink) {
@@ -113,63 +288,60 @@ void writeImage(const std::string& path, const Image& image, PixelType requested
     throw Error(ErrorKind::kUsage, cat(path, ": EXR holds half or float pixels"));
 
   AtomicFile file(path);
-  auto out = OIIO::ImageOutput::create(oiioFormatName(*format));
-  if (!out) throwIo(path, ": OpenImageIO has no writer for ", imageFormatName(*format));
-  OIIO::ImageSpec spec(int(image.width), int(image.height), image.channels, typeDesc(type));
-  spec.attribute("oiio:ColorSpace", image.colorSpace);
-  // OpenImageIO stamps EXR (capDate) and TIFF files with the current time
-  // unless DateTime is set: an empty one keeps reruns byte-identical.
-  spec.attribute("DateTime", "");
-  if (*format == ImageFormat::kTiff) {
-    // TIFF drops custom attributes: keep them as ImageDescription lines.
-    std::string description;
-    for (const auto& [k, v] : image.metadata) description += k + "=" + v + "\n";
-    if (!description.empty()) spec.attribute("ImageDescription", description);
-    spec.attribute("compression", "zip");
-  } else {
-    for (const auto& [k, v] : image.metadata) spec.attribute(k, v);  // strings: PNG drops floats
-    if (*format == ImageFormat::kExr) spec.attribute("compression", "zip");
+  if (*format == ImageFormat::kPng) {
+    writePng(path, file.tempPath(), image, type, sink);
+    file.commit();
+    return;
   }
-  if (!out->open(file.tempPath(), spec)) throwIo(path, ": cannot write: ", out->geterror());
+  const Plugin& p = plugin();
+  std::vector<const char*> keys, values;
+  for (const auto& [k, v] : image.metadata) keys.push_back(k.c_str()), values.push_back(v.c_str());
   Progress progress(sink, "write", 1000);
   std::pair<Progress*, std::int64_t> state(&progress, 0);
-  if (!out->write_image(OIIO::TypeDesc::FLOAT, image.pixels.data(), OIIO::AutoStride, OIIO::AutoStride,
-                        OIIO::AutoStride, sink ? reportProgress : nullptr, &state))
-    throwIo(path, ": cannot write: ", out->geterror());
-  if (!out->close()) throwIo(path, ": cannot write: ", out->geterror());
+  if (const char* err = p.write(file.tempPath().c_str(), oiioFormatName(*format), image.width, image.height,
+                                image.channels, typeCode(type), image.pixels.data(), image.colorSpace.c_str(),
+                                keys.data(), values.data(), int(keys.size()), sink ? reportProgress : nullptr, &state))
+    throwIo(path, ": ", err);
   file.commit();
 }
 
-Image readImage(const std::string& path) {
-  if (imageFormatFromPath(path) == ImageFormat::kRaw16) return readRaw16(path);
-  auto in = OIIO::ImageInput::open(path);
-  if (!in) throwIo(path, ": cannot read image: ", OIIO::geterror());
-  const OIIO::ImageSpec& spec = in->spec();
-  Image image;
-  image.width = spec.width;
-  image.height = spec.height;
-  image.channels = spec.nchannels;
-  image.storedType = pixelTypeOf(spec.format);
-  checkMemory(mulSat(mulSat(std::uint64_t(spec.width), std::uint64_t(spec.height)),
-                     std::uint64_t(spec.nchannels) * sizeof(float)),
-              cat("reading ", path));
-  image.pixels.resize(std::size_t(image.width) * std::size_t(image.height) * std::size_t(image.channels));
-  if (!in->read_image(0, 0, 0, spec.nchannels, OIIO::TypeDesc::FLOAT, image.pixels.data()))
-    throwIo(path, ": cannot read image: ", in->geterror());
-  for (const auto& p : spec.extra_attribs) {
-    const std::string name = p.name().string();
-    if (name == "ImageDescription") {
-      std::istringstream lines(p.get_string());
-      std::string line;
-      while (std::getline(lines, line)) {
-        const auto eq = line.find('=');
-        if (eq != std::string::npos) image.metadata.emplace_back(line.substr(0, eq), line.substr(eq + 1));
-      }
-    } else if (p.type() == OIIO::TypeDesc::STRING) {
-      image.metadata.emplace_back(name, p.get_string());
-    }
+namespace {
+struct ReadContext {
+  Image* image;
+  std::string path;
+  std::string error;
+  ErrorKind kind = ErrorKind::kIo;
+};
+float* allocatePixels(void* ctx, std::int64_t w, std::int64_t h, int channels, int storedType) {
+  auto* c = static_cast<ReadContext*>(ctx);
+  try {
+    checkMemory(mulSat(mulSat(std::uint64_t(w), std::uint64_t(h)), std::uint64_t(channels) * sizeof(float)),
+                cat("reading ", c->path));
+    c->image->width = w, c->image->height = h, c->image->channels = channels;
+    c->image->storedType = pixelTypeOf(storedType);
+    c->image->pixels.resize(std::size_t(w) * std::size_t(h) * std::size_t(channels));
+    return c->image->pixels.data();
+  } catch (const Error& e) {
+    c->error = e.what(), c->kind = e.kind();
+  } catch (const std::bad_alloc&) {
+    c->error = cat(c->path, ": out of memory"), c->kind = ErrorKind::kLimit;
   }
-  in->close();
+  return nullptr;
+}
+void addMeta(void* ctx, const char* key, const char* value) {
+  static_cast<ReadContext*>(ctx)->image->metadata.emplace_back(key, value);
+}
+}  // namespace
+
+Image readImage(const std::string& path) {
+  const auto format = imageFormatFromPath(path);
+  if (format == ImageFormat::kRaw16) return readRaw16(path);
+  if (format == ImageFormat::kPng) return readPng(path);
+  Image image;
+  ReadContext ctx{&image, path, {}};
+  const char* err = plugin().read(path.c_str(), &ctx, allocatePixels, addMeta);
+  if (!ctx.error.empty()) throw Error(ctx.kind, ctx.error);
+  if (err) throwIo(path, ": ", err);
   return image;
 }
 

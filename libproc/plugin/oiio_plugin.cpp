@@ -1,0 +1,92 @@
+// libproc_oiio.so: OpenImageIO behind the plain interface of
+// src/io/oiio_plugin_api.hpp, loaded by libproc on first use.
+#include <sstream>
+#include <string>
+
+#include <OpenImageIO/imageio.h>
+
+#include "../src/io/oiio_plugin_api.hpp"
+
+namespace {
+
+thread_local std::string lastError;
+
+const char* fail(const std::string& message) {
+  lastError = message;
+  return lastError.c_str();
+}
+
+OIIO::TypeDesc typeDesc(int t) {
+  switch (t) {
+    case 0: return OIIO::TypeDesc::UINT8;
+    case 1: return OIIO::TypeDesc::UINT16;
+    case 2: return OIIO::TypeDesc::HALF;
+    default: return OIIO::TypeDesc::FLOAT;
+  }
+}
+
+int storedTypeOf(OIIO::TypeDesc t) {
+  if (t == OIIO::TypeDesc::UINT8) return 0;
+  if (t == OIIO::TypeDesc::UINT16) return 1;
+  if (t == OIIO::TypeDesc::HALF) return 2;
+  return 3;
+}
+
+}  // namespace
+
+extern "C" __attribute__((visibility("default"))) const char* proc_oiio_write(
+    const char* path, const char* format, std::int64_t width, std::int64_t height, int channels, int type,
+    const float* pixels, const char* colorSpace, const char* const* keys, const char* const* values, int count,
+    bool (*progress)(void*, float), void* opaque) {
+  auto out = OIIO::ImageOutput::create(format);
+  if (!out) return fail(std::string("OpenImageIO has no writer for ") + format);
+  OIIO::ImageSpec spec(int(width), int(height), channels, typeDesc(type));
+  spec.attribute("oiio:ColorSpace", colorSpace);
+  // OpenImageIO stamps EXR (capDate) and TIFF files with the current time
+  // unless DateTime is set: an empty one keeps reruns byte-identical.
+  spec.attribute("DateTime", "");
+  const std::string f = format;
+  if (f == "tiff") {
+    // TIFF drops custom attributes: keep them as ImageDescription lines.
+    std::string description;
+    for (int i = 0; i < count; ++i) description += std::string(keys[i]) + "=" + values[i] + "\n";
+    if (!description.empty()) spec.attribute("ImageDescription", description);
+    spec.attribute("compression", "zip");
+  } else {
+    for (int i = 0; i < count; ++i) spec.attribute(keys[i], values[i]);  // strings: PNG drops floats
+    if (f == "openexr") spec.attribute("compression", "zip");
+  }
+  if (!out->open(path, spec)) return fail("cannot write: " + out->geterror());
+  if (!out->write_image(OIIO::TypeDesc::FLOAT, pixels, OIIO::AutoStride, OIIO::AutoStride, OIIO::AutoStride, progress,
+                        opaque))
+    return fail("cannot write: " + out->geterror());
+  if (!out->close()) return fail("cannot write: " + out->geterror());
+  return nullptr;
+}
+
+extern "C" __attribute__((visibility("default"))) const char* proc_oiio_read(
+    const char* path, void* ctx, float* (*allocate)(void*, std::int64_t, std::int64_t, int, int),
+    void (*meta)(void*, const char*, const char*)) {
+  auto in = OIIO::ImageInput::open(path);
+  if (!in) return fail("cannot read image: " + OIIO::geterror());
+  const OIIO::ImageSpec& spec = in->spec();
+  float* pixels = allocate(ctx, spec.width, spec.height, spec.nchannels, storedTypeOf(spec.format));
+  if (!pixels) return nullptr;  // the caller has its own error to report
+  if (!in->read_image(0, 0, 0, spec.nchannels, OIIO::TypeDesc::FLOAT, pixels))
+    return fail("cannot read image: " + in->geterror());
+  for (const auto& p : spec.extra_attribs) {
+    const std::string name = p.name().string();
+    if (name == "ImageDescription") {
+      std::istringstream lines(p.get_string());
+      std::string line;
+      while (std::getline(lines, line)) {
+        const auto eq = line.find('=');
+        if (eq != std::string::npos) meta(ctx, line.substr(0, eq).c_str(), line.substr(eq + 1).c_str());
+      }
+    } else if (p.type() == OIIO::TypeDesc::STRING) {
+      meta(ctx, name.c_str(), p.get_string().c_str());
+    }
+  }
+  in->close();
+  return nullptr;
+}

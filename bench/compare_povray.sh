@@ -47,7 +47,13 @@ POV
 
 cd "$work"
 abs_proc=$(cd "$OLDPWD" && realpath "$proc")
-hyperfine --warmup 1 --runs ${RUNS:-5} --export-markdown "$work/result.md" \
+hyperfine --warmup 1 --runs ${RUNS:-5} --export-json "$work/result.json" \
   "povray +It.pov +Op.png +W1920 +H1080 -A +WT2 -D +FN -GA" \
   "$abs_proc render t.toml -o r.png --threads 2 -q" >&2
-cat "$work/result.md"
+python3 - "$work/result.json" <<'PY'
+import json, sys
+r = json.load(open(sys.argv[1]))["results"]
+pov, ours = r[0]["median"], r[1]["median"]
+print(f"povray median {pov:.3f} s, proc render median {ours:.3f} s: proc is {pov / ours:.2f}x faster")
+PY
+if [ -n "${KEEP:-}" ]; then cp p.png "$KEEP/povray.png"; cp r.png "$KEEP/proc.png"; fi

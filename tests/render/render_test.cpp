@@ -14,6 +14,7 @@
 #include <glm/gtc/matrix_transform.hpp>
 
 #include "proc/core/error.hpp"
+#include "proc/core/parallel.hpp"
 #include "proc/io/image.hpp"
 #include "proc/mesh/tri_mesh.hpp"
 #include "proc/render/renderer.hpp"
@@ -512,6 +513,34 @@ TEST(Render, PacketsAndSingleRaysAndThreadCountsGiveTheSameImage) {
   st.packets = false;
   const Frame b = scene.render(cam, {defaultSun()}, st);
   EXPECT_EQ(a.color, b.color);
+}
+
+TEST(Render, OneAndTwoThreadsGiveTheSameImage) {
+  Scene scene;
+  scene.addMesh(uvSphere(16, 12, 1.0), dmat4(1.0));
+  scene.addMesh(quad(4, {0, -1, 0}), dmat4(1.0));
+  scene.commit();
+  Camera cam;
+  cam.position = {2, 2, 4};
+  Settings st = settings(70, 50);
+  st.spp = 4;
+  Frame one, two;
+  withThreads(1, [&] { one = scene.render(cam, {defaultSun()}, st); });
+  withThreads(2, [&] { two = scene.render(cam, {defaultSun()}, st); });
+  EXPECT_EQ(one.color, two.color);
+}
+
+TEST(Render, NoShadowRaysForLightsThatCastNone) {
+  Scene scene;
+  scene.addMesh(quad(4), dmat4(1.0));
+  scene.commit();
+  Light a = defaultSun(), b = defaultSun();
+  b.shadows = false;
+  Stats with, without;
+  scene.render(orthoCamera({0, 1, 0.2}, 6), {a, b}, settings(32, 32), &with);
+  scene.render(orthoCamera({0, 1, 0.2}, 6), {b, b}, settings(32, 32), &without);
+  EXPECT_EQ(with.count("rays.shadow"), 32 * 32);  // one light casts: one ray per lit pixel
+  EXPECT_EQ(without.count("rays.shadow"), 0);
 }
 
 TEST(Render, AovsOnlyWhenAskedAndConsistent) {

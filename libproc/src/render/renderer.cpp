@@ -51,10 +51,35 @@ std::optional<LightType> parseLightType(std::string_view n) {
   if (n == "directional") return LightType::kDirectional;
   if (n == "point") return LightType::kPoint;
   if (n == "spot") return LightType::kSpot;
+  if (n == "sphere") return LightType::kSphere;
+  if (n == "rect") return LightType::kRect;
   return std::nullopt;
 }
 std::string_view lightTypeName(LightType t) {
-  return t == LightType::kDirectional ? "directional" : t == LightType::kPoint ? "point" : "spot";
+  switch (t) {
+    case LightType::kDirectional: return "directional";
+    case LightType::kPoint: return "point";
+    case LightType::kSpot: return "spot";
+    case LightType::kSphere: return "sphere";
+    case LightType::kRect: return "rect";
+  }
+  return "?";
+}
+std::optional<Mapping> parseMapping(std::string_view n) {
+  if (n == "uv") return Mapping::kUv;
+  if (n == "planar") return Mapping::kPlanar;
+  if (n == "spherical") return Mapping::kSpherical;
+  if (n == "cylindrical") return Mapping::kCylindrical;
+  return std::nullopt;
+}
+std::string_view mappingName(Mapping m) {
+  switch (m) {
+    case Mapping::kUv: return "uv";
+    case Mapping::kPlanar: return "planar";
+    case Mapping::kSpherical: return "spherical";
+    case Mapping::kCylindrical: return "cylindrical";
+  }
+  return "?";
 }
 std::optional<BuildQuality> parseBuildQuality(std::string_view n) {
   if (n == "low") return BuildQuality::kLow;
@@ -86,13 +111,24 @@ void validate(const Settings& s) {
     throwInput("spp ", s.spp, " must be a square number of samples per pixel (1, 4, 9, 16, … 4096)");
   checkColor(s.globalAmbient, "ambient");
   checkColor(s.background, "background");
+  if (s.maxDepth < 0 || s.maxDepth > 64) throwInput("max_depth ", s.maxDepth, " must be in 0 … 64");
+  if (!(s.minWeight >= 0 && s.minWeight <= 1)) throwInput("min_weight ", s.minWeight, " must be in 0 … 1");
+  const Environment& e = s.environment;
+  checkColor(e.zenith, "sky zenith");
+  checkColor(e.horizon, "sky horizon");
+  checkColor(e.ground, "sky ground");
+  checkColor(e.sunColor, "sun colour");
+  if (!(e.intensity >= 0 && std::isfinite(e.intensity))) throwInput("environment intensity must be finite and >= 0");
+  if (e.type == Environment::Type::kImage && !e.image) throwInput("an image environment needs an image");
+  if (e.type == Environment::Type::kSky && (!finite3(e.sunDirection) || glm::length(e.sunDirection) <= 0))
+    throwInput("sky sun_direction must be a finite non-zero vector");
 }
 
 void validate(const Light& l) {
   checkColor(l.ambient, "light ambient");
   checkColor(l.diffuse, "light diffuse");
   checkColor(l.specular, "light specular");
-  if (l.type != LightType::kPoint) {
+  if (l.type == LightType::kDirectional || l.type == LightType::kSpot) {
     if (!finite3(l.direction) || glm::length(l.direction) < 1e-300)
       throwInput("light direction must be a finite non-zero vector");
   }
@@ -102,6 +138,16 @@ void validate(const Light& l) {
         l.constant + l.linear + l.quadratic <= 0)
       throwInput("light attenuation (", l.constant, ", ", l.linear, ", ", l.quadratic,
                  ") must be finite, non-negative and not all zero");
+  }
+  if (l.type == LightType::kSphere && !(l.radius > 0 && std::isfinite(l.radius)))
+    throwInput("sphere light radius ", l.radius, " must be positive");
+  if (l.type == LightType::kRect &&
+      (!finite3(l.edgeU) || !finite3(l.edgeV) || !(glm::length(glm::cross(l.edgeU, l.edgeV)) > 0)))
+    throwInput("rect light edges must be finite and not parallel");
+  if (l.type == LightType::kSphere || l.type == LightType::kRect) {
+    const int n = int(std::lround(std::sqrt(double(std::max(l.samples, 0)))));
+    if (l.samples < 1 || l.samples > 1024 || n * n != l.samples)
+      throwInput("area light samples ", l.samples, " must be a square (1, 4, 9, 16, … 1024)");
   }
   if (l.type == LightType::kSpot) {
     if (!((l.cutoff >= 0 && l.cutoff <= 90) || l.cutoff == 180))
@@ -117,6 +163,11 @@ void validate(const Material& m) {
   checkColor(m.emission, "material emission");
   if (!(m.shininess >= 0 && m.shininess <= 10000))
     throwInput("shininess ", m.shininess, " must be in 0 … 10000");
+  checkColor(m.reflective, "material reflective");
+  checkColor(m.transmissive, "material transmissive");
+  if (!(m.ior >= 1 && m.ior <= 10)) throwInput("ior ", m.ior, " must be in 1 … 10");
+  if (!(std::isfinite(m.bumpScale))) throwInput("bump scale must be finite");
+  if (!(std::isfinite(m.uvScale.x) && std::isfinite(m.uvScale.y))) throwInput("texture scale must be finite");
 }
 
 void validate(const Camera& c) {
@@ -197,12 +248,14 @@ struct Geom {
   std::vector<vec3> pos;   // mesh and grid vertices (+ padding)
   std::vector<vec3> nrm;   // vertex normals; (0,0,0) = invalid
   std::vector<vec3> col;   // linear vertex colours (mesh), empty if none
+  std::vector<vec2> uv;    // mesh UVs, empty if none
+  dmat4 toObject{1.0};     // re-centred world → object space
   std::vector<std::uint32_t> idx;  // mesh indices (+ padding)
   std::vector<std::uint32_t> mat;  // per primitive material, empty: 0
   std::vector<vec4> pts;   // curve points / sphere centres with radius (+ padding)
   std::vector<std::uint32_t> seg;  // curve segment starts
   std::vector<SubGrid> subgrids;
-  std::uint32_t gridWidth = 0;
+  std::uint32_t gridWidth = 0, gridHeight = 0;
   std::int64_t primitives = 0;
 };
 
@@ -402,6 +455,7 @@ void Scene::Impl::build(Geom& g, BuildQuality quality) {
   // Translate first so that the re-centring subtraction is exact in double
   // before the cast to float.
   dmat4 T = glm::translate(dmat4(1.0), -centre) * M;
+  g.toObject = glm::inverse(T);
   RTCGeometry geom = nullptr;
   switch (g.kind) {
     case Kind::kMesh: {
@@ -429,6 +483,7 @@ void Scene::Impl::build(Geom& g, BuildQuality quality) {
           g.col[i] = vec3(srgbToLinear(m.colors[i].x / 255.0f), srgbToLinear(m.colors[i].y / 255.0f),
                           srgbToLinear(m.colors[i].z / 255.0f));
       }
+      g.uv = std::move(m.uvs);
       g.idx = std::move(m.indices);
       g.primitives = std::int64_t(g.idx.size() / 3);
       g.idx.insert(g.idx.end(), {0u, 0u, 0u});
@@ -446,6 +501,7 @@ void Scene::Impl::build(Geom& g, BuildQuality quality) {
       const double s = h.cellSpacing(), hs = g.heightScale;
       const dvec2 o = h.origin();
       g.gridWidth = std::uint32_t(W);
+      g.gridHeight = std::uint32_t(H);
       g.pos.resize(std::size_t(W * H) + 1);
       g.nrm.resize(std::size_t(W * H));
       tbb::parallel_for(tbb::blocked_range<std::int64_t>(0, H, 8), [&](const tbb::blocked_range<std::int64_t>& r) {
@@ -579,7 +635,7 @@ vec3 offsetRay(const vec3& p, const vec3& n) {
 struct LightRT {
   LightType type;
   vec3 toLight;  // directional: unit vector towards the light
-  vec3 pos;      // point / spot, re-centred
+  vec3 pos;      // point / spot / area centre, re-centred
   vec3 axis;     // spot axis (unit)
   float cosCutoff;
   bool spot;
@@ -587,10 +643,13 @@ struct LightRT {
   vec3 ambient, diffuse, specular;
   float kc, kl, kq;
   bool shadows;
+  float radius;      // sphere light
+  vec3 edgeU, edgeV; // rect light
+  int samples, n;    // area lights: n × n strata
 };
 
 struct Counters {
-  std::int64_t primary = 0, shadow = 0, nan = 0;
+  std::int64_t primary = 0, shadow = 0, nan = 0, reflection = 0, refraction = 0, depthLimited = 0;
 };
 
 struct Tri {
@@ -598,29 +657,62 @@ struct Tri {
   vec3 n[3];
   vec3 c[3];
   float b[3];
+  std::uint32_t id[3];
 };
 
 // A shaded point: position, normals, material and (for triangles) the
-// triangle for Gouraud shading and the terminator fix.
+// triangle for Gouraud shading, the terminator fix and texture coordinates.
 struct Surface {
   vec3 p;
   vec3 ng;
   vec3 ns;
-  vec3 tint{1.0f};
+  vec3 tint{1.0f};     // vertex colour × texture
+  vec3 texTint{1.0f};  // texture alone (Gouraud's vertices have their own colours)
   const Material* mat = nullptr;
+  const Geom* geom = nullptr;
   Shading mode = Shading::kPhong;
   bool hasTri = false;
+  bool front = true;  // the ray arrived on the side the geometric normal points to
   Tri tri;
+  vec4 sphere{0.0f};  // spheres: centre, radius
 };
+
+struct CameraRT {
+  vec3 origin, u, v, w;
+  float halfW, halfH;
+  bool ortho;
+};
+
+void primaryRay(const CameraRT& cam, float px, float py, int W, int H, vec3& org, vec3& dir) {
+  const float x = (2.0f * px / float(W) - 1.0f) * cam.halfW;
+  const float y = (1.0f - 2.0f * py / float(H)) * cam.halfH;
+  if (cam.ortho) {
+    org = cam.origin + x * cam.u + y * cam.v;
+    dir = -cam.w;
+  } else {
+    org = cam.origin;
+    dir = glm::normalize(x * cam.u + y * cam.v - cam.w);
+  }
+}
 
 struct Ctx {
   const Scene::Impl* s;
   const Settings* settings;
-  const Camera* camera;
   std::vector<LightRT> lights;
   vec3 camPos;  // re-centred
   bool ortho;
   vec3 orthoDir;
+  CameraRT cam;
+  int W = 1, H = 1;
+  float footprint = 1.0f;  // pixel fraction a sample covers (1/n)
+  glm::dmat3 envRotate{1.0};
+  vec3 sunDir{0.0f};
+  float cosSun = 1.0f;
+};
+
+// Where a primary ray's neighbours (one sample spacing away) land.
+struct Differential {
+  float sx, sy;
 };
 
 bool occluded(const Ctx& ctx, const vec3& org, const vec3& dir, float tfar, Counters& k) {
@@ -640,65 +732,138 @@ bool occluded(const Ctx& ctx, const vec3& org, const vec3& dir, float tfar, Coun
   return ray.tfar < 0.0f;
 }
 
+constexpr float kTwoPi = 6.28318530717958647692f;
+
+// Equirectangular coordinates of a direction (see Environment).
+dvec2 equirect(const dvec3& d) {
+  return {0.5 + std::atan2(d.x, -d.z) / (2.0 * 3.14159265358979323846),
+          1.0 - std::acos(std::clamp(d.y, -1.0, 1.0)) / 3.14159265358979323846};
+}
+
+vec3 environment(const Ctx& ctx, const vec3& dir) {
+  const Environment& e = ctx.settings->environment;
+  switch (e.type) {
+    case Environment::Type::kBackground: return ctx.settings->background;
+    case Environment::Type::kSky: {
+      if (glm::dot(dir, ctx.sunDir) >= ctx.cosSun) return e.sunColor * e.intensity;
+      if (dir.y < 0) return e.ground * e.intensity;
+      return glm::mix(e.horizon, e.zenith, std::sqrt(std::clamp(dir.y, 0.0f, 1.0f))) * e.intensity;
+    }
+    case Environment::Type::kImage: {
+      TexCoord t;
+      t.uv = equirect(ctx.envRotate * dvec3(dir));
+      return e.image->eval(t, Filter::kBilinear) * e.intensity;
+    }
+  }
+  return ctx.settings->background;
+}
+
+// 2D stratified sample k of n × n with a jitter hashed from `seed`.
+vec2 stratum(int k, int n, std::uint64_t seed) {
+  const std::uint64_t h = rng::hash(seed, k, n, 0x1A4Eull);
+  const float jx = float(h >> 40) * 0x1p-24f, jy = float((h >> 16) & 0xFFFFFFu) * 0x1p-24f;
+  return {(float(k % n) + jx) / float(n), (float(k / n) + jy) / float(n)};
+}
+
+std::uint64_t pointSeed(const vec3& p) {
+  return rng::mix64((std::uint64_t(std::bit_cast<std::uint32_t>(p.x)) << 32) ^
+                    (std::uint64_t(std::bit_cast<std::uint32_t>(p.y)) << 16) ^ std::bit_cast<std::uint32_t>(p.z));
+}
+
 // OpenGL's lighting equation at one point: p (for distances), n the lighting
 // normal, v towards the viewer, shadowFrom the shadow-ray origin before the
-// offset, ng the geometric normal (offset direction).
+// offset, ng the geometric normal (offset direction). Area lights average
+// N stratified point samples, each with its own shadow ray.
 vec3 light(const Ctx& ctx, const vec3& p, const vec3& n, const vec3& v, const Material& m, const vec3& tint,
            const vec3& shadowFrom, const vec3& ng, Counters& k) {
   const Settings& st = *ctx.settings;
   vec3 c = m.emission + m.ambient * tint * st.globalAmbient;
   const vec3 kd = m.diffuse * tint, ka = m.ambient * tint;
   const bool spec = m.specular != vec3(0.0f);
+  // Always to the lit side of the geometric normal (ng is oriented with the
+  // shading normal, and ndl > 0 where it is used): in the terminator region,
+  // where the facet faces away but the smooth normal does not, an offset
+  // towards the light would start the ray inside the surface.
+  const vec3 off = offsetRay(shadowFrom, ng);
+  // Diffuse + specular from direction l (unit), shadowed up to `target`.
+  auto direct = [&](const LightRT& L, const vec3& l, float dist, bool castShadow) -> vec3 {
+    const float ndl = glm::dot(n, l);
+    if (!(ndl > 0.0f)) return vec3(0.0f);
+    if (castShadow) {
+      const float tfar = std::isinf(dist) ? dist : glm::length(p + dist * l - off) * (1.0f - 1.0f / 65536.0f);
+      if (occluded(ctx, off, l, tfar, k)) return vec3(0.0f);
+    }
+    vec3 term = kd * L.diffuse * ndl;
+    if (spec) {
+      float s;
+      if (st.highlight == Highlight::kPhong) {
+        const vec3 r = 2.0f * ndl * n - l;
+        s = std::max(glm::dot(r, v), 0.0f);
+      } else {
+        const vec3 h = l + v;
+        const float hl = glm::length(h);
+        s = hl > 0.0f ? std::max(glm::dot(n, h / hl), 0.0f) : 0.0f;
+      }
+      s = std::min(s, 1.0f);
+      term += m.specular * L.specular * std::pow(s, m.shininess);
+    }
+    return term;
+  };
+  auto attenuation = [](const LightRT& L, float dist) {
+    return 1.0f / std::max(L.kc + L.kl * dist + L.kq * dist * dist, 1e-30f);
+  };
   for (const LightRT& L : ctx.lights) {
-    vec3 l;
-    float dist = std::numeric_limits<float>::infinity();
-    float att = 1.0f;
     if (L.type == LightType::kDirectional) {
-      l = L.toLight;
-    } else {
+      c += ka * L.ambient + direct(L, L.toLight, std::numeric_limits<float>::infinity(), L.shadows);
+      continue;
+    }
+    if (L.type == LightType::kPoint || L.type == LightType::kSpot) {
       const vec3 d = L.pos - p;
-      dist = glm::length(d);
-      l = dist > 0 ? d / dist : n;
-      const float den = L.kc + L.kl * dist + L.kq * dist * dist;
-      att = 1.0f / std::max(den, 1e-30f);
+      const float dist = glm::length(d);
+      const vec3 l = dist > 0 ? d / dist : n;
+      float att = attenuation(L, dist);
       if (L.spot) {
         const float ca = -glm::dot(l, L.axis);
         if (ca < L.cosCutoff) continue;  // outside the cone: nothing, ambient included
         att *= L.exponent == 0.0f ? 1.0f : std::pow(std::max(ca, 0.0f), L.exponent);
       }
+      if (att == 0.0f) continue;
+      c += att * (ka * L.ambient + direct(L, l, dist, L.shadows));
+      continue;
     }
-    if (att == 0.0f) continue;
-    vec3 term = ka * L.ambient;
-    const float ndl = glm::dot(n, l);
-    if (ndl > 0.0f) {
-      bool visible = true;
-      if (L.shadows) {
-        // Always to the lit side of the geometric normal (ng is oriented with
-        // the shading normal, and ndl > 0 here): in the terminator region,
-        // where the facet faces away but the smooth normal does not, an offset
-        // towards the light would start the ray inside the surface.
-        const vec3 off = offsetRay(shadowFrom, ng);
-        const float tfar = std::isinf(dist) ? dist : glm::length(L.pos - off) * (1.0f - 1.0f / 65536.0f);
-        visible = !occluded(ctx, off, l, tfar, k);
-      }
-      if (visible) {
-        term += kd * L.diffuse * ndl;
-        if (spec) {
-          float s;
-          if (st.highlight == Highlight::kPhong) {
-            const vec3 r = 2.0f * ndl * n - l;
-            s = std::max(glm::dot(r, v), 0.0f);
-          } else {
-            const vec3 h = l + v;
-            const float hl = glm::length(h);
-            s = hl > 0.0f ? std::max(glm::dot(n, h / hl), 0.0f) : 0.0f;
-          }
-          s = std::min(s, 1.0f);
-          term += m.specular * L.specular * std::pow(s, m.shininess);
-        }
-      }
+    // Area lights: sphere (samples on the disk facing p) or rectangle.
+    vec3 a(0.0f), bvec(0.0f);
+    const vec3 toP = p - L.pos;
+    const float centreDist = glm::length(toP);
+    if (L.type == LightType::kSphere) {
+      const vec3 w = centreDist > 0 ? toP / centreDist : vec3(0, 1, 0);
+      a = glm::normalize(std::abs(w.x) > 0.5f ? glm::cross(w, vec3(0, 1, 0)) : glm::cross(w, vec3(1, 0, 0)));
+      bvec = glm::cross(w, a);
     }
-    c += att * term;
+    const std::uint64_t seed = pointSeed(p);
+    vec3 sum(0.0f);
+    for (int i = 0; i < L.samples; ++i) {
+      const vec2 u = stratum(i, L.n, seed);
+      vec3 q;
+      if (L.type == LightType::kRect) {
+        q = L.pos + (u.x - 0.5f) * L.edgeU + (u.y - 0.5f) * L.edgeV;
+      } else if (centreDist <= L.radius) {
+        q = L.pos;
+      } else {
+        // Concentric map of the square onto the disk (Shirley & Chiu 1997).
+        const float sx = 2 * u.x - 1, sy = 2 * u.y - 1;
+        float r, phi;
+        if (sx == 0 && sy == 0) r = 0, phi = 0;
+        else if (std::abs(sx) > std::abs(sy)) r = sx, phi = (kTwoPi / 8) * (sy / sx);
+        else r = sy, phi = (kTwoPi / 4) - (kTwoPi / 8) * (sx / sy);
+        q = L.pos + L.radius * r * (std::cos(phi) * a + std::sin(phi) * bvec);
+      }
+      const vec3 d = q - p;
+      const float dist = glm::length(d);
+      const vec3 l = dist > 0 ? d / dist : n;
+      sum += attenuation(L, dist) * direct(L, l, dist, L.shadows);
+    }
+    c += attenuation(L, centreDist) * ka * L.ambient + sum / float(L.samples);
   }
   return c;
 }
@@ -721,24 +886,123 @@ vec3 viewDir(const Ctx& ctx, const vec3& p) {
   return len > 0 ? d / len : -ctx.orthoDir;
 }
 
-vec3 shade(const Ctx& ctx, const Surface& s, const vec3& v, Counters& k) {
-  const Material& m = *s.mat;
-  if (s.mode == Shading::kGouraud && s.hasTri) {
-    vec3 c(0.0f);
-    for (int i = 0; i < 3; ++i) {
-      const vec3 vi = viewDir(ctx, s.tri.v[i]);
-      c += s.tri.b[i] * light(ctx, s.tri.v[i], s.tri.n[i], vi, m, s.tri.c[i], s.tri.v[i], s.ng, k);
-    }
-    return c;
-  }
-  vec3 from = s.p;
-  if (s.mode == Shading::kPhong && s.hasTri && ctx.settings->terminatorFix) from = terminatorOrigin(s.tri, s.p);
-  return light(ctx, s.p, s.ns, v, m, s.tint, from, s.ng, k);
-}
-
 const Material& materialOf(const Geom& g, std::uint32_t prim) {
   const std::uint32_t id = g.mat.empty() ? 0u : g.mat[prim];
   return g.materials[std::min<std::size_t>(id, g.materials.size() - 1)];
+}
+
+// --- Texture coordinates ------------------------------------------------------
+
+dvec2 gridUv(const Geom& g, std::uint32_t id) {
+  const std::uint32_t x = id % g.gridWidth, y = id / g.gridWidth;
+  return {double(x) / double(g.gridWidth - 1), 1.0 - double(y) / double(g.gridHeight - 1)};
+}
+
+bool hasVertexUv(const Geom& g) { return g.kind == Kind::kGrid || (g.kind == Kind::kMesh && !g.uv.empty()); }
+
+dvec2 vertexUv(const Geom& g, std::uint32_t id) { return g.kind == Kind::kGrid ? gridUv(g, id) : dvec2(g.uv[id]); }
+
+// The material's coordinates at point q (re-centred world) of surface s.
+dvec2 mapUv(const Surface& s, const vec3& q) {
+  const Material& m = *s.mat;
+  const Geom& g = *s.geom;
+  dvec2 uv;
+  Mapping mapping = m.mapping;
+  if (mapping == Mapping::kUv && !(s.hasTri && hasVertexUv(g))) mapping = g.kind == Kind::kSpheres ? Mapping::kSpherical : Mapping::kPlanar;
+  if (mapping == Mapping::kUv) {
+    // Barycentrics of q in the triangle's plane (extrapolated outside it).
+    const vec3 e1 = s.tri.v[1] - s.tri.v[0], e2 = s.tri.v[2] - s.tri.v[0], w = q - s.tri.v[0];
+    const double d00 = glm::dot(e1, e1), d01 = glm::dot(e1, e2), d11 = glm::dot(e2, e2);
+    const double d20 = glm::dot(w, e1), d21 = glm::dot(w, e2);
+    const double den = d00 * d11 - d01 * d01;
+    const double b1 = den != 0 ? (d11 * d20 - d01 * d21) / den : 0, b2 = den != 0 ? (d00 * d21 - d01 * d20) / den : 0;
+    uv = (1 - b1 - b2) * vertexUv(g, s.tri.id[0]) + b1 * vertexUv(g, s.tri.id[1]) + b2 * vertexUv(g, s.tri.id[2]);
+  } else {
+    const dvec3 o = dvec3(g.toObject * glm::dvec4(dvec3(q), 1.0));
+    const dvec3 c = g.kind == Kind::kSpheres ? dvec3(g.toObject * glm::dvec4(dvec3(vec3(s.sphere)), 1.0)) : dvec3(0.0);
+    const dvec3 r = o - c;
+    switch (mapping) {
+      case Mapping::kPlanar: uv = {o.x, -o.z}; break;
+      case Mapping::kSpherical: {
+        const double len = glm::length(r);
+        uv = equirect(len > 0 ? r / len : dvec3(0, 1, 0));
+        break;
+      }
+      case Mapping::kCylindrical: uv = {0.5 + std::atan2(r.x, -r.z) / (2 * 3.14159265358979323846), r.y}; break;
+      case Mapping::kUv: break;
+    }
+  }
+  return uv * dvec2(m.uvScale);
+}
+
+// Seam-aware difference of two coordinates of a periodic (angular) mapping.
+vec2 uvDelta(dvec2 a, dvec2 b, bool periodicU) {
+  dvec2 d = a - b;
+  if (periodicU) d.x -= std::round(d.x);
+  return vec2(d);
+}
+
+// Textures and bump mapping at a surface point: the tint multiplier and the
+// bumped shading normal. diff: the primary ray's neighbours for the footprint.
+void applyTextures(const Ctx& ctx, Surface& s, const Differential* diff) {
+  const Material& m = *s.mat;
+  if (!ctx.settings->textures || (!m.texture && !m.bump)) return;
+  TexCoord tc;
+  tc.uv = mapUv(s, s.p);
+  tc.p = dvec3(s.geom->toObject * glm::dvec4(dvec3(s.p), 1.0));
+  const bool periodic = m.mapping == Mapping::kSpherical || m.mapping == Mapping::kCylindrical ||
+                        (m.mapping == Mapping::kUv && s.geom->kind == Kind::kSpheres);
+  if (diff) {
+    // Ray differentials: where the neighbouring sample rays meet the tangent plane.
+    auto neighbour = [&](float dxp, float dyp, vec2& out) {
+      vec3 o, d;
+      primaryRay(ctx.cam, diff->sx + dxp, diff->sy + dyp, ctx.W, ctx.H, o, d);
+      const float den = glm::dot(d, s.ng);
+      if (std::abs(den) < 1e-8f) return;
+      const float t = glm::dot(s.p - o, s.ng) / den;
+      if (!(t > 0) || !std::isfinite(t)) return;
+      out = uvDelta(mapUv(s, o + t * d), tc.uv, periodic);
+      if (!std::isfinite(out.x) || !std::isfinite(out.y)) out = vec2(0.0f);
+    };
+    neighbour(ctx.footprint, 0, tc.dx);
+    neighbour(0, ctx.footprint, tc.dy);
+  }
+  if (m.texture) {
+    s.texTint = m.texture->eval(tc, m.filter);
+    s.tint *= s.texTint;
+  }
+  if (m.bump && s.hasTri && s.mode != Shading::kGouraud) {
+    // Blinn 1978: the surface displaced by h along n has the normal
+    // (P_u + h_u n) × (P_v + h_v n) ≈ P_u×P_v + h_u (n×P_v) + h_v (P_u×n).
+    dvec2 uv[3];
+    for (int i = 0; i < 3; ++i) {
+      uv[i] = mapUv(s, s.tri.v[i]);
+      if (periodic) uv[i].x = tc.uv.x + std::remainder(uv[i].x - tc.uv.x, 1.0);
+    }
+    const vec3 e1 = s.tri.v[1] - s.tri.v[0], e2 = s.tri.v[2] - s.tri.v[0];
+    const dvec2 d1 = uv[1] - uv[0], d2 = uv[2] - uv[0];
+    const double det = d1.x * d2.y - d1.y * d2.x;
+    if (det != 0 && std::isfinite(det)) {
+      const vec3 pu = vec3((dvec3(e1) * d2.y - dvec3(e2) * d1.y) / det);
+      const vec3 pv = vec3((dvec3(e2) * d1.x - dvec3(e1) * d2.x) / det);
+      const double res = m.bump->resolution();
+      const double h = res > 0 ? 1.0 / res : 1e-4;
+      auto height = [&](double du, double dv) {
+        TexCoord q = tc;
+        q.uv += dvec2(du, dv);
+        q.dx = q.dy = vec2(0.0f);
+        return double(m.bump->eval(q, Filter::kBilinear).x) * double(m.bumpScale);
+      };
+      const float hu = float((height(h, 0) - height(-h, 0)) / (2 * h));
+      const float hv = float((height(0, h) - height(0, -h)) / (2 * h));
+      const vec3 n = s.ns;
+      const vec3 base = glm::cross(pu, pv);
+      const vec3 bumped = base + hu * glm::cross(n, pv) + hv * glm::cross(pu, n);
+      const float sign = glm::dot(base, n) < 0 ? -1.0f : 1.0f;
+      const float len = glm::length(bumped);
+      if (len > 0 && std::isfinite(len)) s.ns = sign * bumped / len;
+    }
+  }
 }
 
 // Builds the surface at a hit. org/dir/t: the ray; u, v, Ng: Embree's hit.
@@ -746,9 +1010,10 @@ Surface surfaceAt(const Ctx& ctx, unsigned geomID, unsigned primID, float u, flo
                   const vec3& org, const vec3& dir, float t) {
   const Geom& g = ctx.s->geoms[geomID];
   Surface s;
+  s.geom = &g;
   s.mat = &materialOf(g, primID);
   s.mode = ctx.settings->forceShading ? ctx.settings->shading : s.mat->shading.value_or(ctx.settings->shading);
-  std::uint32_t vi[3];
+  std::uint32_t* vi = s.tri.id;
   bool tri = false;
   if (g.kind == Kind::kMesh) {
     vi[0] = g.idx[3 * std::size_t(primID)];
@@ -803,6 +1068,7 @@ Surface surfaceAt(const Ctx& ctx, unsigned geomID, unsigned primID, float u, flo
     s.tint = s.tri.b[0] * s.tri.c[0] + s.tri.b[1] * s.tri.c[1] + s.tri.b[2] * s.tri.c[2];
   } else if (g.kind == Kind::kSpheres) {
     const vec4 c = g.pts[primID];
+    s.sphere = c;
     const vec3 q = org + t * dir - vec3(c);
     const float ql = glm::length(q);
     s.ng = ql > 0 ? q / ql : -dir;
@@ -814,14 +1080,29 @@ Surface surfaceAt(const Ctx& ctx, unsigned geomID, unsigned primID, float u, flo
     s.p = org + t * dir;
     s.ns = s.ng;
   }
+  s.front = glm::dot(s.ng, dir) <= 0;
   // Two-sided lighting: a face seen from behind is lit as its other side.
-  if (s.mat->twoSided && glm::dot(s.ng, dir) > 0) {
+  if (s.mat->twoSided && !s.front) {
     s.ng = -s.ng;
     s.ns = -s.ns;
     for (auto& n : s.tri.n) n = -n;
   }
   return s;
 }
+
+vec3 reflect(const vec3& d, const vec3& n) { return d - 2.0f * glm::dot(d, n) * n; }
+
+// Snell's law; false at total internal reflection. eta = n_from / n_to;
+// n faces the incoming ray (dot(d, n) < 0).
+bool refract(const vec3& d, const vec3& n, float eta, vec3& out) {
+  const float cosi = -glm::dot(d, n);
+  const float k = 1.0f - eta * eta * (1.0f - cosi * cosi);
+  if (k < 0.0f) return false;
+  out = glm::normalize(eta * d + (eta * cosi - std::sqrt(k)) * n);
+  return true;
+}
+
+float maxc(const vec3& v) { return std::max({v.x, v.y, v.z}); }
 
 struct Sample {
   vec3 color;
@@ -830,11 +1111,68 @@ struct Sample {
   float id;
 };
 
+vec3 traceRay(const Ctx& ctx, const vec3& org, const vec3& dir, int depth, float weight, Counters& k);
+
+vec3 shade(const Ctx& ctx, Surface& s, const vec3& dir, const vec3& v, int depth, float weight,
+           const Differential* diff, Counters& k) {
+  applyTextures(ctx, s, diff);
+  const Material& m = *s.mat;
+  vec3 c;
+  if (s.mode == Shading::kGouraud && s.hasTri) {
+    c = vec3(0.0f);
+    for (int i = 0; i < 3; ++i) {
+      const vec3 vi = viewDir(ctx, s.tri.v[i]);
+      c += s.tri.b[i] * light(ctx, s.tri.v[i], s.tri.n[i], vi, m, s.tri.c[i] * s.texTint, s.tri.v[i], s.ng, k);
+    }
+  } else {
+    vec3 from = s.p;
+    if (s.mode == Shading::kPhong && s.hasTri && ctx.settings->terminatorFix) from = terminatorOrigin(s.tri, s.p);
+    c = light(ctx, s.p, s.ns, v, m, s.tint, from, s.ng, k);
+  }
+  const bool specular = m.reflective != vec3(0.0f) || m.transmissive != vec3(0.0f);
+  if (!specular) return c;
+  if (depth >= ctx.settings->maxDepth) {
+    ++k.depthLimited;
+    return c;
+  }
+  // The normal facing the incoming ray, for reflection and refraction.
+  vec3 n = glm::dot(dir, s.ns) < 0 ? s.ns : -s.ns;
+  const vec3 ngFacing = glm::dot(dir, s.ng) < 0 ? s.ng : -s.ng;
+  auto bounce = [&](const vec3& d, float w) {
+    const vec3 o = offsetRay(s.p, glm::dot(d, ngFacing) > 0 ? ngFacing : -ngFacing);
+    return traceRay(ctx, o, d, depth + 1, w, k);
+  };
+  vec3 result = c;
+  if (m.reflective != vec3(0.0f) && weight * maxc(m.reflective) > ctx.settings->minWeight) {
+    vec3 r = reflect(dir, n);
+    if (glm::dot(r, ngFacing) <= 0) r = reflect(dir, ngFacing);  // shading normal bent past the horizon
+    ++k.reflection;
+    result += m.reflective * bounce(r, weight * maxc(m.reflective));
+  }
+  if (m.transmissive != vec3(0.0f)) {
+    // Opacity 1 − kt: the surface over what is behind it.
+    result -= m.transmissive * c;
+    if (weight * maxc(m.transmissive) > ctx.settings->minWeight) {
+      const float eta = s.front ? 1.0f / m.ior : m.ior;
+      vec3 t;
+      if (!refract(dir, n, eta, t)) t = reflect(dir, n);  // total internal reflection
+      ++k.refraction;
+      result += m.transmissive * bounce(t, weight * maxc(m.transmissive));
+    }
+  }
+  return result;
+}
+
 Sample shadeHit(const Ctx& ctx, unsigned geomID, unsigned primID, float u, float v, const vec3& Ng, const vec3& org,
-                const vec3& dir, float t, Counters& k) {
-  if (geomID == RTC_INVALID_GEOMETRY_ID) return {ctx.settings->background, std::numeric_limits<float>::infinity(), vec3(0.0f), -1.0f};
-  const Surface s = surfaceAt(ctx, geomID, primID, u, v, Ng, org, dir, t);
-  vec3 c = shade(ctx, s, ctx.ortho ? -dir : viewDir(ctx, s.p), k);
+                const vec3& dir, float t, int depth, float weight, const Differential* diff, Counters& k) {
+  if (geomID == RTC_INVALID_GEOMETRY_ID) {
+    const vec3 env = (depth == 0 && ctx.settings->environment.type == Environment::Type::kBackground)
+                         ? ctx.settings->background
+                         : environment(ctx, dir);
+    return {env, std::numeric_limits<float>::infinity(), vec3(0.0f), -1.0f};
+  }
+  Surface s = surfaceAt(ctx, geomID, primID, u, v, Ng, org, dir, t);
+  vec3 c = shade(ctx, s, dir, ctx.ortho && depth == 0 ? -dir : viewDir(ctx, s.p), depth, weight, diff, k);
   if (!finite3(c)) {
     ++k.nan;
     c = vec3(0.0f);
@@ -842,25 +1180,133 @@ Sample shadeHit(const Ctx& ctx, unsigned geomID, unsigned primID, float u, float
   return {c, t, s.ns, float(geomID)};
 }
 
-struct CameraRT {
-  vec3 origin, u, v, w;
-  float halfW, halfH;
-  bool ortho;
-};
+vec3 traceRay(const Ctx& ctx, const vec3& org, const vec3& dir, int depth, float weight, Counters& k) {
+  RTCIntersectContext ic;
+  rtcInitIntersectContext(&ic);
+  RTCRayHit rh;
+  rh.ray.org_x = org.x, rh.ray.org_y = org.y, rh.ray.org_z = org.z;
+  rh.ray.dir_x = dir.x, rh.ray.dir_y = dir.y, rh.ray.dir_z = dir.z;
+  rh.ray.tnear = 0.0f;
+  rh.ray.tfar = std::numeric_limits<float>::infinity();
+  rh.ray.time = 0.0f;
+  rh.ray.mask = 0xFFFFFFFFu;
+  rh.ray.id = 0;
+  rh.ray.flags = 0;
+  rh.hit.geomID = RTC_INVALID_GEOMETRY_ID;
+  rh.hit.instID[0] = RTC_INVALID_GEOMETRY_ID;
+  rtcIntersect1(ctx.s->scene, &ic, &rh);
+  return shadeHit(ctx, rh.hit.geomID, rh.hit.primID, rh.hit.u, rh.hit.v, vec3(rh.hit.Ng_x, rh.hit.Ng_y, rh.hit.Ng_z),
+                  org, dir, rh.ray.tfar, depth, weight, nullptr, k)
+      .color;
+}
 
-void primaryRay(const CameraRT& cam, float px, float py, int W, int H, vec3& org, vec3& dir) {
-  const float x = (2.0f * px / float(W) - 1.0f) * cam.halfW;
-  const float y = (1.0f - 2.0f * py / float(H)) * cam.halfH;
-  if (cam.ortho) {
-    org = cam.origin + x * cam.u + y * cam.v;
-    dir = -cam.w;
-  } else {
-    org = cam.origin;
-    dir = glm::normalize(x * cam.u + y * cam.v - cam.w);
+std::vector<LightRT> lightsRT(const std::vector<Light>& lights, const Settings& st, const dvec3& centre) {
+  std::vector<LightRT> out;
+  for (const Light& l : lights) {
+    LightRT r{};
+    r.type = l.type;
+    r.toLight = (l.type == LightType::kDirectional) ? vec3(-glm::normalize(l.direction)) : vec3(0.0f);
+    r.pos = vec3(l.position - centre);
+    r.axis = l.type == LightType::kSpot ? vec3(glm::normalize(l.direction)) : vec3(0.0f);
+    r.spot = l.type == LightType::kSpot && l.cutoff < 180.0;
+    r.cosCutoff = r.spot ? float(std::cos(glm::radians(l.cutoff))) : -2.0f;
+    r.exponent = float(l.exponent);
+    r.ambient = l.ambient, r.diffuse = l.diffuse, r.specular = l.specular;
+    r.kc = float(l.constant), r.kl = float(l.linear), r.kq = float(l.quadratic);
+    r.shadows = st.shadows && l.shadows;
+    r.radius = float(l.radius);
+    r.edgeU = vec3(l.edgeU), r.edgeV = vec3(l.edgeV);
+    r.samples = l.samples;
+    r.n = int(std::lround(std::sqrt(double(l.samples))));
+    out.push_back(r);
   }
+  return out;
 }
 
 }  // namespace
+
+namespace {
+
+Ctx makeContext(const Scene::Impl& s, const Camera& camera, const std::vector<Light>& lights, const Settings& st) {
+  Ctx ctx{};
+  ctx.s = &s;
+  ctx.settings = &st;
+  ctx.lights = lightsRT(lights, st, s.centre);
+  const dvec3 w = glm::normalize(camera.position - camera.lookAt);
+  const dvec3 u = glm::normalize(glm::cross(camera.up, w));
+  const dvec3 v = glm::cross(w, u);
+  CameraRT& cam = ctx.cam;
+  cam.origin = vec3(camera.position - s.centre);
+  cam.u = vec3(u), cam.v = vec3(v), cam.w = vec3(w);
+  cam.ortho = camera.orthographic;
+  const double aspect = double(st.width) / double(st.height);
+  cam.halfH = camera.orthographic ? float(camera.height / 2) : float(std::tan(glm::radians(camera.fov) / 2));
+  cam.halfW = float(cam.halfH * aspect);
+  ctx.ortho = camera.orthographic;
+  ctx.camPos = cam.origin;
+  ctx.orthoDir = -cam.w;
+  ctx.W = st.width, ctx.H = st.height;
+  ctx.footprint = 1.0f / float(std::lround(std::sqrt(double(st.spp))));
+  const Environment& e = st.environment;
+  ctx.envRotate = glm::dmat3(glm::rotate(dmat4(1.0), glm::radians(-e.rotate), dvec3(0, 1, 0)));
+  if (glm::length(e.sunDirection) > 0) ctx.sunDir = vec3(glm::normalize(e.sunDirection));
+  ctx.cosSun = float(std::cos(glm::radians(double(e.sunAngle) / 2)));
+  return ctx;
+}
+
+}  // namespace
+
+std::vector<Scene::PathVertex> Scene::followPath(const dvec3& org, const dvec3& dir, int maxDepth) const {
+  const Impl& s = *impl_;
+  if (!s.committed) throwInternal("render::Scene::followPath before commit");
+  static const Settings st;
+  Camera camera;
+  const Ctx ctx = makeContext(s, camera, {}, st);
+  std::vector<PathVertex> path;
+  vec3 o = vec3(org - s.centre), d = vec3(glm::normalize(dir));
+  RTCIntersectContext ic;
+  rtcInitIntersectContext(&ic);
+  for (int depth = 0; depth < maxDepth; ++depth) {
+    RTCRayHit rh;
+    rh.ray.org_x = o.x, rh.ray.org_y = o.y, rh.ray.org_z = o.z;
+    rh.ray.dir_x = d.x, rh.ray.dir_y = d.y, rh.ray.dir_z = d.z;
+    rh.ray.tnear = 0.0f;
+    rh.ray.tfar = std::numeric_limits<float>::infinity();
+    rh.ray.time = 0.0f;
+    rh.ray.mask = 0xFFFFFFFFu;
+    rh.ray.id = 0;
+    rh.ray.flags = 0;
+    rh.hit.geomID = RTC_INVALID_GEOMETRY_ID;
+    rh.hit.instID[0] = RTC_INVALID_GEOMETRY_ID;
+    rtcIntersect1(s.scene, &ic, &rh);
+    if (rh.hit.geomID == RTC_INVALID_GEOMETRY_ID) break;
+    const Surface surf = surfaceAt(ctx, rh.hit.geomID, rh.hit.primID, rh.hit.u, rh.hit.v,
+                                   vec3(rh.hit.Ng_x, rh.hit.Ng_y, rh.hit.Ng_z), o, d, rh.ray.tfar);
+    const Material& m = *surf.mat;
+    const vec3 n = glm::dot(d, surf.ns) < 0 ? surf.ns : -surf.ns;
+    const vec3 ngFacing = glm::dot(d, surf.ng) < 0 ? surf.ng : -surf.ng;
+    PathVertex pv;
+    pv.point = dvec3(surf.p) + s.centre;
+    vec3 next;
+    if (m.transmissive != vec3(0.0f)) {
+      if (!refract(d, n, surf.front ? 1.0f / m.ior : m.ior, next)) {
+        next = reflect(d, n);
+        pv.totalInternalReflection = true;
+      }
+    } else if (m.reflective != vec3(0.0f)) {
+      next = reflect(d, n);
+    } else {
+      pv.direction = dvec3(0.0);
+      path.push_back(pv);
+      break;
+    }
+    pv.direction = dvec3(next);
+    path.push_back(pv);
+    o = offsetRay(surf.p, glm::dot(next, ngFacing) > 0 ? ngFacing : -ngFacing);
+    d = next;
+  }
+  return path;
+}
 
 Frame Scene::render(const Camera& camera, const std::vector<Light>& lights, const Settings& st, Stats* stats,
                     ProgressSink* progress) const {
@@ -875,33 +1321,9 @@ Frame Scene::render(const Camera& camera, const std::vector<Light>& lights, cons
                   (st.spp > 1 ? pixels * 4 : 0),
               "the rendered image");
 
-  Ctx ctx{&s, &st, &camera, {}, vec3(0.0f), camera.orthographic, vec3(0.0f)};
-  for (const Light& l : lights) {
-    LightRT r{};
-    r.type = l.type;
-    r.toLight = vec3(-glm::normalize(l.direction));
-    r.pos = vec3(l.position - s.centre);
-    r.axis = l.type == LightType::kSpot ? vec3(glm::normalize(l.direction)) : vec3(0.0f);
-    r.spot = l.type == LightType::kSpot && l.cutoff < 180.0;
-    r.cosCutoff = r.spot ? float(std::cos(glm::radians(l.cutoff))) : -2.0f;
-    r.exponent = float(l.exponent);
-    r.ambient = l.ambient, r.diffuse = l.diffuse, r.specular = l.specular;
-    r.kc = float(l.constant), r.kl = float(l.linear), r.kq = float(l.quadratic);
-    r.shadows = st.shadows && l.shadows;
-    ctx.lights.push_back(r);
-  }
-  const dvec3 w = glm::normalize(camera.position - camera.lookAt);
-  const dvec3 u = glm::normalize(glm::cross(camera.up, w));
-  const dvec3 v = glm::cross(w, u);
-  CameraRT cam;
-  cam.origin = vec3(camera.position - s.centre);
-  cam.u = vec3(u), cam.v = vec3(v), cam.w = vec3(w);
-  cam.ortho = camera.orthographic;
-  const double aspect = double(W) / double(H);
-  cam.halfH = camera.orthographic ? float(camera.height / 2) : float(std::tan(glm::radians(camera.fov) / 2));
-  cam.halfW = float(cam.halfH * aspect);
-  ctx.camPos = cam.origin;
-  ctx.orthoDir = -cam.w;
+  const int n = static_cast<int>(std::lround(std::sqrt(double(st.spp))));
+  Ctx ctx = makeContext(s, camera, lights, st);
+  const CameraRT& cam = ctx.cam;
 
   Frame f;
   f.width = W, f.height = H;
@@ -911,10 +1333,9 @@ Frame Scene::render(const Camera& camera, const std::vector<Light>& lights, cons
   if (st.aovId) f.id.assign(pixels, -1.0f);
   std::vector<float> stderrs(st.spp > 1 ? pixels : 0);
 
-  const int n = static_cast<int>(std::lround(std::sqrt(double(st.spp))));
   constexpr int kTile = 16;
   const int tilesX = (W + kTile - 1) / kTile, tilesY = (H + kTile - 1) / kTile;
-  std::atomic<std::int64_t> primary{0}, shadow{0}, nans{0};
+  std::atomic<std::int64_t> primary{0}, shadow{0}, nans{0}, reflection{0}, refraction{0}, depthLimited{0};
   Progress prog(progress, "render", std::int64_t(tilesX) * tilesY);
   Timer timer;
   const float inv = 1.0f / float(st.spp);
@@ -966,11 +1387,13 @@ Frame Scene::render(const Camera& camera, const std::vector<Light>& lights, cons
             alignas(64) RTCRayHit16 rh;
             alignas(64) int valid[16];
             vec3 orgs[16], dirs[16];
+            float sxs[16], sys[16];
             for (int i = 0; i < 16; ++i) {
               const int px = bx + (i & 3), py = by + (i >> 2);
               valid[i] = (px < tx1 && py < ty1) ? -1 : 0;
               float sx = 0, sy = 0;
               if (valid[i]) samplePos(px, py, sample, sx, sy);
+              sxs[i] = sx, sys[i] = sy;
               primaryRay(cam, sx, sy, W, H, orgs[i], dirs[i]);
               rh.ray.org_x[i] = orgs[i].x, rh.ray.org_y[i] = orgs[i].y, rh.ray.org_z[i] = orgs[i].z;
               rh.ray.dir_x[i] = dirs[i].x, rh.ray.dir_y[i] = dirs[i].y, rh.ray.dir_z[i] = dirs[i].z;
@@ -987,9 +1410,10 @@ Frame Scene::render(const Camera& camera, const std::vector<Light>& lights, cons
             rtcIntersect16(valid, s.scene, &ic, &rh);
             for (int i = 0; i < 16; ++i) {
               if (!valid[i]) continue;
+              const Differential diff{sxs[i], sys[i]};
               const Sample r = shadeHit(ctx, rh.hit.geomID[i], rh.hit.primID[i], rh.hit.u[i], rh.hit.v[i],
                                         vec3(rh.hit.Ng_x[i], rh.hit.Ng_y[i], rh.hit.Ng_z[i]), orgs[i], dirs[i],
-                                        rh.ray.tfar[i], k);
+                                        rh.ray.tfar[i], 0, 1.0f, &diff, k);
               record(bx + (i & 3), by + (i >> 2), sample, r);
             }
           } else {
@@ -1013,8 +1437,10 @@ Frame Scene::render(const Camera& camera, const std::vector<Light>& lights, cons
               rh.hit.instID[0] = RTC_INVALID_GEOMETRY_ID;
               ++k.primary;
               rtcIntersect1(s.scene, &ic, &rh);
+              const Differential diff{sx, sy};
               const Sample r = shadeHit(ctx, rh.hit.geomID, rh.hit.primID, rh.hit.u, rh.hit.v,
-                                        vec3(rh.hit.Ng_x, rh.hit.Ng_y, rh.hit.Ng_z), org, dir, rh.ray.tfar, k);
+                                        vec3(rh.hit.Ng_x, rh.hit.Ng_y, rh.hit.Ng_z), org, dir, rh.ray.tfar, 0, 1.0f,
+                                        &diff, k);
               record(px, py, sample, r);
             }
           }
@@ -1034,6 +1460,9 @@ Frame Scene::render(const Camera& camera, const std::vector<Light>& lights, cons
     primary += k.primary;
     shadow += k.shadow;
     nans += k.nan;
+    reflection += k.reflection;
+    refraction += k.refraction;
+    depthLimited += k.depthLimited;
     prog.advance();
 #ifdef PROC_HAVE_MXCSR
     _mm_setcsr(csr);
@@ -1049,8 +1478,12 @@ Frame Scene::render(const Camera& camera, const std::vector<Light>& lights, cons
     stats->setCount("samples", std::int64_t(pixels) * st.spp);
     stats->setCount("rays.primary", primary.load());
     stats->setCount("rays.shadow", shadow.load());
+    stats->setCount("rays.reflection", reflection.load());
+    stats->setCount("rays.refraction", refraction.load());
+    stats->setCount("depth_limited", depthLimited.load());
     stats->setCount("nan_samples", nans.load());
-    stats->setMetric("mrays_per_s", double(primary.load() + shadow.load()) / std::max(seconds, 1e-9) / 1e6, "Mrays/s");
+    const double rays = double(primary.load() + shadow.load() + reflection.load() + refraction.load());
+    stats->setMetric("mrays_per_s", rays / std::max(seconds, 1e-9) / 1e6, "Mrays/s");
     if (st.spp > 1) {
       double acc = 0;
       for (float e : stderrs) acc += e;

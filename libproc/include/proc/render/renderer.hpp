@@ -27,6 +27,7 @@
 #include "proc/core/types.hpp"
 #include "proc/mesh/curve_set.hpp"
 #include "proc/mesh/tri_mesh.hpp"
+#include "proc/render/texture.hpp"
 
 namespace proc::render {
 
@@ -34,7 +35,10 @@ using glm::dmat4;
 
 enum class Shading { kFlat, kGouraud, kPhong };
 enum class Highlight { kPhong, kBlinn };
-enum class LightType { kDirectional, kPoint, kSpot };
+enum class LightType { kDirectional, kPoint, kSpot, kSphere, kRect };
+/// How a material's textures find their coordinates: the mesh's UVs, or a
+/// projection of the object-space position.
+enum class Mapping { kUv, kPlanar, kSpherical, kCylindrical };
 enum class BuildQuality { kLow, kMedium, kHigh };
 
 std::optional<Shading> parseShading(std::string_view name);
@@ -43,6 +47,8 @@ std::optional<Highlight> parseHighlight(std::string_view name);
 std::string_view highlightName(Highlight h);
 std::optional<LightType> parseLightType(std::string_view name);
 std::string_view lightTypeName(LightType t);
+std::optional<Mapping> parseMapping(std::string_view name);
+std::string_view mappingName(Mapping m);
 std::optional<BuildQuality> parseBuildQuality(std::string_view name);
 std::string_view buildQualityName(BuildQuality q);
 
@@ -61,6 +67,39 @@ struct Material {
   std::optional<Shading> shading;
   /// Multiply ambient and diffuse by the mesh's per-vertex colours, if any.
   bool vertexColors = true;
+  // --- Whitted ray tracing ---
+  vec3 reflective{0.0f, 0.0f, 0.0f};    ///< kr: mirror reflection
+  vec3 transmissive{0.0f, 0.0f, 0.0f};  ///< kt: refraction; the surface's opacity is 1 − kt (over operator)
+  float ior = 1.5f;                     ///< index of refraction inside, 1 … 10 (outside is 1)
+  // --- textures ---
+  std::shared_ptr<const Texture> texture;  ///< multiplies ambient and diffuse
+  Filter filter = Filter::kTrilinear;
+  std::shared_ptr<const Texture> bump;     ///< height texture (first channel), Blinn 1978
+  float bumpScale = 1.0f;                  ///< height units per texture unit (world units)
+  Mapping mapping = Mapping::kUv;
+  vec2 uvScale{1.0f, 1.0f};                ///< repeats per unit of uv (or per world unit of a projection)
+};
+
+/// Premultiplied RGBA and Porter–Duff's over: a over b = a + (1 − αa)·b.
+struct Rgba {
+  vec3 c{0.0f};
+  float a = 0.0f;
+};
+inline Rgba over(const Rgba& a, const Rgba& b) { return {a.c + (1.0f - a.a) * b.c, a.a + (1.0f - a.a) * b.a}; }
+
+/// What rays that leave the scene see: the background colour, a procedural
+/// sky (horizon-to-zenith gradient, a ground colour, a sun disk) or an
+/// equirectangular image (u = 0.5 + atan2(x, −z)/2π, v = 1 − acos(y)/π: the
+/// image centre looks down −Z, its top is +Y).
+struct Environment {
+  enum class Type { kBackground, kSky, kImage } type = Type::kBackground;
+  vec3 zenith{0.18f, 0.32f, 0.62f}, horizon{0.62f, 0.72f, 0.85f}, ground{0.25f, 0.22f, 0.2f};
+  dvec3 sunDirection{0.4, 0.8, 0.45};  ///< towards the sun
+  vec3 sunColor{20.0f, 18.0f, 15.0f};
+  float sunAngle = 0.53f;              ///< diameter in degrees
+  std::shared_ptr<const Texture> image;
+  float intensity = 1.0f;
+  double rotate = 0.0;  ///< degrees about +Y
 };
 
 /// OpenGL's light (glLight). Positions and directions are world coordinates.
@@ -78,6 +117,10 @@ struct Light {
   double cutoff = 180.0;  ///< spot half-angle in degrees, 0 … 90, or 180 (= point light)
   double exponent = 0.0;  ///< spot exponent, 0 … 128
   bool shadows = true;    ///< casts shadows
+  // --- area lights: soft shadows from N stratified samples ---
+  double radius = 0.5;                         ///< kSphere
+  dvec3 edgeU{1.0, 0.0, 0.0}, edgeV{0.0, 0.0, 1.0};  ///< kRect: centre ± edges/2 (emits on both sides)
+  int samples = 16;                            ///< a square, 1 … 1024
 };
 
 struct Camera {
@@ -105,6 +148,11 @@ struct Settings {
   /// Fix the shadow terminator of smooth normals on coarse meshes
   /// (Hanika 2021: shadow rays start from the interpolated tangent planes).
   bool terminatorFix = true;
+  // --- ray tracing ---
+  int maxDepth = 8;          ///< reflection/refraction bounces, 0 … 64
+  float minWeight = 1e-3f;   ///< stop a path whose weight falls below this
+  bool textures = true;      ///< false: every texture and bump map off
+  Environment environment;
 };
 
 /// Throws Error(kInput) naming the first bad value.
@@ -156,7 +204,18 @@ class Scene {
   /// "curve_segments", "spheres", "invalid_normals".
   void commit(BuildQuality quality = BuildQuality::kMedium, Stats* stats = nullptr);
 
+  /// One specular path for tests: from org along dir, refracting through
+  /// transmissive surfaces (reflecting at total internal reflection) and
+  /// reflecting off mirrors, up to maxDepth hits. Returns each hit point
+  /// (world) and the direction leaving it.
+  struct PathVertex {
+    dvec3 point, direction;
+    bool totalInternalReflection = false;
+  };
+  std::vector<PathVertex> followPath(const dvec3& org, const dvec3& dir, int maxDepth) const;
+
   /// Renders. Stats: time "render", counts "rays.primary", "rays.shadow",
+  /// "rays.reflection", "rays.refraction", "depth_limited",
   /// "pixels", "nan_samples" (replaced by 0), metric "mrays_per_s" and, for
   /// spp > 1, "aa_standard_error" (RMS over pixels of the standard error of
   /// each pixel's mean luminance: the convergence of the estimate).

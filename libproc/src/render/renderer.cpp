@@ -953,19 +953,25 @@ void applyTextures(const Ctx& ctx, Surface& s, const Differential* diff) {
   const bool periodic = m.mapping == Mapping::kSpherical || m.mapping == Mapping::kCylindrical ||
                         (m.mapping == Mapping::kUv && s.geom->kind == Kind::kSpheres);
   if (diff) {
-    // Ray differentials: where the neighbouring sample rays meet the tangent plane.
-    auto neighbour = [&](float dxp, float dyp, vec2& out) {
+    // Ray differentials: where the rays half a sample spacing to either side
+    // meet the tangent plane (central differences: exact to second order).
+    auto onPlane = [&](float dxp, float dyp, dvec2& uvOut) {
       vec3 o, d;
       primaryRay(ctx.cam, diff->sx + dxp, diff->sy + dyp, ctx.W, ctx.H, o, d);
       const float den = glm::dot(d, s.ng);
-      if (std::abs(den) < 1e-8f) return;
+      if (std::abs(den) < 1e-8f) return false;
       const float t = glm::dot(s.p - o, s.ng) / den;
-      if (!(t > 0) || !std::isfinite(t)) return;
-      out = uvDelta(mapUv(s, o + t * d), tc.uv, periodic);
-      if (!std::isfinite(out.x) || !std::isfinite(out.y)) out = vec2(0.0f);
+      if (!(t > 0) || !std::isfinite(t)) return false;
+      uvOut = mapUv(s, o + t * d);
+      return std::isfinite(uvOut.x) && std::isfinite(uvOut.y);
     };
-    neighbour(ctx.footprint, 0, tc.dx);
-    neighbour(0, ctx.footprint, tc.dy);
+    auto derivative = [&](float ex, float ey, vec2& out) {
+      dvec2 a, b;
+      const float h = 0.5f * ctx.footprint;
+      if (onPlane(ex * h, ey * h, a) && onPlane(-ex * h, -ey * h, b)) out = uvDelta(a, b, periodic);
+    };
+    derivative(1, 0, tc.dx);
+    derivative(0, 1, tc.dy);
   }
   if (m.texture) {
     s.texTint = m.texture->eval(tc, m.filter);

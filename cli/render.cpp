@@ -159,7 +159,7 @@ int run(scene::SceneDesc desc, RenderOptions& o, const std::string& command) {
       io::writeFileAtomic(o.saveScene, scene::saveScene(desc, &b));
     }
     const render::Camera camera = scene::resolveCamera(desc, rs.bounds());
-    frame = rs.render(camera, scene::resolveLights(desc), desc.settings, &stats, progress.get());
+    frame = rs.render(camera, scene::resolveLights(desc), scene::resolveSettings(desc), &stats, progress.get());
   });
   if (stats.count("nan_samples") > 0)
     report.note(cat(stats.count("nan_samples"), " samples were not finite and were written as black"));

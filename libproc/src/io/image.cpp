@@ -263,8 +263,13 @@ Image readPng(const std::string& path) {
   int count = 0;
   png_get_text(r.png, r.info, &texts, &count);
   for (int i = 0; i < count; ++i) image.metadata.emplace_back(texts[i].key, std::string(texts[i].text, texts[i].text_length));
+  // sRGB when marked so, or when an 8-bit file says nothing (most 8-bit
+  // pictures are sRGB); linear with gAMA 1.0 (ours) or 16-bit without marks.
   int intent = 0;
-  image.colorSpace = png_get_sRGB(r.png, r.info, &intent) ? "sRGB" : "Linear";
+  double gamma = 0;
+  const bool srgbChunk = png_get_sRGB(r.png, r.info, &intent) != 0;
+  const bool gammaChunk = png_get_gAMA(r.png, r.info, &gamma) != 0;
+  image.colorSpace = srgbChunk || (!gammaChunk && depth == 8) || (gammaChunk && std::abs(gamma - 1.0) > 0.01) ? "sRGB" : "Linear";
   return image;
 }
 

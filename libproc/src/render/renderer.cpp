@@ -942,6 +942,36 @@ vec2 uvDelta(dvec2 a, dvec2 b, bool periodicU) {
   return vec2(d);
 }
 
+// Blinn 1978: the surface displaced by h along n has the normal
+// (P_u + h_u n) × (P_v + h_v n) ≈ P_u×P_v + h_u (n×P_v) + h_v (P_u×n),
+// h from central differences of the height texture around tc.
+vec3 bumpNormal(const vec3& n, const vec3& pu, const vec3& pv, const Material& m, const TexCoord& tc) {
+  const double res = m.bump->resolution();
+  const double h = res > 0 ? 1.0 / res : 1e-4;
+  auto height = [&](double du, double dv) {
+    TexCoord q = tc;
+    q.uv += dvec2(du, dv);
+    q.dx = q.dy = vec2(0.0f);
+    return double(m.bump->eval(q, Filter::kBilinear).x) * double(m.bumpScale);
+  };
+  const float hu = float((height(h, 0) - height(-h, 0)) / (2 * h));
+  const float hv = float((height(0, h) - height(0, -h)) / (2 * h));
+  const vec3 base = glm::cross(pu, pv);
+  const vec3 bumped = base + hu * glm::cross(n, pv) + hv * glm::cross(pu, n);
+  const float sign = glm::dot(base, n) < 0 ? -1.0f : 1.0f;
+  const float len = glm::length(bumped);
+  return len > 0 && std::isfinite(len) ? sign * bumped / len : n;
+}
+
+// P_u, P_v from two surface steps e1, e2 and the uv steps d1, d2 they make.
+bool tangentsFrom(const vec3& e1, const vec3& e2, const dvec2& d1, const dvec2& d2, vec3& pu, vec3& pv) {
+  const double det = d1.x * d2.y - d1.y * d2.x;
+  if (det == 0 || !std::isfinite(det)) return false;
+  pu = vec3((dvec3(e1) * d2.y - dvec3(e2) * d1.y) / det);
+  pv = vec3((dvec3(e2) * d1.x - dvec3(e1) * d2.x) / det);
+  return true;
+}
+
 // Textures and bump mapping at a surface point: the tint multiplier and the
 // bumped shading normal. diff: the primary ray's neighbours for the footprint.
 void applyTextures(const Ctx& ctx, Surface& s, const Differential* diff) {
@@ -977,37 +1007,27 @@ void applyTextures(const Ctx& ctx, Surface& s, const Differential* diff) {
     s.texTint = m.texture->eval(tc, m.filter);
     s.tint *= s.texTint;
   }
+  if (m.bump && !s.hasTri && s.geom->kind == Kind::kSpheres) {
+    // No triangle to take P_u, P_v from: estimate them from the mapping at
+    // two nearby points on the tangent plane (a Jacobian inverted).
+    const vec3 n = s.ns;
+    const vec3 t1 = glm::normalize(std::abs(n.x) < 0.9f ? glm::cross(n, vec3(1, 0, 0)) : glm::cross(n, vec3(0, 1, 0)));
+    const vec3 t2 = glm::cross(n, t1);
+    const float e = 1e-3f * s.sphere.w;
+    const dvec2 j1 = dvec2(uvDelta(mapUv(s, s.p + e * t1), tc.uv, periodic));
+    const dvec2 j2 = dvec2(uvDelta(mapUv(s, s.p + e * t2), tc.uv, periodic));
+    vec3 pu, pv;
+    if (tangentsFrom(e * t1, e * t2, j1, j2, pu, pv)) s.ns = bumpNormal(n, pu, pv, m, tc);
+  }
   if (m.bump && s.hasTri && s.mode != Shading::kGouraud) {
-    // Blinn 1978: the surface displaced by h along n has the normal
-    // (P_u + h_u n) × (P_v + h_v n) ≈ P_u×P_v + h_u (n×P_v) + h_v (P_u×n).
     dvec2 uv[3];
     for (int i = 0; i < 3; ++i) {
       uv[i] = mapUv(s, s.tri.v[i]);
       if (periodic) uv[i].x = tc.uv.x + std::remainder(uv[i].x - tc.uv.x, 1.0);
     }
-    const vec3 e1 = s.tri.v[1] - s.tri.v[0], e2 = s.tri.v[2] - s.tri.v[0];
-    const dvec2 d1 = uv[1] - uv[0], d2 = uv[2] - uv[0];
-    const double det = d1.x * d2.y - d1.y * d2.x;
-    if (det != 0 && std::isfinite(det)) {
-      const vec3 pu = vec3((dvec3(e1) * d2.y - dvec3(e2) * d1.y) / det);
-      const vec3 pv = vec3((dvec3(e2) * d1.x - dvec3(e1) * d2.x) / det);
-      const double res = m.bump->resolution();
-      const double h = res > 0 ? 1.0 / res : 1e-4;
-      auto height = [&](double du, double dv) {
-        TexCoord q = tc;
-        q.uv += dvec2(du, dv);
-        q.dx = q.dy = vec2(0.0f);
-        return double(m.bump->eval(q, Filter::kBilinear).x) * double(m.bumpScale);
-      };
-      const float hu = float((height(h, 0) - height(-h, 0)) / (2 * h));
-      const float hv = float((height(0, h) - height(0, -h)) / (2 * h));
-      const vec3 n = s.ns;
-      const vec3 base = glm::cross(pu, pv);
-      const vec3 bumped = base + hu * glm::cross(n, pv) + hv * glm::cross(pu, n);
-      const float sign = glm::dot(base, n) < 0 ? -1.0f : 1.0f;
-      const float len = glm::length(bumped);
-      if (len > 0 && std::isfinite(len)) s.ns = sign * bumped / len;
-    }
+    vec3 pu, pv;
+    if (tangentsFrom(s.tri.v[1] - s.tri.v[0], s.tri.v[2] - s.tri.v[0], uv[1] - uv[0], uv[2] - uv[0], pu, pv))
+      s.ns = bumpNormal(s.ns, pu, pv, m, tc);
   }
 }
 

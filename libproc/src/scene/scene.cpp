@@ -20,6 +20,8 @@
 #include "proc/lsystem/grammar.hpp"
 #include "proc/lsystem/plant.hpp"
 #include "proc/mesh/heightfield_mesh.hpp"
+#include "proc/noise/texture.hpp"
+#include "proc/render/texture.hpp"
 #include "proc/terrain/fractal_terrain.hpp"
 
 namespace proc::scene {
@@ -152,7 +154,7 @@ class Parser {
 void parseRender(const Parser& P, const toml::table& t, SceneDesc& s) {
   P.keys(t,
          {"size", "spp", "shading", "force_shading", "highlight", "shadows", "quality", "ambient", "background",
-          "terminator_fix", "packets"},
+          "terminator_fix", "packets", "max_depth", "min_weight", "textures"},
          "[render]");
   render::Settings& st = s.settings;
   if (auto n = t.get("size")) {
@@ -196,6 +198,58 @@ void parseRender(const Parser& P, const toml::table& t, SceneDesc& s) {
   if (auto n = t.get("background")) st.background = P.color(*n, "background");
   if (auto n = t.get("terminator_fix")) st.terminatorFix = P.boolean(*n, "terminator_fix");
   if (auto n = t.get("packets")) st.packets = P.boolean(*n, "packets");
+  if (auto n = t.get("max_depth")) st.maxDepth = int(P.integer(*n, "max_depth", 0, 64));
+  if (auto n = t.get("min_weight")) st.minWeight = float(P.number(*n, "min_weight", 0, 1));
+  if (auto n = t.get("textures")) st.textures = P.boolean(*n, "textures");
+}
+
+const std::vector<std::string_view> kPresets = {"marble", "wood", "clouds", "granite", "checker"};
+
+TextureDesc parseTexture(const Parser& P, const toml::node& n, std::string_view key, const SceneDesc& s) {
+  TextureDesc d;
+  d.spec = P.string(n, key);
+  d.where = P.where(n.source());
+  if (d.spec.empty()) P.fail(n.source(), "'", key, "' is empty");
+  if (std::find(kPresets.begin(), kPresets.end(), d.spec) != kPresets.end()) return d;
+  if (!io::imageFormatFromPath(d.spec))
+    P.fail(n.source(), "'", key, "' = \"", d.spec, "\" is neither a procedural texture (marble, wood, clouds, granite, checker)",
+           didYouMean(d.spec, kPresets), " nor an image (", io::imageExtensions(), ")");
+  d.path = (std::filesystem::path(d.spec).is_absolute() || s.dir.empty())
+               ? d.spec
+               : (std::filesystem::path(s.dir) / d.spec).lexically_normal().string();
+  return d;
+}
+
+void parseEnvironment(const Parser& P, const toml::table& t, SceneDesc& s) {
+  P.keys(t, {"type", "file", "zenith", "horizon", "ground", "sun_direction", "sun_color", "sun_angle", "intensity", "rotate"},
+         "[environment]");
+  render::Environment& e = s.settings.environment;
+  e.type = render::Environment::Type::kSky;
+  if (auto n = t.get("type")) {
+    const std::string v = P.string(*n, "type");
+    if (v == "background") e.type = render::Environment::Type::kBackground;
+    else if (v == "sky") e.type = render::Environment::Type::kSky;
+    else if (v == "image") e.type = render::Environment::Type::kImage;
+    else P.fail(n->source(), "environment 'type' must be \"background\", \"sky\" or \"image\"");
+  }
+  if (auto n = t.get("file")) {
+    if (e.type != render::Environment::Type::kImage) P.fail(n->source(), "'file' needs type = \"image\"");
+    s.environmentImage = parseTexture(P, *n, "file", s);
+    if (s.environmentImage.path.empty()) P.fail(n->source(), "an environment 'file' must be an image");
+  } else if (e.type == render::Environment::Type::kImage) {
+    P.fail(t.source(), "an image environment needs a 'file' (equirectangular)");
+  }
+  if (auto n = t.get("zenith")) e.zenith = P.color(*n, "zenith");
+  if (auto n = t.get("horizon")) e.horizon = P.color(*n, "horizon");
+  if (auto n = t.get("ground")) e.ground = P.color(*n, "ground");
+  if (auto n = t.get("sun_direction")) {
+    e.sunDirection = P.vector<3>(*n, "sun_direction", -1e300, 1e300);
+    if (glm::length(e.sunDirection) <= 0) P.fail(n->source(), "'sun_direction' must not be zero");
+  }
+  if (auto n = t.get("sun_color")) e.sunColor = P.color(*n, "sun_color");
+  if (auto n = t.get("sun_angle")) e.sunAngle = float(P.number(*n, "sun_angle", 0, 180));
+  if (auto n = t.get("intensity")) e.intensity = float(P.number(*n, "intensity", 0, 1e6));
+  if (auto n = t.get("rotate")) e.rotate = P.number(*n, "rotate", -1e6, 1e6);
 }
 
 void parseCamera(const Parser& P, const toml::table& t, SceneDesc& s) {
@@ -221,12 +275,12 @@ void parseCamera(const Parser& P, const toml::table& t, SceneDesc& s) {
 void parseLight(const Parser& P, const toml::table& t, SceneDesc& s) {
   P.keys(t,
          {"type", "direction", "position", "ambient", "diffuse", "specular", "attenuation", "cutoff", "exponent",
-          "shadows"},
+          "shadows", "radius", "edge_u", "edge_v", "samples"},
          "[[light]]");
   render::Light l;
   if (auto n = t.get("type")) {
     auto ty = render::parseLightType(P.string(*n, "type"));
-    if (!ty) P.fail(n->source(), "light 'type' must be \"directional\", \"point\" or \"spot\"");
+    if (!ty) P.fail(n->source(), "light 'type' must be \"directional\", \"point\", \"spot\", \"sphere\" or \"rect\"");
     l.type = *ty;
   }
   const double big = 1e300;
@@ -250,14 +304,29 @@ void parseLight(const Parser& P, const toml::table& t, SceneDesc& s) {
   }
   if (auto n = t.get("exponent")) l.exponent = P.number(*n, "exponent", 0, 128);
   if (auto n = t.get("shadows")) l.shadows = P.boolean(*n, "shadows");
+  const bool area = l.type == render::LightType::kSphere || l.type == render::LightType::kRect;
+  for (const char* key : {"radius", "edge_u", "edge_v", "samples"})
+    if (auto n = t.get(key); n && !area) P.fail(n->source(), "'", key, "' is for area lights (type sphere or rect)");
+  if (auto n = t.get("radius")) {
+    if (l.type != render::LightType::kSphere) P.fail(n->source(), "'radius' is for sphere lights");
+    l.radius = P.number(*n, "radius", 1e-30, 1e30);
+  }
+  if (auto n = t.get("edge_u")) l.edgeU = P.vector<3>(*n, "edge_u", -1e30, 1e30);
+  if (auto n = t.get("edge_v")) l.edgeV = P.vector<3>(*n, "edge_v", -1e30, 1e30);
+  if (auto n = t.get("samples")) l.samples = int(P.integer(*n, "samples", 1, 1024));
   P.rethrowAt(t.source(), [&] { render::validate(l); });
   s.lights.push_back(l);
 }
 
 void parseMaterial(const Parser& P, const std::string& name, const toml::table& t, SceneDesc& s) {
-  P.keys(t, {"ambient", "diffuse", "specular", "emission", "shininess", "two_sided", "shading", "vertex_colors"},
+  P.keys(t,
+         {"ambient", "diffuse", "specular", "emission", "shininess", "two_sided", "shading", "vertex_colors",
+          "reflective", "transmissive", "ior", "texture", "texture_filter", "texture_scale", "texture_seed", "mapping",
+          "bump", "bump_scale"},
          cat("[material.", name, "]"));
-  render::Material m;
+  MaterialDesc md;
+  md.name = name;
+  render::Material& m = md.material;
   if (auto n = t.get("ambient")) m.ambient = P.color(*n, "ambient");
   if (auto n = t.get("diffuse")) m.diffuse = P.color(*n, "diffuse");
   if (auto n = t.get("specular")) m.specular = P.color(*n, "specular");
@@ -273,7 +342,28 @@ void parseMaterial(const Parser& P, const std::string& name, const toml::table& 
       m.shading = *sh;
     }
   }
-  s.materials.push_back({name, m});
+  if (auto n = t.get("reflective")) m.reflective = P.color(*n, "reflective");
+  if (auto n = t.get("transmissive")) m.transmissive = P.color(*n, "transmissive");
+  if (auto n = t.get("ior")) m.ior = float(P.number(*n, "ior", 1, 10));
+  if (auto n = t.get("texture")) md.texture = parseTexture(P, *n, "texture", s);
+  if (auto n = t.get("bump")) md.bump = parseTexture(P, *n, "bump", s);
+  if (auto n = t.get("texture_filter")) {
+    auto f = render::parseFilter(P.string(*n, "texture_filter"));
+    if (!f) P.fail(n->source(), "'texture_filter' must be nearest, bilinear, bicubic, trilinear or anisotropic");
+    m.filter = *f;
+  }
+  if (auto n = t.get("texture_scale")) {
+    if (n->is_array()) m.uvScale = vec2(P.vector<2>(*n, "texture_scale", -1e30, 1e30));
+    else m.uvScale = vec2(float(P.number(*n, "texture_scale", -1e30, 1e30)));
+  }
+  if (auto n = t.get("texture_seed")) md.textureSeed = P.seed(*n, "texture_seed");
+  if (auto n = t.get("mapping")) {
+    auto mp = render::parseMapping(P.string(*n, "mapping"));
+    if (!mp) P.fail(n->source(), "'mapping' must be uv, planar, spherical or cylindrical");
+    m.mapping = *mp;
+  }
+  if (auto n = t.get("bump_scale")) m.bumpScale = float(P.number(*n, "bump_scale", -1e30, 1e30));
+  s.materials.push_back(std::move(md));
 }
 
 void parseObject(const Parser& P, const std::string& name, const toml::table& t, SceneDesc& s) {
@@ -472,9 +562,10 @@ SceneDesc parseScene(std::string_view text, const std::string& path) {
   } catch (const toml::parse_error& e) {
     throwInput(P.where(e.source()), ": ", e.description());
   }
-  P.keys(root, {"render", "camera", "light", "material", "object", "objects"}, "the scene");
+  P.keys(root, {"render", "camera", "light", "material", "object", "objects", "environment"}, "the scene");
   if (auto n = root.get("render")) parseRender(P, P.table(*n, "render"), s);
   if (auto n = root.get("camera")) parseCamera(P, P.table(*n, "camera"), s);
+  if (auto n = root.get("environment")) parseEnvironment(P, P.table(*n, "environment"), s);
   if (auto n = root.get("light")) {
     auto a = n->as_array();
     if (!a) P.fail(n->source(), "lights are an array of tables: write [[light]]");
@@ -530,6 +621,20 @@ SceneDesc loadScene(const std::string& path) {
     if (!std::filesystem::is_regular_file(o.path, ec))
       throwInput(o.fileWhere, ": file '", o.file, "' not found", o.path != o.file ? cat(" (looked for ", o.path, ")") : "");
   }
+  auto check = [](const TextureDesc& t) {
+    std::error_code ec;
+    if (!t.path.empty() && !std::filesystem::is_regular_file(t.path, ec))
+      throwInput(t.where, ": file '", t.spec, "' not found", t.path != t.spec ? cat(" (looked for ", t.path, ")") : "");
+  };
+  for (const MaterialDesc& m : s.materials) {
+    const bool used = std::any_of(s.objects.begin(), s.objects.end(), [&](const ObjectDesc& o) {
+      return o.material == m.name && std::find(s.rendered.begin(), s.rendered.end(), o.name) != s.rendered.end();
+    });
+    if (!used) continue;
+    check(m.texture);
+    check(m.bump);
+  }
+  if (s.settings.environment.type == render::Environment::Type::kImage) check(s.environmentImage);
   return s;
 }
 
@@ -584,7 +689,20 @@ std::string saveScene(const SceneDesc& s, const render::Bounds* bounds) {
     << "\nhighlight = " << str(render::highlightName(st.highlight)) << "\nshadows = " << b(st.shadows)
     << "\nquality = " << str(render::buildQualityName(s.quality)) << "\nambient = " << arr(st.globalAmbient)
     << "\nbackground = " << arr(st.background) << "\nterminator_fix = " << b(st.terminatorFix)
-    << "\npackets = " << b(st.packets) << "\n\n[camera]\n";
+    << "\npackets = " << b(st.packets) << "\nmax_depth = " << st.maxDepth << "\nmin_weight = " << num(st.minWeight)
+    << "\ntextures = " << b(st.textures) << "\n";
+  {
+    const render::Environment& e = st.environment;
+    using T = render::Environment::Type;
+    o << "\n[environment]\ntype = " << str(e.type == T::kBackground ? "background" : e.type == T::kSky ? "sky" : "image")
+      << "\n";
+    if (e.type == T::kImage) o << "file = " << str(s.environmentImage.spec) << "\n";
+    o << "zenith = " << arr(e.zenith) << "\nhorizon = " << arr(e.horizon) << "\nground = " << arr(e.ground)
+      << "\nsun_direction = " << arr(e.sunDirection) << "\nsun_color = " << arr(e.sunColor)
+      << "\nsun_angle = " << num(e.sunAngle) << "\nintensity = " << num(e.intensity) << "\nrotate = " << num(e.rotate)
+      << "\n";
+  }
+  o << "\n[camera]\n";
   render::Camera c = s.camera;
   bool autoCam = s.cameraAuto;
   if (autoCam && bounds) {
@@ -596,11 +714,15 @@ std::string saveScene(const SceneDesc& s, const render::Bounds* bounds) {
     << "\nfov = " << num(c.fov) << "\nheight = " << num(c.height) << "\n";
   for (const render::Light& l : resolveLights(s)) {
     o << "\n[[light]]\ntype = " << str(render::lightTypeName(l.type)) << "\n";
-    if (l.type != render::LightType::kPoint) o << "direction = " << arr(l.direction) << "\n";
+    if (l.type == render::LightType::kDirectional || l.type == render::LightType::kSpot)
+      o << "direction = " << arr(l.direction) << "\n";
     if (l.type != render::LightType::kDirectional)
       o << "position = " << arr(l.position) << "\nattenuation = [" << num(l.constant) << ", " << num(l.linear) << ", "
         << num(l.quadratic) << "]\n";
     if (l.type == render::LightType::kSpot) o << "cutoff = " << num(l.cutoff) << "\nexponent = " << num(l.exponent) << "\n";
+    if (l.type == render::LightType::kSphere) o << "radius = " << num(l.radius) << "\n";
+    if (l.type == render::LightType::kRect) o << "edge_u = " << arr(l.edgeU) << "\nedge_v = " << arr(l.edgeV) << "\n";
+    if (l.type == render::LightType::kSphere || l.type == render::LightType::kRect) o << "samples = " << l.samples << "\n";
     o << "ambient = " << arr(l.ambient) << "\ndiffuse = " << arr(l.diffuse) << "\nspecular = " << arr(l.specular)
       << "\nshadows = " << b(l.shadows) << "\n";
   }
@@ -610,7 +732,13 @@ std::string saveScene(const SceneDesc& s, const render::Bounds* bounds) {
       << "\nspecular = " << arr(m.specular) << "\nemission = " << arr(m.emission) << "\nshininess = "
       << num(m.shininess) << "\ntwo_sided = " << b(m.twoSided) << "\nshading = "
       << str(m.shading ? render::shadingName(*m.shading) : "default") << "\nvertex_colors = " << b(m.vertexColors)
+      << "\nreflective = " << arr(m.reflective) << "\ntransmissive = " << arr(m.transmissive) << "\nior = " << num(m.ior)
       << "\n";
+    if (!md.texture.empty()) o << "texture = " << str(md.texture.spec) << "\n";
+    if (!md.bump.empty()) o << "bump = " << str(md.bump.spec) << "\n";
+    o << "texture_filter = " << str(render::filterName(m.filter)) << "\ntexture_scale = [" << num(m.uvScale.x) << ", "
+      << num(m.uvScale.y) << "]\ntexture_seed = " << seedValue(md.textureSeed) << "\nmapping = "
+      << str(render::mappingName(m.mapping)) << "\nbump_scale = " << num(m.bumpScale) << "\n";
   }
   for (const ObjectDesc& ob : s.objects) {
     o << "\n[object." << key(ob.name) << "]\ntype = " << str(objectTypeName(ob.type)) << "\n";
@@ -722,12 +850,79 @@ mesh::TriMesh planeMesh(dvec2 size) {
 
 }  // namespace
 
+namespace {
+
+// Loads or builds a texture (once per spec and use).
+class TextureCache {
+ public:
+  std::shared_ptr<const render::Texture> get(const TextureDesc& d, std::uint64_t seed, bool height) {
+    if (d.empty()) return nullptr;
+    const std::string key = cat(d.spec, "|", seed, "|", height);
+    auto it = cache_.find(key);
+    if (it != cache_.end()) return it->second;
+    std::shared_ptr<const render::Texture> t;
+    try {
+      t = make(d, seed, height);
+    } catch (const Error& e) {
+      throw Error(e.kind(), cat(d.where, ": ", e.what()));
+    }
+    cache_[key] = t;
+    return t;
+  }
+
+ private:
+  static std::shared_ptr<const render::Texture> make(const TextureDesc& d, std::uint64_t seed, bool height) {
+    if (d.spec == "checker") return render::checkerTexture(512, 8, 0.15f, 0.85f);
+    if (auto preset = noise::parsePreset(d.spec)) {
+      auto tex = std::make_shared<noise::Texture>(*preset, noise::presetFractal(*preset, seed));
+      const noise::Ramp ramp = noise::presetRamp(*preset);
+      // Evaluated in texture space: (u, v, 0).
+      return std::make_shared<render::ProceduralTexture>([tex, ramp, height](const render::TexCoord& c) {
+        const double t = tex->pattern(c.uv.x, c.uv.y, 0.0).value;
+        return height ? vec3(float(t)) : ramp.at(t);
+      });
+    }
+    io::Image img = io::readImage(d.path);
+    const int c = img.channels >= 3 ? 3 : 1;
+    std::vector<float> texels(std::size_t(img.width) * std::size_t(img.height) * std::size_t(c));
+    const bool srgb = img.colorSpace == "sRGB" && !height;
+    for (std::size_t i = 0; i < std::size_t(img.width * img.height); ++i)
+      for (int k = 0; k < c; ++k) {
+        const float v = img.pixels[i * std::size_t(img.channels) + std::size_t(k)];
+        texels[i * std::size_t(c) + std::size_t(k)] = srgb ? srgbToLinear(v) : v;
+      }
+    return std::make_shared<render::ImageTexture>(img.width, img.height, c, std::move(texels));
+  }
+  std::map<std::string, std::shared_ptr<const render::Texture>> cache_;
+};
+
+}  // namespace
+
+render::Settings resolveSettings(const SceneDesc& s) {
+  render::Settings st = s.settings;
+  if (st.environment.type == render::Environment::Type::kImage) {
+    TextureCache cache;
+    st.environment.image = cache.get(s.environmentImage, 0, false);
+  }
+  return st;
+}
+
 void buildScene(const SceneDesc& s, render::Scene& out, Stats* stats, ProgressSink* progress) {
   StageTimer timer(stats, "generate");
+  TextureCache textures;
+  // Textures are made only for the materials of rendered objects, and only
+  // when the render uses textures at all.
   auto materialOf = [&](const ObjectDesc& o) -> std::optional<render::Material> {
     if (o.material.empty()) return std::nullopt;
     for (const MaterialDesc& m : s.materials)
-      if (m.name == o.material) return m.material;
+      if (m.name == o.material) {
+        render::Material r = m.material;
+        if (s.settings.textures) {
+          r.texture = textures.get(m.texture, m.textureSeed, false);
+          r.bump = textures.get(m.bump, m.textureSeed, true);
+        }
+        return r;
+      }
     return std::nullopt;
   };
   for (const std::string& name : s.rendered) {

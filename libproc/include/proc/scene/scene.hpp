@@ -20,9 +20,20 @@
 
 namespace proc::scene {
 
+/// A texture as the scene names it: a procedural preset ("marble", "wood",
+/// "clouds", "granite", "checker") or an image file.
+struct TextureDesc {
+  std::string spec;   ///< as written; "" = none
+  std::string path;   ///< image file resolved against the scene's folder ("" for presets)
+  std::string where;  ///< "file:line:col" of the key
+  bool empty() const { return spec.empty(); }
+};
+
 struct MaterialDesc {
   std::string name;
-  render::Material material;
+  render::Material material;  ///< textures are bound by buildScene
+  TextureDesc texture, bump;
+  std::uint64_t textureSeed = 0;
 };
 
 enum class ObjectType { kMesh, kHeightmap, kTerrain, kLsystem, kSphere, kPlane };
@@ -67,6 +78,7 @@ struct SceneDesc {
   bool cameraAuto = true;  ///< frame the objects' bounds (position/look_at ignored)
   std::vector<render::Light> lights;
   bool defaultLight = true;  ///< no [[light]] given: the default sun
+  TextureDesc environmentImage;  ///< [environment] type = "image"
   std::vector<MaterialDesc> materials;
   std::vector<ObjectDesc> objects;    ///< every [object.NAME], in name order
   std::vector<std::string> rendered;  ///< names to render (`objects = [...]`; default: all)
@@ -104,5 +116,7 @@ void buildScene(const SceneDesc& scene, render::Scene& out, Stats* stats = nullp
 render::Camera resolveCamera(const SceneDesc& scene, const render::Bounds& bounds);
 /// The lights (the default sun when the scene has none).
 std::vector<render::Light> resolveLights(const SceneDesc& scene);
+/// The render settings with the environment image loaded (if any).
+render::Settings resolveSettings(const SceneDesc& scene);
 
 }  // namespace proc::scene

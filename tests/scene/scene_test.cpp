@@ -144,6 +144,85 @@ TEST(Scene, SavedSceneRendersTheSameImageAndSavesItselfAgain) {
   EXPECT_EQ(saveScene(s2, &bounds), saved);
 }
 
+TEST(Scene, RealismKeysAreValidated) {
+  EXPECT_EQ(errorOf("[material.m]\ntexture = \"marbel\"\n"),
+            "s.toml:2:11: 'texture' = \"marbel\" is neither a procedural texture (marble, wood, clouds, granite, checker) "
+            "(did you mean 'marble'?) nor an image (.png, .exr, .tif, .tiff, .r16, .raw)");
+  EXPECT_EQ(errorOf("[material.m]\nior = 0.5\n"), "s.toml:2:7: 'ior' = 0.5 is out of range (1 … 10)");
+  EXPECT_EQ(errorOf("[material.m]\ntexture_filter = \"linear\"\n"),
+            "s.toml:2:18: 'texture_filter' must be nearest, bilinear, bicubic, trilinear or anisotropic");
+  EXPECT_EQ(errorOf("[environment]\ntype = \"image\"\n"), "s.toml:1:1: an image environment needs a 'file' (equirectangular)");
+  EXPECT_EQ(errorOf("[[light]]\ntype = \"point\"\nposition = [0, 1, 0]\nradius = 2\n"),
+            "s.toml:4:10: 'radius' is for area lights (type sphere or rect)");
+  EXPECT_EQ(errorOf("[[light]]\ntype = \"rect\"\nposition = [0, 1, 0]\nsamples = 8\n"),
+            "s.toml:1:1: area light samples 8 must be a square (1, 4, 9, 16, … 1024)");
+  EXPECT_EQ(errorOf("[render]\nmax_depth = 65\n"), "s.toml:2:13: 'max_depth' = 65 is out of range (0 … 64)");
+}
+
+const char* kRealism = R"(
+[render]
+size = [48, 32]
+spp = 4
+[environment]
+type = "sky"
+[[light]]
+type = "rect"
+position = [0, 4, 2]
+edge_u = [1, 0, 0]
+edge_v = [0, 0, 1]
+samples = 4
+[material.floor]
+texture = "checker"
+mapping = "planar"
+texture_filter = "anisotropic"
+reflective = 0.2
+[material.glass]
+transmissive = 0.9
+ior = 1.45
+[material.clay]
+bump = "granite"
+bump_scale = 0.01
+mapping = "spherical"
+[object.floor]
+type = "plane"
+material = "floor"
+[object.glass]
+type = "sphere"
+center = [-1, 1, 0]
+material = "glass"
+[object.clay]
+type = "sphere"
+center = [1.2, 1, 0]
+material = "clay"
+)";
+
+TEST(Scene, RealismSceneSavesAndRendersTheSame) {
+  const SceneDesc s = parseScene(kRealism, "s.toml");
+  render::Scene a;
+  buildScene(s, a);
+  a.commit();
+  const render::Bounds bounds = a.bounds();
+  Stats stats;
+  const render::Frame fa = a.render(resolveCamera(s, bounds), resolveLights(s), resolveSettings(s), &stats);
+  EXPECT_GT(stats.count("rays.refraction"), 0);
+  EXPECT_GT(stats.count("rays.reflection"), 0);
+  const std::string saved = saveScene(s, &bounds);
+  const SceneDesc s2 = parseScene(saved, "resolved.toml");
+  render::Scene b;
+  buildScene(s2, b);
+  b.commit();
+  const render::Frame fb = b.render(resolveCamera(s2, b.bounds()), resolveLights(s2), resolveSettings(s2));
+  EXPECT_EQ(fa.color, fb.color);
+  EXPECT_EQ(saveScene(s2, &bounds), saved);
+  // textures = false: the same scene, untextured.
+  SceneDesc off = s;
+  off.settings.textures = false;
+  render::Scene c;
+  buildScene(off, c);
+  c.commit();
+  EXPECT_NE(c.render(resolveCamera(off, c.bounds()), resolveLights(off), resolveSettings(off)).color, fa.color);
+}
+
 TEST(Scene, OnlyRenderedObjectsAreGenerated) {
   const std::string text = std::string("objects = [\"ball\"]\n") + kScene;
   const SceneDesc s = parseScene(text, "s.toml");

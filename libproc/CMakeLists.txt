@@ -16,15 +16,24 @@ target_link_libraries(proc
 target_link_libraries(proc PUBLIC $<BUILD_INTERFACE:proc_sanitize>)
 
 # OpenImageIO as a plugin loaded on first use (see src/io/oiio_plugin_api.hpp):
-# linking it costs every process ~0.4 s of relocations.
+# linking it costs every process ~0.4 s of relocations. The sanitizer presets
+# link it instead: LeakSanitizer's exit-time scan crashes on OpenImageIO's
+# threads when the library came in through dlopen.
+option(PROC_OIIO_PLUGIN "Load OpenImageIO as a plugin (libproc_oiio.so) instead of linking it" ON)
 include(GNUInstallDirs)
-add_library(proc_oiio MODULE plugin/oiio_plugin.cpp)
-target_link_libraries(proc_oiio PRIVATE PkgConfig::OIIO $<BUILD_INTERFACE:proc_warnings> $<BUILD_INTERFACE:proc_sanitize>)
-set_target_properties(proc_oiio PROPERTIES PREFIX "lib" CXX_VISIBILITY_PRESET hidden)
-add_dependencies(proc proc_oiio)
-set_source_files_properties(src/io/image.cpp PROPERTIES COMPILE_DEFINITIONS
-  "PROC_OIIO_PLUGIN_BUILD=\"$<TARGET_FILE:proc_oiio>\";PROC_OIIO_PLUGIN_INSTALL=\"${CMAKE_INSTALL_FULL_LIBDIR}/libproc_oiio.so\"")
-install(TARGETS proc_oiio LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
+if(PROC_OIIO_PLUGIN)
+  add_library(proc_oiio MODULE plugin/oiio_plugin.cpp)
+  target_link_libraries(proc_oiio PRIVATE PkgConfig::OIIO $<BUILD_INTERFACE:proc_warnings> $<BUILD_INTERFACE:proc_sanitize>)
+  set_target_properties(proc_oiio PROPERTIES PREFIX "lib" CXX_VISIBILITY_PRESET hidden)
+  add_dependencies(proc proc_oiio)
+  set_source_files_properties(src/io/image.cpp PROPERTIES COMPILE_DEFINITIONS
+    "PROC_OIIO_PLUGIN_BUILD=\"$<TARGET_FILE:proc_oiio>\";PROC_OIIO_PLUGIN_INSTALL=\"${CMAKE_INSTALL_FULL_LIBDIR}/libproc_oiio.so\"")
+  install(TARGETS proc_oiio LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
+else()
+  target_sources(proc PRIVATE plugin/oiio_plugin.cpp)
+  target_link_libraries(proc PRIVATE PkgConfig::OIIO)
+  set_source_files_properties(src/io/image.cpp PROPERTIES COMPILE_DEFINITIONS PROC_OIIO_LINKED=1)
+endif()
 set_target_properties(proc PROPERTIES POSITION_INDEPENDENT_CODE ON)
 
 include(GNUInstallDirs)

@@ -95,9 +95,26 @@ struct Plugin {
   std::string error;
 };
 
+#ifdef PROC_OIIO_LINKED
+}  // namespace
+}  // namespace proc::io
+extern "C" const char* proc_oiio_write(const char*, const char*, std::int64_t, std::int64_t, int, int, const float*,
+                                       const char*, const char* const*, const char* const*, int, bool (*)(void*, float),
+                                       void*);
+extern "C" const char* proc_oiio_read(const char*, void*, float* (*)(void*, std::int64_t, std::int64_t, int, int),
+                                      void (*)(void*, const char*, const char*));
+namespace proc::io {
+namespace {
+#endif
+
 const Plugin& plugin() {
   static const Plugin p = [] {
     Plugin r;
+#ifdef PROC_OIIO_LINKED
+    r.write = proc_oiio_write;
+    r.read = proc_oiio_read;
+    return r;
+#endif
     std::vector<std::string> candidates;
     if (const char* env = std::getenv("PROC_OIIO_PLUGIN")) candidates.push_back(env);
 #ifdef PROC_OIIO_PLUGIN_BUILD

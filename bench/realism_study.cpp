@@ -1,0 +1,142 @@
+// Error against run time for the realism features, one run per row:
+//   1. anti-aliasing: RMSE of 1, 4, 16, 64 spp against a 256-spp reference
+//      (glass and mirror spheres over a checkerboard, a rect area light);
+//   2. soft shadows: area-light samples 1 … 64 against 1024 samples;
+//   3. texture filters on a receding checkerboard plane: RMSE against a
+//      256-spp bilinear reference (the pixel's box filter of the texture),
+//      for nearest, bilinear, trilinear and anisotropic at 1 spp.
+//   build/release/bench/realism_study
+#include <cmath>
+#include <cstdio>
+#include <memory>
+
+#include <glm/gtc/matrix_transform.hpp>
+
+#include "proc/core/stats.hpp"
+#include "proc/render/renderer.hpp"
+#include "proc/render/texture.hpp"
+
+namespace {
+
+using namespace proc;
+using namespace proc::render;
+
+mesh::TriMesh quad(double half) {
+  mesh::TriMesh m;
+  const float h = float(half);
+  m.positions = {{-h, 0, -h}, {h, 0, -h}, {h, 0, h}, {-h, 0, h}};
+  m.normals.assign(4, vec3(0, 1, 0));
+  m.uvs = {{0, 1}, {1, 1}, {1, 0}, {0, 0}};
+  m.indices = {0, 2, 1, 0, 3, 2};
+  return m;
+}
+
+double rmse(const Frame& a, const Frame& b) {
+  double s = 0;
+  for (std::size_t i = 0; i < a.color.size(); ++i) s += double(a.color[i] - b.color[i]) * double(a.color[i] - b.color[i]);
+  return std::sqrt(s / double(a.color.size()));
+}
+
+struct Result {
+  Frame frame;
+  double seconds;
+};
+
+Result run(const Scene& scene, const Camera& cam, const std::vector<Light>& lights, const Settings& st) {
+  Stats stats;
+  Result r{scene.render(cam, lights, st, &stats), 0};
+  r.seconds = stats.time("render");
+  return r;
+}
+
+}  // namespace
+
+int main() {
+  const auto checker = checkerTexture(1024, 16, 0.1f, 0.9f);
+  Material floor;
+  floor.texture = checker;
+  floor.mapping = Mapping::kPlanar;
+  floor.uvScale = vec2(0.25f);
+  Material glass;
+  glass.diffuse = glass.ambient = vec3(0.0f);
+  glass.specular = vec3(1.0f);
+  glass.shininess = 200;
+  glass.transmissive = vec3(0.9f);
+  Material mirror = glass;
+  mirror.transmissive = vec3(0.0f);
+  mirror.reflective = vec3(0.9f);
+  Scene scene;
+  scene.addMesh(quad(200), dmat4(1.0), {floor});
+  scene.addSpheres({glm::dvec4(-1.1, 1, 0, 1)}, dmat4(1.0), glass);
+  scene.addSpheres({glm::dvec4(1.1, 1, -0.5, 1)}, dmat4(1.0), mirror);
+  scene.commit();
+  Camera cam;
+  cam.position = {0, 2.5, 7};
+  cam.lookAt = {0, 0.8, 0};
+  cam.fov = 40;
+  Light area;
+  area.type = LightType::kRect;
+  area.position = {-2, 5, 2};
+  area.edgeU = {2, 0, 0};
+  area.edgeV = {0, 0, 2};
+  Settings st;
+  st.width = 320, st.height = 180;
+  st.environment.type = Environment::Type::kSky;
+
+  std::printf("## Anti-aliasing (320x180, area light 16 samples)\n\n| spp | time (s) | RMSE vs 256 spp |\n|---:|---:|---:|\n");
+  area.samples = 16;
+  Settings ref = st;
+  ref.spp = 256;
+  const Result reference = run(scene, cam, {area}, ref);
+  for (int spp : {1, 4, 16, 64}) {
+    Settings s = st;
+    s.spp = spp;
+    const Result r = run(scene, cam, {area}, s);
+    std::printf("| %d | %.3f | %.4f |\n", spp, r.seconds, rmse(r.frame, reference.frame));
+  }
+  std::printf("| 256 | %.3f | (reference) |\n", reference.seconds);
+
+  std::printf("\n## Soft shadows (320x180, 1 spp)\n\n| samples | time (s) | RMSE vs 1024 samples |\n|---:|---:|---:|\n");
+  Light refLight = area;
+  refLight.samples = 1024;
+  const Result shadowRef = run(scene, cam, {refLight}, st);
+  for (int n : {1, 4, 16, 64, 256}) {
+    Light l = area;
+    l.samples = n;
+    const Result r = run(scene, cam, {l}, st);
+    std::printf("| %d | %.3f | %.4f |\n", n, r.seconds, rmse(r.frame, shadowRef.frame));
+  }
+  std::printf("| 1024 | %.3f | (reference) |\n", shadowRef.seconds);
+
+  std::printf("\n## Texture filters (receding checkerboard, 320x180, 1 spp)\n\n"
+              "| filter | time (s) | RMSE vs 256-spp bilinear |\n|---|---:|---:|\n");
+  Scene plane;
+  Material tex = floor;
+  tex.ambient = vec3(1.0f);
+  tex.diffuse = vec3(0.0f);
+  Material m = tex;
+  m.filter = Filter::kBilinear;
+  plane.addMesh(quad(400), dmat4(1.0), {m});
+  plane.commit();
+  Camera low;
+  low.position = {0, 1, 0};
+  low.lookAt = {0, 0.8, -1};
+  low.fov = 50;
+  Settings flat;
+  flat.width = 320, flat.height = 180;
+  flat.globalAmbient = vec3(1.0f);
+  Settings fref = flat;
+  fref.spp = 256;
+  const Result texRef = run(plane, low, {}, fref);
+  for (Filter f : {Filter::kNearest, Filter::kBilinear, Filter::kBicubic, Filter::kTrilinear, Filter::kAnisotropic}) {
+    Scene p2;
+    Material mm = tex;
+    mm.filter = f;
+    p2.addMesh(quad(400), dmat4(1.0), {mm});
+    p2.commit();
+    run(p2, low, {}, flat);  // mip-maps are built on first use: time the second render
+    const Result r = run(p2, low, {}, flat);
+    std::printf("| %s | %.4f | %.4f |\n", std::string(filterName(f)).c_str(), r.seconds, rmse(r.frame, texRef.frame));
+  }
+  return 0;
+}

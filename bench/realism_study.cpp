@@ -5,6 +5,9 @@
 //   3. texture filters on a receding checkerboard plane: RMSE against a
 //      256-spp bilinear reference (the pixel's box filter of the texture),
 //      for nearest, bilinear, trilinear and anisotropic at 1 spp.
+//   4. bump mapping against true displacement of a tessellated surface: the
+//      same height function as a bump map on one quad and as height fields
+//      of 33² … 1025² samples; RMSE against the finest displacement.
 //   build/release/bench/realism_study
 #include <cmath>
 #include <cstdio>
@@ -12,6 +15,7 @@
 
 #include <glm/gtc/matrix_transform.hpp>
 
+#include "proc/core/grid.hpp"
 #include "proc/core/stats.hpp"
 #include "proc/render/renderer.hpp"
 #include "proc/render/texture.hpp"
@@ -138,5 +142,53 @@ int main() {
     const Result r = run(p2, low, {}, flat);
     std::printf("| %s | %.4f | %.4f |\n", std::string(filterName(f)).c_str(), r.seconds, rmse(r.frame, texRef.frame));
   }
+
+  std::printf("\n## Bump mapping vs displacement (320x180, 1 spp, light at 30 degrees)\n\n"
+              "| surface | triangles | BVH (s) | render (s) | RMSE vs 1025² displacement |\n|---|---:|---:|---:|---:|\n");
+  const double A = 0.02, L = 0.5;
+  auto h = [=](double x, double z) { return A * std::sin(2 * 3.14159265358979 * x / L) * std::cos(2 * 3.14159265358979 * z / L); };
+  Camera top;
+  top.position = {0, 2.2, 2.2};
+  top.lookAt = {0, 0, 0};
+  top.fov = 40;
+  Light sun;
+  sun.direction = -glm::normalize(dvec3(-1, 0.58, 0.2));
+  Settings ss;
+  ss.width = 320, ss.height = 180;
+  ss.shadows = false;  // shading only: bump maps cast no shadows
+  auto displaced = [&](int n, Stats* stats) {
+    Grid<float> g(n, n, 4.0 / (n - 1));
+    g.setOrigin({-2, -2});
+    for (int y = 0; y < n; ++y)
+      for (int x = 0; x < n; ++x) g(x, y) = float(h(-2 + 4.0 * x / (n - 1), -2 + 4.0 * y / (n - 1)));
+    auto field = std::make_unique<Scene>();
+    field->addHeightfield(std::move(g), 1.0, dmat4(1.0), Material{});
+    field->commit(BuildQuality::kMedium, stats);
+    return field;
+  };
+  Stats refStats;
+  const auto fine = displaced(1025, &refStats);
+  const Result dispRef = run(*fine, top, {sun}, ss);
+  {
+    Material bumped;
+    bumped.mapping = Mapping::kPlanar;
+    bumped.bump = std::make_shared<ProceduralTexture>([=](const TexCoord& t) { return vec3(float(h(t.uv.x, -t.uv.y))); });
+    mesh::TriMesh q = quad(2);
+    Scene b;
+    Stats bs;
+    b.addMesh(q, dmat4(1.0), {bumped});
+    b.commit(BuildQuality::kMedium, &bs);
+    const Result r = run(b, top, {sun}, ss);
+    std::printf("| bump map on one quad | 2 | %.4f | %.3f | %.4f |\n", bs.time("bvh"), r.seconds, rmse(r.frame, dispRef.frame));
+  }
+  for (int n : {33, 65, 129, 257}) {
+    Stats bs;
+    const auto d = displaced(n, &bs);
+    const Result r = run(*d, top, {sun}, ss);
+    std::printf("| displaced, %d² samples | %lld | %.4f | %.3f | %.4f |\n", n, 2LL * (n - 1) * (n - 1), bs.time("bvh"),
+                r.seconds, rmse(r.frame, dispRef.frame));
+  }
+  std::printf("| displaced, 1025² samples | %lld | %.4f | %.3f | (reference) |\n", 2LL * 1024 * 1024,
+              refStats.time("bvh"), dispRef.seconds);
   return 0;
 }

@@ -24,6 +24,7 @@ int main(int argc, char** argv) {
   verbs.push_back(proc::cli::registerLsystem(app));
   verbs.push_back(proc::cli::registerRender(app));
   verbs.push_back(proc::cli::registerPreview(app));
+  verbs.push_back(proc::cli::registerFractal(app));
 
   try {
     app.parse(argc, argv);

@@ -31,6 +31,7 @@ struct RenderOptions {
   std::string size;
   std::string shading;
   bool noShadows = false;
+  bool noTextures = false;
   bool fast = false;
   std::string aov;
   std::string saveScene;
@@ -44,6 +45,7 @@ void addRenderFlags(CLI::App& cmd, RenderOptions& o) {
   cmd.add_option("--size", o.size, "Image size WIDTHxHEIGHT (e.g. 1920x1080)");
   cmd.add_option("--shading", o.shading, "Force one shading mode on every material: phong, gouraud or flat");
   cmd.add_flag("--no-shadows", o.noShadows, "Cast no shadow rays");
+  cmd.add_flag("--no-textures", o.noTextures, "Turn every texture and bump map off (none is loaded)");
   cmd.add_flag("--fast", o.fast, "LOW BVH build quality: faster build, slower rays (large one-off previews)");
   cmd.add_option("--aov", o.aov,
                  "Also write debugging images, comma-separated: depth, normal, id — as OUTPUT-stem.depth.exr etc.");
@@ -107,6 +109,7 @@ int run(scene::SceneDesc desc, RenderOptions& o, const std::string& command) {
     if (!ov.shading) throw Error(ErrorKind::kUsage, cat("--shading ", o.shading, ": use phong, gouraud or flat"));
   }
   ov.noShadows = o.noShadows;
+  ov.noTextures = o.noTextures;
   ov.fast = o.fast;
   try {
     scene::applyOverrides(desc, ov);

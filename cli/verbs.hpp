@@ -18,5 +18,6 @@ Verb registerNoise(CLI::App& app);
 Verb registerLsystem(CLI::App& app);
 Verb registerRender(CLI::App& app);
 Verb registerPreview(CLI::App& app);
+Verb registerFractal(CLI::App& app);
 
 }  // namespace proc::cli

@@ -643,6 +643,7 @@ void applyOverrides(SceneDesc& s, const Overrides& o) {
   if (o.size) s.settings.width = o.size->first, s.settings.height = o.size->second;
   if (o.shading) s.settings.shading = *o.shading, s.settings.forceShading = true;
   if (o.noShadows) s.settings.shadows = false;
+  if (o.noTextures) s.settings.textures = false;
   if (o.fast) s.quality = render::BuildQuality::kLow;
   render::validate(s.settings);
 }

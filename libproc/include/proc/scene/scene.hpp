@@ -104,6 +104,7 @@ struct Overrides {
   std::optional<std::pair<int, int>> size;
   std::optional<render::Shading> shading;  ///< forces the mode on every material
   bool noShadows = false;
+  bool noTextures = false;
   bool fast = false;  ///< LOW build quality
 };
 void applyOverrides(SceneDesc& scene, const Overrides& o);

@@ -1,0 +1,223 @@
+// proc fractal: escape-time fractals (Mandelbrot, Julia, Multibrot, Burning
+// Ship, Newton basins) as colour images and raw iteration counts.
+#include <algorithm>
+#include <cmath>
+#include <iostream>
+#include <sstream>
+
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
+
+#include "common.hpp"
+#include "proc/core/color.hpp"
+#include "proc/core/error.hpp"
+#include "proc/core/format.hpp"
+#include "proc/core/parallel.hpp"
+#include "proc/fractal/escape.hpp"
+#include "proc/io/image.hpp"
+#include "proc/noise/texture.hpp"
+#include "verbs.hpp"
+
+namespace proc::cli {
+
+namespace {
+
+struct FractalOptions {
+  std::string kind;
+  std::string center = "-0.5,0";
+  std::string radius = "1.25";
+  int iterations = 1000;
+  std::string size = "1280x720";
+  std::string out, iterationsOut;
+  std::string julia = "-0.8,0.156";
+  int power = 3;
+  std::string poly = "1,0,0,-1";
+  std::string ramp = "fire";
+  std::string colouring = "smooth";
+  int spp = 1;
+  bool noInterior = false;
+  bool guess = false;
+  CommonOptions common;
+};
+
+std::pair<std::string, std::string> splitComplex(const std::string& text, const char* flag) {
+  const auto comma = text.find(',');
+  if (comma == std::string::npos || text.find(',', comma + 1) != std::string::npos)
+    throw Error(ErrorKind::kUsage, cat(flag, " ", text, ": expected RE,IM"));
+  return {text.substr(0, comma), text.substr(comma + 1)};
+}
+
+// Colour of one sample: linear RGB.
+vec3 shadeSample(const fractal::EscapeImage& img, std::int64_t i, std::int64_t j, const noise::Ramp& ramp,
+                 const std::string& colouring, const std::vector<float>& cdf, int maxIterations) {
+  const float n = img.count(i, j);
+  if (!img.root.empty()) {
+    const std::uint8_t r = img.root(i, j);
+    if (r == 255) return vec3(0.0f);
+    const double t = (double(r) + 0.5) / double(std::max<std::size_t>(img.roots.size(), 1));
+    const float shade = float(std::exp(-0.08 * double(n)));
+    return ramp.at(t) * (0.25f + 0.75f * shade);
+  }
+  if (n < 0) return vec3(0.0f);
+  if (colouring == "histogram") return ramp.at(cdf[std::size_t(std::clamp<int>(int(n), 0, maxIterations))]);
+  if (colouring == "distance") {
+    const float d = img.distance(i, j);
+    return ramp.at(std::clamp(std::pow(double(std::max(d, 0.0f)) / 4.0, 0.35), 0.0, 1.0));
+  }
+  const double nu = img.smooth.empty() ? double(n) : double(img.smooth(i, j));
+  const double t = std::fmod(std::log1p(std::max(nu, 0.0)) * 0.45, 1.0);
+  return ramp.at(1.0 - std::abs(2.0 * t - 1.0));
+}
+
+int run(FractalOptions& o) {
+  Timer total;
+  applyCommonOptions(o.common);
+  const auto formula = fractal::parseFormula(o.kind);
+  if (!formula)
+    throw Error(ErrorKind::kUsage, cat("unknown fractal '", o.kind, "' (mandelbrot, julia, multibrot, burning-ship, newton)"));
+  const auto [w, h] = parseSize(o.size, "--size", 1, 65536);
+  if (o.spp < 1 || o.spp > 16) throw Error(ErrorKind::kUsage, cat("--spp ", o.spp, ": use 1 … 16 (n×n samples per pixel)"));
+  if (o.colouring != "smooth" && o.colouring != "histogram" && o.colouring != "distance")
+    throw Error(ErrorKind::kUsage, cat("--colouring ", o.colouring, ": use smooth, histogram or distance"));
+  fractal::EscapeParams p;
+  p.formula = *formula;
+  p.maxIterations = o.iterations;
+  p.interiorChecks = !o.noInterior;
+  p.guess = o.guess;
+  p.distance = o.colouring == "distance";
+  if (p.formula == fractal::Formula::kJulia) {
+    const auto [re, im] = splitComplex(o.julia, "--julia");
+    p.julia = {std::stod(re), std::stod(im)};
+  }
+  p.power = o.power;
+  if (p.formula == fractal::Formula::kNewton) {
+    p.polynomial = parseNumbers(o.poly, "--poly", std::size_t(std::count(o.poly.begin(), o.poly.end(), ',') + 1));
+  }
+  std::optional<noise::Ramp> ramp = noise::Ramp::named(o.ramp);
+  if (!ramp) ramp = noise::Ramp::parse(o.ramp);
+  std::vector<OutputPlan> plan;
+  if (!o.out.empty()) plan.push_back({"image", o.out});
+  if (!o.iterationsOut.empty()) {
+    if (io::imageFormatFromPath(o.iterationsOut) != io::ImageFormat::kExr)
+      throw Error(ErrorKind::kUsage, cat(o.iterationsOut, ": --iterations-out writes float counts: use .exr"));
+    plan.push_back({"iterations", o.iterationsOut});
+  }
+  if (plan.empty()) throw Error(ErrorKind::kUsage, "nothing to write: give -o IMAGE and/or --iterations-out FILE.exr");
+  checkOutputs(plan);
+  const auto [re, im] = splitComplex(o.center, "--center");
+  fractal::ViewText text{re, im, o.radius};
+  const fractal::View view = fractal::parseView(text, w, h);
+
+  Report report("fractal", o.common);
+  auto& par = report.parameters();
+  par["kind"] = o.kind;
+  par["center"] = o.center;
+  par["radius"] = o.radius;
+  par["iterations"] = o.iterations;
+  par["size"] = {w, h};
+  auto progress = makeProgressSink(o.common);
+  Stats& stats = report.stats();
+  fractal::EscapeImage counts, samples;
+  withThreads(o.common.threads, [&] {
+    // The raw counts: one sample at each pixel centre.
+    if (!o.iterationsOut.empty() || o.spp == 1) counts = fractal::renderEscape(view, p, &stats, progress.get());
+    if (!o.out.empty() && o.spp > 1) {
+      fractal::View fine = view;
+      fine.width = w * o.spp, fine.height = h * o.spp;
+      Stats s2;
+      samples = fractal::renderEscape(fine, p, &s2, progress.get());
+      stats.merge(s2, "supersampled.");
+    }
+  });
+  const fractal::EscapeImage& src = o.spp > 1 && !o.out.empty() ? samples : counts;
+  io::Metadata meta = baseMetadata("fractal");
+  meta.emplace_back("proc:fractal", o.kind);
+  meta.emplace_back("proc:center", o.center);
+  meta.emplace_back("proc:radius", o.radius);
+  meta.emplace_back("proc:iterations", std::to_string(o.iterations));
+  if (!o.out.empty()) {
+    StageTimer t(&stats, "colour");
+    std::vector<float> cdf;
+    if (o.colouring == "histogram") {
+      std::vector<double> hist(std::size_t(o.iterations) + 1, 0.0);
+      for (std::int64_t k = 0; k < src.count.size(); ++k)
+        if (src.count.data()[k] >= 0) hist[std::size_t(std::min<float>(src.count.data()[k], float(o.iterations)))] += 1;
+      double acc = 0, all = 0;
+      for (double v : hist) all += v;
+      cdf.resize(hist.size());
+      for (std::size_t k = 0; k < hist.size(); ++k) acc += hist[k], cdf[k] = all > 0 ? float(acc / all) : 0.0f;
+    }
+    io::Image img;
+    img.width = w, img.height = h, img.channels = 3, img.colorSpace = "sRGB";
+    img.pixels.resize(std::size_t(w * h * 3));
+    img.metadata = meta;
+    const int n = o.spp;
+    tbb::parallel_for(tbb::blocked_range<std::int64_t>(0, h), [&](const tbb::blocked_range<std::int64_t>& r) {
+      for (std::int64_t j = r.begin(); j < r.end(); ++j)
+        for (std::int64_t i = 0; i < w; ++i) {
+          vec3 c(0.0f);
+          for (int b = 0; b < n; ++b)
+            for (int a = 0; a < n; ++a) c += shadeSample(src, i * n + a, j * n + b, *ramp, o.colouring, cdf, o.iterations);
+          c /= float(n * n);
+          for (int k = 0; k < 3; ++k) img.pixels[std::size_t((j * w + i) * 3 + k)] = linearToSrgb(c[k]);
+        }
+    });
+    t.stop();
+    StageTimer tw(&stats, "write image");
+    io::writeImage(o.out, img, io::PixelType::kUInt8);
+    tw.stop();
+    report.addOutput("image", o.out, cat(w, "x", h, ", ", n * n, " samples per pixel"), w, h);
+  }
+  if (!o.iterationsOut.empty()) {
+    StageTimer t(&stats, "write iterations");
+    io::Image img;
+    img.width = w, img.height = h, img.channels = 1;
+    img.pixels.assign(counts.count.data(), counts.count.data() + counts.count.size());
+    img.metadata = meta;
+    io::writeImage(o.iterationsOut, img, io::PixelType::kFloat);
+    report.addOutput("iterations", o.iterationsOut, "escape count per pixel centre (-1 inside)", w, h);
+  }
+  auto& res = report.results();
+  res["iterations_total"] = stats.count("iterations");
+  res["interior_test"] = stats.count("interior_test");
+  res["interior_period"] = stats.count("interior_period");
+  res["guessed"] = stats.count("guessed");
+  report.finish(total.seconds());
+  return 0;
+}
+
+}  // namespace
+
+Verb registerFractal(CLI::App& app) {
+  auto o = std::make_shared<FractalOptions>();
+  CLI::App* cmd = app.add_subcommand("fractal", "Escape-time fractals: Mandelbrot, Julia, Multibrot, Burning Ship, Newton");
+  cmd->add_option("kind", o->kind, "mandelbrot, julia, multibrot, burning-ship or newton")->required();
+  cmd->add_option("--center", o->center, "RE,IM: the view's centre, decimals of any length")->capture_default_str();
+  cmd->add_option("--radius", o->radius, "Half the view's height in the complex plane (any exponent)")->capture_default_str();
+  cmd->add_option("--iterations", o->iterations, "Maximum iterations")->capture_default_str();
+  cmd->add_option("--size", o->size, "Image size WxH")->capture_default_str();
+  cmd->add_option("-o,--out", o->out, "Colour image (PNG sRGB 8-bit)");
+  cmd->add_option("--iterations-out", o->iterationsOut,
+                  "Raw escape count of every pixel centre as a float EXR (first n with |z_n| > 2, z_0 = 0; -1 inside)");
+  cmd->add_option("--julia", o->julia, "RE,IM: the Julia set's constant c")->capture_default_str();
+  cmd->add_option("--power", o->power, "Multibrot exponent d in z^d + c")->capture_default_str();
+  cmd->add_option("--poly", o->poly, "Newton: polynomial coefficients, highest power first")->capture_default_str();
+  cmd->add_option("--ramp", o->ramp, "Colour ramp: a name or stops 0:#000000,1:#ffffff")->capture_default_str();
+  cmd->add_option("--colouring,--coloring", o->colouring, "smooth (continuous count), histogram or distance")
+      ->capture_default_str();
+  cmd->add_option("--spp", o->spp, "n: n×n samples per pixel for the colour image")->capture_default_str();
+  cmd->add_flag("--no-interior-check", o->noInterior, "No cardioid/bulb test or periodicity checking");
+  cmd->add_flag("--guess", o->guess, "Solid guessing (Mariani–Silver): skip the inside of one-count rectangles");
+  addCommonOptions(*cmd, o->common);
+  cmd->footer(
+      "Pixel (i, j) of a WxH image is centred at c = centre + ((i + 0.5 - W/2)*2R/H, (H/2 - j - 0.5)*2R/H).\n"
+      "Views finer than double resolves (pixel spacing below ~6e-14 of |c|) are refused.\n\n"
+      "Examples:\n"
+      "  proc fractal mandelbrot --center -0.5,0 --radius 1.25 --iterations 1000 --size 1920x1080 -o m.png\n"
+      "  proc fractal mandelbrot --center -0.743643887037151,0.13182590420533 --radius 1e-8 --iterations 20000 -o deep.png\n"
+      "  proc fractal julia --julia -0.8,0.156 --radius 1.2 -o j.png --iterations-out j.exr\n"
+      "  proc fractal newton --poly 1,0,0,-1 --radius 1.5 -o newton.png");
+  return {cmd, [o] { return run(*o); }};
+}
+
+}  // namespace proc::cli

@@ -1,0 +1,91 @@
+// Escape-time fractals: Mandelbrot, Julia, Multibrot (z^d + c), Burning
+// Ship, and Newton basins of a polynomial, in double.
+//
+// Counts follow one convention everywhere: z_0 = 0 (Mandelbrot family) or
+// the pixel (Julia), z_{n+1} = f(z_n); the count is the first n with
+// |z_n| > 2, or −1 if none within maxIterations (inside). The iteration is
+// x' = x·x − y·y + cx, y' = 2·x·y + cy in that order, never fused
+// (-ffp-contract=off), so the scalar and the SIMD paths agree bit for bit
+// and published counts are reproduced exactly.
+//
+// Pixel (i, j) of a W×H view has its centre at
+// c = centre + ((i + 0.5 − W/2)·2R/H, (H/2 − j − 0.5)·2R/H), R = radius.
+#pragma once
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "proc/core/grid.hpp"
+#include "proc/core/progress.hpp"
+#include "proc/core/stats.hpp"
+#include "proc/core/types.hpp"
+
+namespace proc::fractal {
+
+enum class Formula { kMandelbrot, kJulia, kMultibrot, kBurningShip, kNewton };
+std::optional<Formula> parseFormula(std::string_view name);
+std::string_view formulaName(Formula f);
+
+struct EscapeParams {
+  Formula formula = Formula::kMandelbrot;
+  int maxIterations = 1000;
+  dvec2 julia{0.0, 0.0};  ///< kJulia: the constant c
+  int power = 2;          ///< kMultibrot: d ≥ 2
+  /// kNewton: coefficients of p(z), highest power first (default z³ − 1).
+  std::vector<double> polynomial{1.0, 0.0, 0.0, -1.0};
+  /// Cardioid / period-2 bulb test and periodicity checking (Brent): pixels
+  /// proved inside stop early. Off: every pixel runs to maxIterations.
+  bool interiorChecks = true;
+  bool smooth = true;    ///< continuous count (escape radius 2^8 after the count)
+  bool distance = false; ///< exterior distance estimate (scalar path)
+  bool guess = false;    ///< Mariani–Silver solid guessing
+};
+
+struct View {
+  double cx = -0.5, cy = 0.0;  ///< centre
+  double radius = 1.5;         ///< half the view's height
+  std::int64_t width = 640, height = 480;
+};
+
+/// The decimal strings of the command line: any length, any exponent.
+struct ViewText {
+  std::string re = "-0.5", im = "0";
+  std::string radius = "1.5";
+};
+
+/// Parses the view; throws Error(kInput) for bad numbers and for a view whose
+/// pixel spacing double cannot resolve (below 2^-44 ≈ 5.7e-14 of |c|, or
+/// under 1e-300), naming the zoom depth — the deep-zoom path will lift it.
+View parseView(const ViewText& text, std::int64_t width, std::int64_t height);
+
+/// log10 of a positive decimal string with any exponent ("1e-1000" → −1000).
+double decimalLog10(std::string_view text);
+
+struct EscapeImage {
+  Grid<float> count;     ///< first n with |z_n| > 2, −1 inside (Newton: iterations to converge, −1 never)
+  Grid<float> smooth;    ///< continuous count ν (−1 inside); empty unless params.smooth
+  Grid<float> distance;  ///< exterior distance in pixels (−1 inside); empty unless params.distance
+  Grid<std::uint8_t> root;  ///< Newton: index of the root converged to, 255 none
+  std::vector<dvec2> roots; ///< Newton: the polynomial's roots found
+  std::int64_t iterations = 0;       ///< total iterations computed
+  std::int64_t interiorByTest = 0;   ///< pixels in the cardioid or the period-2 bulb
+  std::int64_t interiorByPeriod = 0; ///< pixels proved periodic
+  std::int64_t guessed = 0;          ///< pixels filled by solid guessing
+};
+
+/// Renders the view in parallel (TBB), SIMD (Highway) where the formula has
+/// a vector path (Mandelbrot, Julia, without distance). Stats: time
+/// "escape", counts "iterations", "pixels", "interior_test",
+/// "interior_period", "guessed", metric "iterations_per_second".
+EscapeImage renderEscape(const View& view, const EscapeParams& params, Stats* stats = nullptr,
+                         ProgressSink* progress = nullptr);
+
+/// One point on the scalar path: the count as defined above.
+std::int64_t escapeCount(dvec2 c, const EscapeParams& params);
+
+/// The same view with the scalar loop only (benchmarks, tests).
+EscapeImage renderEscapeScalar(const View& view, const EscapeParams& params);
+
+}  // namespace proc::fractal

@@ -1,0 +1,29 @@
+// The SIMD row kernel of escape.cpp (internal).
+#pragma once
+#include <cstdint>
+
+namespace proc::fractal {
+
+struct EscapeRow {
+  double cx;     ///< the view's centre (real part)
+  double halfW;  ///< W / 2
+  double step;   ///< pixel spacing 2R/H
+  double y;      ///< the row's imaginary part: cy + (H/2 − j − 0.5)·step
+  std::int64_t width;
+  std::int64_t maxIterations;
+  bool julia;
+  double jx, jy;
+  bool interiorChecks;
+};
+
+struct RowOutput {
+  float* count;  ///< per pixel: the count, −1 inside
+  double* zx;    ///< z at the escape (for smooth colouring)
+  double* zy;
+  std::int64_t iterations = 0, interiorByTest = 0, interiorByPeriod = 0;
+};
+
+void escapeRowSimd(const EscapeRow& row, RowOutput& out);
+int escapeLanes();
+
+}  // namespace proc::fractal

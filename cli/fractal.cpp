@@ -4,6 +4,10 @@
 #include <cmath>
 #include <iostream>
 #include <sstream>
+#include <tuple>
+
+#include <glm/common.hpp>
+#include <glm/geometric.hpp>
 
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
@@ -14,6 +18,9 @@
 #include "proc/core/format.hpp"
 #include "proc/core/parallel.hpp"
 #include "proc/fractal/escape.hpp"
+#include "proc/fractal/geometric.hpp"
+#include "proc/io/mesh_io.hpp"
+#include "proc/io/svg.hpp"
 #include "proc/io/image.hpp"
 #include "proc/noise/texture.hpp"
 #include "verbs.hpp"
@@ -35,6 +42,8 @@ struct FractalOptions {
   std::string ramp = "fire";
   std::string colouring = "smooth";
   int spp = 1;
+  int level = 4;
+  std::string mesh, svg;
   bool noInterior = false;
   bool guess = false;
   CommonOptions common;
@@ -69,12 +78,149 @@ vec3 shadeSample(const fractal::EscapeImage& img, std::int64_t i, std::int64_t j
   return ramp.at(1.0 - std::abs(2.0 * t - 1.0));
 }
 
+const std::vector<std::string> kGeometric = {"koch", "snowflake", "dragon", "levy", "sierpinski", "carpet",
+                                             "cantor", "menger", "sierpinski-tetrahedron"};
+
+// Geometric fractals: SVG drawings, PNG rasters, meshes.
+int runGeometric(FractalOptions& o) {
+  Timer total;
+  applyCommonOptions(o.common);
+  const bool solid = o.kind == "menger" || o.kind == "sierpinski-tetrahedron";
+  std::vector<OutputPlan> plan;
+  if (!o.svg.empty()) plan.push_back({"svg", o.svg});
+  if (!o.out.empty()) plan.push_back({"image", o.out});
+  if (!o.mesh.empty()) plan.push_back({"mesh", o.mesh});
+  if (plan.empty())
+    throw Error(ErrorKind::kUsage, solid ? "nothing to write: give --mesh FILE" : "nothing to write: give --svg FILE and/or -o IMAGE");
+  if (solid && (!o.svg.empty() || !o.out.empty()))
+    throw Error(ErrorKind::kUsage, cat(o.kind, " is a solid: write it with --mesh (render it with proc preview)"));
+  if (!solid && !o.mesh.empty()) throw Error(ErrorKind::kUsage, cat(o.kind, " is drawn, not meshed: use --svg or -o"));
+  checkOutputs(plan);
+  Report report("fractal", o.common);
+  report.parameters()["kind"] = o.kind;
+  report.parameters()["level"] = o.level;
+  Stats& stats = report.stats();
+  io::Metadata meta = baseMetadata("fractal");
+  meta.emplace_back("proc:fractal", o.kind);
+  meta.emplace_back("proc:level", std::to_string(o.level));
+  if (solid) {
+    mesh::TriMesh m = o.kind == "menger" ? fractal::mengerSponge(o.level, &stats) : fractal::sierpinskiTetrahedron(o.level, &stats);
+    StageTimer t(&stats, "write mesh");
+    io::writeMesh(o.mesh, m, meta);
+    t.stop();
+    report.addOutput("mesh", o.mesh, cat(m.triangleCount(), " triangles, ", m.vertexCount(), " vertices"));
+    report.results()["triangles"] = m.triangleCount();
+    report.results()["vertices"] = m.vertexCount();
+    report.finish(total.seconds());
+    return 0;
+  }
+  std::vector<io::SvgPath> paths;
+  std::vector<dvec2> points;  // for box counting
+  auto polyline = [&](std::vector<dvec2> line) {
+    points = fractal::samplePolyline(line, 2);
+    io::SvgPath p;
+    p.points = std::move(line);
+    paths.push_back(std::move(p));
+  };
+  auto polygons = [&](const auto& shapes) {
+    for (const auto& sh : shapes) {
+      io::SvgPath p;
+      p.filled = true;
+      if constexpr (std::tuple_size_v<std::decay_t<decltype(sh)>> == 3) {
+        p.points = {sh[0], sh[1], sh[2]};
+      } else {
+        p.points = {sh[0], {sh[1].x, sh[0].y}, sh[1], {sh[0].x, sh[1].y}};
+      }
+      for (const dvec2& q : p.points) points.push_back(q);
+      paths.push_back(std::move(p));
+    }
+  };
+  if (o.kind == "koch") polyline(fractal::kochCurve(o.level));
+  else if (o.kind == "snowflake") polyline(fractal::kochSnowflake(o.level));
+  else if (o.kind == "dragon") polyline(fractal::heighwayDragon(o.level));
+  else if (o.kind == "levy") polyline(fractal::levyCurve(o.level));
+  else if (o.kind == "sierpinski") polygons(fractal::sierpinskiTriangle(o.level));
+  else if (o.kind == "carpet") polygons(fractal::sierpinskiCarpet(o.level));
+  else polygons(fractal::cantorDust(o.level));
+  if (!o.svg.empty()) {
+    StageTimer t(&stats, "write svg");
+    io::writeSvg(o.svg, paths, {}, meta);
+    report.addOutput("svg", o.svg, cat(paths.size(), " paths"));
+  }
+  if (!o.out.empty()) {
+    // A raster of the shapes' sample points (curves) or corners (tiles).
+    const auto [w, h] = parseSize(o.size, "--size", 1, 16384);
+    dvec2 lo = points[0], hi = points[0];
+    for (const dvec2& q : points) lo = glm::min(lo, q), hi = glm::max(hi, q);
+    const double scale = 0.96 * std::min(double(w) / std::max(hi.x - lo.x, 1e-300), double(h) / std::max(hi.y - lo.y, 1e-300));
+    io::Image img;
+    img.width = w, img.height = h, img.channels = 1, img.colorSpace = "sRGB";
+    img.pixels.assign(std::size_t(w * h), 1.0f);
+    const dvec2 mid = (lo + hi) / 2.0;
+    auto plot = [&](dvec2 q) {
+      const auto x = std::int64_t(std::floor(double(w) / 2 + (q.x - mid.x) * scale));
+      const auto y = std::int64_t(std::floor(double(h) / 2 - (q.y - mid.y) * scale));
+      if (x >= 0 && y >= 0 && x < w && y < h) img.pixels[std::size_t(y * w + x)] = 0.0f;
+    };
+    for (const io::SvgPath& p : paths) {
+      if (p.filled) {
+        // Fill by sampling the shape's bounding box in pixel steps.
+        dvec2 a = p.points[0], b = p.points[0];
+        for (const dvec2& q : p.points) a = glm::min(a, q), b = glm::max(b, q);
+        const double step = 0.5 / scale;
+        for (double yy = a.y; yy <= b.y; yy += step)
+          for (double xx = a.x; xx <= b.x; xx += step) {
+            bool inside = true;
+            for (std::size_t k = 0; k < p.points.size(); ++k) {
+              const dvec2 e = p.points[(k + 1) % p.points.size()] - p.points[k], r = dvec2(xx, yy) - p.points[k];
+              inside &= e.x * r.y - e.y * r.x >= -1e-12;
+            }
+            if (inside) plot({xx, yy});
+          }
+      } else {
+        for (std::size_t k = 0; k + 1 < p.points.size(); ++k) {
+          const dvec2 a = p.points[k], b = p.points[k + 1];
+          const int n = std::max(1, int(glm::length(b - a) * scale * 2));
+          for (int s = 0; s <= n; ++s) plot(a + (b - a) * (double(s) / n));
+        }
+      }
+    }
+    StageTimer t(&stats, "write image");
+    img.metadata = meta;
+    io::writeImage(o.out, img, io::PixelType::kUInt8);
+    report.addOutput("image", o.out, cat(w, "x", h), w, h);
+  }
+  // Box-counting dimension at the finest scales the level resolves, beside
+  // the similarity dimension it estimates: the drawing's own accuracy check.
+  {
+    const bool binary = o.kind == "sierpinski" || o.kind == "dragon" || o.kind == "levy";
+    const int base = binary ? 2 : 3;
+    const int kMax = (o.kind == "dragon" || o.kind == "levy") ? o.level / 2 : o.level;
+    const double reference = o.kind == "sierpinski" ? std::log(3.0) / std::log(2.0)
+                             : o.kind == "carpet"   ? std::log(8.0) / std::log(3.0)
+                             : (o.kind == "dragon" || o.kind == "levy") ? 2.0
+                                                                         : std::log(4.0) / std::log(3.0);
+    if (kMax >= 2) {
+      const double d = fractal::boxCountingDimension(points, base, std::max(1, kMax - 3), kMax).dimension;
+      report.results()["box_counting_dimension"] = d;
+      report.results()["similarity_dimension"] = reference;
+      stats.setMetric("dimension_error", d - reference, "box counting minus similarity dimension");
+    }
+  }
+  report.results()["paths"] = paths.size();
+  report.finish(total.seconds());
+  return 0;
+}
+
 int run(FractalOptions& o) {
+  if (std::find(kGeometric.begin(), kGeometric.end(), o.kind) != kGeometric.end()) return runGeometric(o);
   Timer total;
   applyCommonOptions(o.common);
   const auto formula = fractal::parseFormula(o.kind);
   if (!formula)
-    throw Error(ErrorKind::kUsage, cat("unknown fractal '", o.kind, "' (mandelbrot, julia, multibrot, burning-ship, newton)"));
+    throw Error(ErrorKind::kUsage, cat("unknown fractal '", o.kind,
+                                       "' (mandelbrot, julia, multibrot, burning-ship, newton, koch, snowflake, dragon, "
+                                       "levy, sierpinski, carpet, cantor, menger, sierpinski-tetrahedron)"));
   const auto [w, h] = parseSize(o.size, "--size", 1, 65536);
   if (o.spp < 1 || o.spp > 16) throw Error(ErrorKind::kUsage, cat("--spp ", o.spp, ": use 1 … 16 (n×n samples per pixel)"));
   if (o.colouring != "smooth" && o.colouring != "histogram" && o.colouring != "distance")
@@ -191,7 +337,13 @@ int run(FractalOptions& o) {
 Verb registerFractal(CLI::App& app) {
   auto o = std::make_shared<FractalOptions>();
   CLI::App* cmd = app.add_subcommand("fractal", "Escape-time fractals: Mandelbrot, Julia, Multibrot, Burning Ship, Newton");
-  cmd->add_option("kind", o->kind, "mandelbrot, julia, multibrot, burning-ship or newton")->required();
+  cmd->add_option("kind", o->kind,
+                  "Escape time: mandelbrot, julia, multibrot, burning-ship, newton. Drawn: koch, snowflake, dragon, "
+                  "levy, sierpinski, carpet, cantor. Solid: menger, sierpinski-tetrahedron")
+      ->required();
+  cmd->add_option("--level", o->level, "Construction level of a geometric fractal")->capture_default_str();
+  cmd->add_option("--svg", o->svg, "Drawing of a geometric fractal (SVG)");
+  cmd->add_option("--mesh", o->mesh, "Mesh of a solid fractal (.glb .obj .ply .stl .off)");
   cmd->add_option("--center", o->center, "RE,IM: the view's centre, decimals of any length")->capture_default_str();
   cmd->add_option("--radius", o->radius, "Half the view's height in the complex plane (any exponent)")->capture_default_str();
   cmd->add_option("--iterations", o->iterations, "Maximum iterations")->capture_default_str();
@@ -216,7 +368,9 @@ Verb registerFractal(CLI::App& app) {
       "  proc fractal mandelbrot --center -0.5,0 --radius 1.25 --iterations 1000 --size 1920x1080 -o m.png\n"
       "  proc fractal mandelbrot --center -0.743643887037151,0.13182590420533 --radius 1e-8 --iterations 20000 -o deep.png\n"
       "  proc fractal julia --julia -0.8,0.156 --radius 1.2 -o j.png --iterations-out j.exr\n"
-      "  proc fractal newton --poly 1,0,0,-1 --radius 1.5 -o newton.png");
+      "  proc fractal newton --poly 1,0,0,-1 --radius 1.5 -o newton.png\n"
+      "  proc fractal menger --level 3 --mesh m.glb\n"
+      "  proc fractal snowflake --level 5 --svg snowflake.svg -o snowflake.png");
   return {cmd, [o] { return run(*o); }};
 }
 

@@ -1,0 +1,59 @@
+// `proc fractal` on the command line.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+
+#include <nlohmann/json.hpp>
+
+#include "../test_util.hpp"
+#include "proc/fractal/escape.hpp"
+#include "proc/io/image.hpp"
+#include "proc/io/mesh_io.hpp"
+
+namespace proc::test {
+namespace {
+
+TEST(FractalCli, IterationsOutHoldsTheCountOfEveryPixelCentre) {
+  TempDir dir;
+  const RunResult r = runProc("fractal mandelbrot --center -0.74,0.1 --radius 0.05 --iterations 3000 --size 48x32 -o " +
+                              (dir / "m.png") + " --iterations-out " + (dir / "m.exr") + " --json -q");
+  ASSERT_EQ(r.exitCode, 0) << r.err;
+  const io::Image counts = io::readImage(dir / "m.exr");
+  ASSERT_EQ(counts.width, 48);
+  fractal::EscapeParams p;
+  p.maxIterations = 3000;
+  const double step = 2 * 0.05 / 32;
+  for (int j = 0; j < 32; j += 7)
+    for (int i = 0; i < 48; i += 5) {
+      const dvec2 c(-0.74 + (i + 0.5 - 24) * step, 0.1 + (16 - j - 0.5) * step);
+      EXPECT_EQ(counts.pixels[std::size_t(j * 48 + i)], float(fractal::escapeCount(c, p))) << i << "," << j;
+    }
+  const auto j = nlohmann::json::parse(r.out);
+  EXPECT_GT(j["stats"]["metrics"]["iterations_per_second"]["value"].get<double>(), 0);
+  EXPECT_EQ(io::readImage(dir / "m.png").storedType, io::PixelType::kUInt8);
+}
+
+TEST(FractalCli, TooDeepAViewIsRefusedWithNoOutput) {
+  TempDir dir;
+  const RunResult r = runProc("fractal mandelbrot --center -0.75,0.1 --radius 1e-1000 -o " + (dir / "d.png"));
+  EXPECT_EQ(r.exitCode, 2);
+  EXPECT_NE(r.err.find("a zoom of 1e1000"), std::string::npos) << r.err;
+  EXPECT_FALSE(std::filesystem::exists(dir / "d.png"));
+  EXPECT_EQ(runProc("fractal mandelbrot --center x,0 -o " + (dir / "d.png")).exitCode, 2);
+  EXPECT_EQ(runProc("fractal mandelbrot --iterations-out " + (dir / "d.png")).exitCode, 2);  // counts need EXR
+  EXPECT_EQ(runProc("fractal mandelbrat -o " + (dir / "d.png")).exitCode, 2);
+}
+
+TEST(FractalCli, MengerMeshReadsBackWithTheExactCounts) {
+  TempDir dir;
+  ASSERT_EQ(runProc("fractal menger --level 2 --mesh " + (dir / "m.ply") + " -q").exitCode, 0);
+  const mesh::TriMesh m = io::readMesh(dir / "m.ply");
+  EXPECT_EQ(m.triangleCount(), std::size_t(2 * (2 * 400 + 4 * 64)));
+  EXPECT_EQ(m.vertexCount(), 896u);
+  ASSERT_EQ(runProc("fractal snowflake --level 4 --svg " + (dir / "s.svg") + " -o " + (dir / "s.png") + " --size 64x64 -q").exitCode, 0);
+  EXPECT_TRUE(std::filesystem::exists(dir / "s.svg"));
+  EXPECT_EQ(io::readImage(dir / "s.png").width, 64);
+}
+
+}  // namespace
+}  // namespace proc::test

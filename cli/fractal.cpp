@@ -19,6 +19,7 @@
 #include "proc/core/parallel.hpp"
 #include "proc/fractal/escape.hpp"
 #include "proc/fractal/geometric.hpp"
+#include "proc/fractal/ifs.hpp"
 #include "proc/io/mesh_io.hpp"
 #include "proc/io/svg.hpp"
 #include "proc/io/image.hpp"
@@ -43,6 +44,11 @@ struct FractalOptions {
   std::string colouring = "smooth";
   int spp = 1;
   int level = 4;
+  std::string file;
+  std::int64_t points = 2000000;
+  int burnIn = 100;
+  int depth = 0;
+  std::string seed = "1";
   std::string mesh, svg;
   bool noInterior = false;
   bool guess = false;
@@ -212,7 +218,70 @@ int runGeometric(FractalOptions& o) {
   return 0;
 }
 
+// IFS: the chaos game's log-density image, or the deterministic iteration.
+int runIfs(FractalOptions& o) {
+  Timer total;
+  applyCommonOptions(o.common);
+  if (o.file.empty()) throw Error(ErrorKind::kUsage, "ifs needs --file FILE.ifs (see grammars/ifs/)");
+  if (o.out.empty()) throw Error(ErrorKind::kUsage, "nothing to write: give -o IMAGE");
+  checkOutputs({{"image", o.out}});
+  const fractal::Ifs ifs = fractal::loadIfs(o.file);
+  for (const std::string& w : ifs.warnings) std::cerr << w << "\n";
+  const auto [w, h] = parseSize(o.size, "--size", 1, 65536);
+  Report report("fractal", o.common);
+  report.parameters()["kind"] = "ifs";
+  report.parameters()["file"] = o.file;
+  Stats& stats = report.stats();
+  std::optional<noise::Ramp> ramp = noise::Ramp::named(o.ramp);
+  if (!ramp) ramp = noise::Ramp::parse(o.ramp);
+  Grid<float> density;
+  if (o.depth > 0) {
+    StageTimer t(&stats, "iterate");
+    const auto pts = fractal::iterateSeedSet(ifs, o.depth);
+    dvec2 lo = pts[0], hi = pts[0];
+    for (const dvec2& q : pts) lo = glm::min(lo, q), hi = glm::max(hi, q);
+    const double scale = std::min(double(w) / std::max(hi.x - lo.x, 1e-300), double(h) / std::max(hi.y - lo.y, 1e-300)) / 1.04;
+    const dvec2 mid = (lo + hi) / 2.0;
+    density = Grid<float>(w, h, 0.0f, 1.0);
+    for (const dvec2& q : pts) {
+      const auto x = std::int64_t(double(w) / 2 + (q.x - mid.x) * scale), y = std::int64_t(double(h) / 2 - (q.y - mid.y) * scale);
+      if (x >= 0 && y >= 0 && x < w && y < h) density(x, y) = 1.0f;
+    }
+    report.results()["points"] = pts.size();
+    report.results()["box_counting_dimension"] =
+        fractal::boxCountingDimension(pts, 2, 2, std::max(3, int(std::log2(double(pts.size())) / 2))).dimension;
+  } else {
+    fractal::ChaosOptions co;
+    co.points = o.points;
+    co.burnIn = o.burnIn;
+    co.seed = parseSeed(o.seed);
+    co.width = w, co.height = h;
+    auto progress = makeProgressSink(o.common);
+    fractal::Density d;
+    withThreads(o.common.threads, [&] { d = fractal::chaosGame(ifs, co, &stats, progress.get()); });
+    density = std::move(d.density);
+    report.results()["bounds"] = {d.orbitLo.x, d.orbitLo.y, d.orbitHi.x, d.orbitHi.y};
+    report.results()["max_density"] = d.maxCount;
+  }
+  io::Image img;
+  img.width = w, img.height = h, img.channels = 3, img.colorSpace = "sRGB";
+  img.pixels.resize(std::size_t(w * h * 3));
+  for (std::int64_t i = 0; i < w * h; ++i) {
+    const vec3 c = ramp->at(double(density.data()[i]));
+    for (int k = 0; k < 3; ++k) img.pixels[std::size_t(i * 3 + k)] = linearToSrgb(c[k]);
+  }
+  img.metadata = baseMetadata("fractal");
+  img.metadata.emplace_back("proc:ifs", o.file);
+  StageTimer t(&stats, "write image");
+  io::writeImage(o.out, img, io::PixelType::kUInt8);
+  t.stop();
+  report.addOutput("image", o.out, cat(w, "x", h, o.depth > 0 ? ", deterministic" : ", chaos game log density"), w, h);
+  report.finish(total.seconds());
+  return 0;
+}
+
 int run(FractalOptions& o) {
+  if (o.kind == "ifs") return runIfs(o);
   if (std::find(kGeometric.begin(), kGeometric.end(), o.kind) != kGeometric.end()) return runGeometric(o);
   Timer total;
   applyCommonOptions(o.common);
@@ -339,11 +408,16 @@ Verb registerFractal(CLI::App& app) {
   CLI::App* cmd = app.add_subcommand("fractal", "Escape-time fractals: Mandelbrot, Julia, Multibrot, Burning Ship, Newton");
   cmd->add_option("kind", o->kind,
                   "Escape time: mandelbrot, julia, multibrot, burning-ship, newton. Drawn: koch, snowflake, dragon, "
-                  "levy, sierpinski, carpet, cantor. Solid: menger, sierpinski-tetrahedron")
+                  "levy, sierpinski, carpet, cantor. Solid: menger, sierpinski-tetrahedron. ifs (with --file)")
       ->required();
   cmd->add_option("--level", o->level, "Construction level of a geometric fractal")->capture_default_str();
   cmd->add_option("--svg", o->svg, "Drawing of a geometric fractal (SVG)");
   cmd->add_option("--mesh", o->mesh, "Mesh of a solid fractal (.glb .obj .ply .stl .off)");
+  cmd->add_option("--file", o->file, "ifs: the .ifs file of affine maps (grammars/ifs/)");
+  cmd->add_option("--points", o->points, "ifs: chaos-game points")->capture_default_str();
+  cmd->add_option("--burn-in", o->burnIn, "ifs: orbit points dropped before plotting")->capture_default_str();
+  cmd->add_option("--depth", o->depth, "ifs: deterministic iteration of a seed point to this depth instead");
+  cmd->add_option("--seed", o->seed, "ifs: seed of the chaos game's map choices")->capture_default_str();
   cmd->add_option("--center", o->center, "RE,IM: the view's centre, decimals of any length")->capture_default_str();
   cmd->add_option("--radius", o->radius, "Half the view's height in the complex plane (any exponent)")->capture_default_str();
   cmd->add_option("--iterations", o->iterations, "Maximum iterations")->capture_default_str();
@@ -370,6 +444,7 @@ Verb registerFractal(CLI::App& app) {
       "  proc fractal julia --julia -0.8,0.156 --radius 1.2 -o j.png --iterations-out j.exr\n"
       "  proc fractal newton --poly 1,0,0,-1 --radius 1.5 -o newton.png\n"
       "  proc fractal menger --level 3 --mesh m.glb\n"
+      "  proc fractal ifs --file grammars/ifs/fern.ifs --points 5000000 -o fern.png --ramp 0:#000000,1:#7fff60\n"
       "  proc fractal snowflake --level 5 --svg snowflake.svg -o snowflake.png");
   return {cmd, [o] { return run(*o); }};
 }

@@ -155,7 +155,8 @@ int runGeometric(FractalOptions& o) {
   }
   if (!o.out.empty()) {
     // A raster of the shapes' sample points (curves) or corners (tiles).
-    const auto [w, h] = parseSize(o.size, "--size", 1, 16384);
+    const auto wh = parseSize(o.size, "--size", 1, 16384);
+    const std::int64_t w = wh.first, h = wh.second;
     dvec2 lo = points[0], hi = points[0];
     for (const dvec2& q : points) lo = glm::min(lo, q), hi = glm::max(hi, q);
     const double scale = 0.96 * std::min(double(w) / std::max(hi.x - lo.x, 1e-300), double(h) / std::max(hi.y - lo.y, 1e-300));
@@ -227,7 +228,8 @@ int runIfs(FractalOptions& o) {
   checkOutputs({{"image", o.out}});
   const fractal::Ifs ifs = fractal::loadIfs(o.file);
   for (const std::string& w : ifs.warnings) std::cerr << w << "\n";
-  const auto [w, h] = parseSize(o.size, "--size", 1, 65536);
+  const auto wh = parseSize(o.size, "--size", 1, 65536);
+    const std::int64_t w = wh.first, h = wh.second;
   Report report("fractal", o.common);
   report.parameters()["kind"] = "ifs";
   report.parameters()["file"] = o.file;
@@ -290,7 +292,8 @@ int run(FractalOptions& o) {
     throw Error(ErrorKind::kUsage, cat("unknown fractal '", o.kind,
                                        "' (mandelbrot, julia, multibrot, burning-ship, newton, koch, snowflake, dragon, "
                                        "levy, sierpinski, carpet, cantor, menger, sierpinski-tetrahedron)"));
-  const auto [w, h] = parseSize(o.size, "--size", 1, 65536);
+  const auto wh = parseSize(o.size, "--size", 1, 65536);
+    const std::int64_t w = wh.first, h = wh.second;
   if (o.spp < 1 || o.spp > 16) throw Error(ErrorKind::kUsage, cat("--spp ", o.spp, ": use 1 … 16 (n×n samples per pixel)"));
   if (o.colouring != "smooth" && o.colouring != "histogram" && o.colouring != "distance")
     throw Error(ErrorKind::kUsage, cat("--colouring ", o.colouring, ": use smooth, histogram or distance"));

@@ -316,6 +316,19 @@ BoxCount boxCountingDimension(const Grid<std::uint8_t>& image, int base, int kMi
   return fit(std::move(counts));
 }
 
+double massRadiusDimension(const Grid<std::uint8_t>& image, dvec2 centre, double rMin, double rMax) {
+  if (!(rMin > 0) || !(rMax > rMin)) throwInput("mass-radius needs 0 < rMin < rMax");
+  std::vector<double> radii;  // distance of every set pixel, sorted
+  for (std::int64_t y = 0; y < image.height(); ++y)
+    for (std::int64_t x = 0; x < image.width(); ++x)
+      if (image(x, y)) radii.push_back(std::hypot(double(x) - centre.x, double(y) - centre.y));
+  std::sort(radii.begin(), radii.end());
+  std::vector<std::pair<double, std::int64_t>> counts;
+  for (double r = rMin; r <= rMax * (1 + 1e-9); r *= std::sqrt(2.0))
+    counts.push_back({1.0 / r, std::int64_t(std::upper_bound(radii.begin(), radii.end(), r) - radii.begin())});
+  return fit(std::move(counts)).dimension;
+}
+
 std::vector<dvec2> samplePolyline(const std::vector<dvec2>& line, int perSegment) {
   std::vector<dvec2> out;
   for (std::size_t i = 0; i + 1 < line.size(); ++i)

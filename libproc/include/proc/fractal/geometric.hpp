@@ -56,6 +56,11 @@ BoxCount boxCountingDimension(const std::vector<dvec2>& points, int base, int kM
 /// base^k pixels.
 BoxCount boxCountingDimension(const Grid<std::uint8_t>& image, int base, int kMin, int kMax);
 
+/// Mass–radius dimension of a cluster: the slope of log M(r) against log r,
+/// M(r) the set pixels within r of `centre`, r from rMin to rMax in steps of √2.
+/// The estimator for aggregates, where box counting at small sizes is biased low.
+double massRadiusDimension(const Grid<std::uint8_t>& image, dvec2 centre, double rMin, double rMax);
+
 /// Points along a polyline, `perSegment` per segment (for box counting).
 std::vector<dvec2> samplePolyline(const std::vector<dvec2>& line, int perSegment);
 

@@ -1,0 +1,68 @@
+// Stochastic fractals: their measurable statistics.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "proc/core/error.hpp"
+#include "proc/fractal/geometric.hpp"
+#include "proc/fractal/stochastic.hpp"
+
+namespace proc::fractal {
+namespace {
+
+TEST(Stochastic, CoastlineDimensionIsTwoMinusH) {
+  // (Below H ≈ 0.4 box counting at 2^14 points is biased low: 1.55 for H = 0.3.)
+  for (double H : {0.5, 0.8}) {
+    // Average over seeds: one coastline's estimate scatters.
+    double sum = 0;
+    for (std::uint64_t seed = 1; seed <= 4; ++seed) {
+      auto line = coastline(14, H, 0.3, seed);
+      // Box counting needs the graph in a square of its own extent: stretch y.
+      double lo = 1e300, hi = -1e300;
+      for (const dvec2& p : line) lo = std::min(lo, p.y), hi = std::max(hi, p.y);
+      for (dvec2& p : line) p.y = (p.y - lo) / (hi - lo);
+      sum += boxCountingDimension(samplePolyline(line, 4), 2, 4, 9).dimension;
+    }
+    EXPECT_NEAR(sum / 4, 2 - H, 0.1) << "H = " << H;
+  }
+  EXPECT_EQ(coastline(10, 0.5, 0.1, 7), coastline(10, 0.5, 0.1, 7));
+  EXPECT_THROW(coastline(10, 1.5, 0.1, 7), Error);
+}
+
+TEST(Stochastic, DiffusionLimitedAggregateHasDimensionNearOnePointSevenOne) {
+  Stats stats;
+  const Grid<std::uint8_t> g = diffusionLimitedAggregation(8000, 512, 3, &stats);
+  EXPECT_EQ(stats.count("particles"), 8000);
+  std::int64_t n = 0;
+  for (std::int64_t i = 0; i < g.size(); ++i) n += g.data()[i];
+  EXPECT_EQ(n, 8000);
+  // Mass–radius over r = 6 … 64 cells; the accepted value for 2D DLA is
+  // 1.71 (box counting on a cluster this small reads ~1.45: biased low).
+  EXPECT_NEAR(massRadiusDimension(g, {256, 256}, 6, 64), 1.71, 0.1);
+  // Deterministic per seed.
+  const Grid<std::uint8_t> again = diffusionLimitedAggregation(2000, 256, 3), other = diffusionLimitedAggregation(2000, 256, 3);
+  EXPECT_TRUE(std::equal(again.data(), again.data() + again.size(), other.data()));
+}
+
+TEST(Stochastic, FlamesParseRenderAndStayFinite) {
+  const Flame f = parseFlame(
+      "map 0.5 0 0 0.5 0 0 0.5\nvar sinusoidal 1\ncolor 0.2\nmap 0.5 0.3 -0.3 0.5 0.4 0.1 0.5\nvar spherical 0.6\nvar swirl 0.4\n",
+      "f.ifs");
+  ASSERT_EQ(f.maps.size(), 2u);
+  EXPECT_EQ(f.maps[1].variations.size(), 2u);
+  EXPECT_DOUBLE_EQ(f.maps[0].color, 0.2);
+  const FlameImage img = renderFlame(f, 200000, 64, 64, 1, {vec3(1, 0, 0), vec3(0, 0, 1)});
+  EXPECT_GT(img.plotted, 100000);
+  for (std::int64_t i = 0; i < img.rgb.size(); ++i) EXPECT_TRUE(std::isfinite(img.rgb.data()[i]));
+  const FlameImage again = renderFlame(f, 200000, 64, 64, 1, {vec3(1, 0, 0), vec3(0, 0, 1)});
+  EXPECT_TRUE(std::equal(img.rgb.data(), img.rgb.data() + img.rgb.size(), again.rgb.data()));
+  try {
+    parseFlame("map 0.5 0 0 0.5 0 0 1\nvar swril 1\n", "f.ifs");
+    FAIL();
+  } catch (const Error& e) {
+    EXPECT_EQ(std::string(e.what()).rfind("f.ifs:2:1: unknown variation 'swril'", 0), 0u) << e.what();
+  }
+}
+
+}  // namespace
+}  // namespace proc::fractal

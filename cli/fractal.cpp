@@ -20,6 +20,8 @@
 #include "proc/fractal/escape.hpp"
 #include "proc/fractal/geometric.hpp"
 #include "proc/fractal/ifs.hpp"
+#include "proc/fractal/stochastic.hpp"
+#include "proc/terrain/fractal_terrain.hpp"
 #include "proc/io/mesh_io.hpp"
 #include "proc/io/svg.hpp"
 #include "proc/io/image.hpp"
@@ -49,6 +51,7 @@ struct FractalOptions {
   int burnIn = 100;
   int depth = 0;
   std::string seed = "1";
+  double hurst = 0.8;
   std::string mesh, svg;
   bool noInterior = false;
   bool guess = false;
@@ -282,8 +285,91 @@ int runIfs(FractalOptions& o) {
   return 0;
 }
 
+// Stochastic fractals: plasma (diamond-square through a ramp), fBm clouds,
+// coastlines (SVG), flames, diffusion-limited aggregation.
+int runStochastic(FractalOptions& o) {
+  Timer total;
+  applyCommonOptions(o.common);
+  const auto wh = parseSize(o.size, "--size", 1, 16384);
+  const std::int64_t w = wh.first, h = wh.second;
+  std::vector<OutputPlan> plan;
+  if (!o.out.empty()) plan.push_back({"image", o.out});
+  if (!o.svg.empty()) plan.push_back({"svg", o.svg});
+  if (plan.empty()) throw Error(ErrorKind::kUsage, o.kind == "coastline" ? "nothing to write: give --svg FILE" : "nothing to write: give -o IMAGE");
+  checkOutputs(plan);
+  Report report("fractal", o.common);
+  report.parameters()["kind"] = o.kind;
+  Stats& stats = report.stats();
+  const std::uint64_t seed = parseSeed(o.seed);
+  std::optional<noise::Ramp> ramp = noise::Ramp::named(o.ramp);
+  if (!ramp) ramp = noise::Ramp::parse(o.ramp);
+  io::Image img;
+  img.width = w, img.height = h, img.channels = 3, img.colorSpace = "sRGB";
+  img.pixels.assign(std::size_t(w * h * 3), 0.0f);
+  img.metadata = baseMetadata("fractal");
+  img.metadata.emplace_back("proc:fractal", o.kind);
+  auto fromScalar = [&](const Grid<float>& g, float lo, float hi) {
+    for (std::int64_t i = 0; i < w * h; ++i) {
+      const vec3 c = ramp->at(double((g.data()[i] - lo) / std::max(hi - lo, 1e-30f)));
+      for (int k = 0; k < 3; ++k) img.pixels[std::size_t(i * 3 + k)] = linearToSrgb(c[k]);
+    }
+  };
+  if (o.kind == "coastline") {
+    const auto line = fractal::coastline(o.level, o.hurst, 0.15, seed);
+    io::SvgPath p;
+    p.points = line;
+    if (!o.svg.empty()) io::writeSvg(o.svg, {p}, {}, img.metadata);
+    report.results()["segments"] = line.size() - 1;
+    if (!o.svg.empty()) report.addOutput("svg", o.svg, cat(line.size() - 1, " segments"));
+    if (!o.out.empty()) throw Error(ErrorKind::kUsage, "a coastline is drawn as SVG: use --svg");
+    report.finish(total.seconds());
+    return 0;
+  }
+  if (o.kind == "plasma") {
+    terrain::TerrainParams tp;
+    tp.hurst = o.hurst;
+    tp.amplitude = 1;
+    tp.seed = seed;
+    tp.latticeLog2 = terrain::coveringLatticeLog2(std::max(w, h), false);
+    const Grid<float> g = terrain::generate(tp, {0, 0, w, h}, &stats);
+    const auto [lo, hi] = std::minmax_element(g.data(), g.data() + g.size());
+    fromScalar(g, *lo, *hi);
+  } else if (o.kind == "clouds") {
+    const noise::Texture tex(noise::Preset::kClouds, noise::presetFractal(noise::Preset::kClouds, seed));
+    Grid<float> g(w, h, 1.0);
+    for (std::int64_t y = 0; y < h; ++y)
+      for (std::int64_t x = 0; x < w; ++x) g(x, y) = float(tex.pattern(double(x) / double(w) * 4, double(y) / double(w) * 4).value);
+    fromScalar(g, 0, 1);
+  } else if (o.kind == "flame") {
+    if (o.file.empty()) throw Error(ErrorKind::kUsage, "flame needs --file FILE.ifs (maps with var/color lines)");
+    const fractal::Flame flame = fractal::loadFlame(o.file);
+    std::vector<vec3> palette;
+    for (int i = 0; i < 256; ++i) palette.push_back(ramp->at(double(i) / 255));
+    const fractal::FlameImage f = fractal::renderFlame(flame, o.points, w, h, seed, palette, 2.2, &stats);
+    for (std::int64_t i = 0; i < w * h * 3; ++i) img.pixels[std::size_t(i)] = linearToSrgb(f.rgb.data()[i]);
+  } else {  // dla
+    const std::int64_t side = std::min(w, h);
+    const Grid<std::uint8_t> g = fractal::diffusionLimitedAggregation(o.points, side, seed, &stats);
+    std::fill(img.pixels.begin(), img.pixels.end(), 1.0f);
+    for (std::int64_t y = 0; y < side; ++y)
+      for (std::int64_t x = 0; x < side; ++x)
+        if (g(x, y))
+          for (int k = 0; k < 3; ++k) img.pixels[std::size_t((y * w + x) * 3 + k)] = 0.0f;
+    report.results()["mass_radius_dimension"] =
+        fractal::massRadiusDimension(g, {double(side / 2), double(side / 2)}, 4, double(side) / 8);
+  }
+  StageTimer t(&stats, "write image");
+  io::writeImage(o.out, img, io::PixelType::kUInt8);
+  t.stop();
+  report.addOutput("image", o.out, cat(w, "x", h), w, h);
+  report.finish(total.seconds());
+  return 0;
+}
+
 int run(FractalOptions& o) {
   if (o.kind == "ifs") return runIfs(o);
+  if (o.kind == "plasma" || o.kind == "clouds" || o.kind == "coastline" || o.kind == "flame" || o.kind == "dla")
+    return runStochastic(o);
   if (std::find(kGeometric.begin(), kGeometric.end(), o.kind) != kGeometric.end()) return runGeometric(o);
   Timer total;
   applyCommonOptions(o.common);
@@ -411,7 +497,8 @@ Verb registerFractal(CLI::App& app) {
   CLI::App* cmd = app.add_subcommand("fractal", "Escape-time fractals: Mandelbrot, Julia, Multibrot, Burning Ship, Newton");
   cmd->add_option("kind", o->kind,
                   "Escape time: mandelbrot, julia, multibrot, burning-ship, newton. Drawn: koch, snowflake, dragon, "
-                  "levy, sierpinski, carpet, cantor. Solid: menger, sierpinski-tetrahedron. ifs (with --file)")
+                  "levy, sierpinski, carpet, cantor. Solid: menger, sierpinski-tetrahedron. ifs, flame (with --file). "
+                  "Stochastic: plasma, clouds, coastline, dla")
       ->required();
   cmd->add_option("--level", o->level, "Construction level of a geometric fractal")->capture_default_str();
   cmd->add_option("--svg", o->svg, "Drawing of a geometric fractal (SVG)");
@@ -420,7 +507,9 @@ Verb registerFractal(CLI::App& app) {
   cmd->add_option("--points", o->points, "ifs: chaos-game points")->capture_default_str();
   cmd->add_option("--burn-in", o->burnIn, "ifs: orbit points dropped before plotting")->capture_default_str();
   cmd->add_option("--depth", o->depth, "ifs: deterministic iteration of a seed point to this depth instead");
-  cmd->add_option("--seed", o->seed, "ifs: seed of the chaos game's map choices")->capture_default_str();
+  cmd->add_option("--seed", o->seed, "Seed of the random fractals (ifs, flame, plasma, clouds, coastline, dla)")
+      ->capture_default_str();
+  cmd->add_option("--hurst", o->hurst, "plasma, coastline: the Hurst exponent H (higher is smoother)")->capture_default_str();
   cmd->add_option("--center", o->center, "RE,IM: the view's centre, decimals of any length")->capture_default_str();
   cmd->add_option("--radius", o->radius, "Half the view's height in the complex plane (any exponent)")->capture_default_str();
   cmd->add_option("--iterations", o->iterations, "Maximum iterations")->capture_default_str();

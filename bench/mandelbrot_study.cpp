@@ -4,6 +4,8 @@
 //      grow, against the best published estimate 1.50659;
 //   2. the iteration cap against misclassified pixels (counted inside at cap
 //      N but outside at a 100× higher cap) against time.
+//   3. solid guessing (Mariani–Silver) against the exact render: pixels that
+//      differ, pixels guessed, time, on the full view and two deeper ones.
 //   build/release/bench/mandelbrot_study
 #include <chrono>
 #include <cstdio>
@@ -52,5 +54,31 @@ int main() {
     std::printf("| %d | %lld | %.4f%% | %.3f |\n", it, (long long)wrong, 100.0 * double(wrong) / double(1024 * 1024), r.seconds);
   }
   std::printf("| 1000000 | (reference) | | %.3f |\n", truth.seconds);
+
+  std::printf("\n## Solid guessing against the exact render (1920x1080, 1000 iterations)\n\n"
+              "| view | exact (SIMD) s | guessing s | guessed | pixels that differ |\n|---|---:|---:|---:|---:|\n");
+  struct Case {
+    const char* name;
+    double cx, cy, r;
+  };
+  for (const Case& c : {Case{"full set", -0.5, 0, 1.25}, Case{"seahorse valley", -0.7436, 0.1318, 0.01},
+                        Case{"mini-brot at -1.7687", -1.76877, 0.0, 0.002}}) {
+    View v;
+    v.cx = c.cx, v.cy = c.cy, v.radius = c.r, v.width = 1920, v.height = 1080;
+    EscapeParams p;
+    p.maxIterations = 1000;
+    p.smooth = false;
+    auto t0 = std::chrono::steady_clock::now();
+    const EscapeImage exact = renderEscape(v, p);
+    const double te = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    p.guess = true;
+    t0 = std::chrono::steady_clock::now();
+    const EscapeImage g = renderEscape(v, p);
+    const double tg = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    std::int64_t differ = 0;
+    for (std::int64_t i = 0; i < g.count.size(); ++i) differ += g.count.data()[i] != exact.count.data()[i];
+    std::printf("| %s | %.3f | %.3f | %lld (%.1f%%) | %lld (%.3f%%) |\n", c.name, te, tg, (long long)g.guessed,
+                100.0 * double(g.guessed) / (1920.0 * 1080), (long long)differ, 100.0 * double(differ) / (1920.0 * 1080));
+  }
   return 0;
 }

@@ -308,8 +308,10 @@ TEST(LsystemLint, FindsTheUsualMistakes) {
   ASSERT_EQ(interp.size(), 1u);
   EXPECT_NE(interp[0].find("'Q -> F' can never apply"), std::string::npos) << interp[0];
   // Every grammar we ship lints clean.
-  for (const auto& e : std::filesystem::directory_iterator(PROC_GRAMMARS))
+  for (const auto& e : std::filesystem::directory_iterator(PROC_GRAMMARS)) {
+    if (!e.is_regular_file() || e.path().extension() != ".lsys") continue;  // grammars/ifs/ holds IFS files
     EXPECT_TRUE(lint(loadGrammar(e.path().string())).empty()) << e.path();
+  }
 }
 
 }  // namespace

@@ -23,6 +23,7 @@
 #include "proc/fractal/stochastic.hpp"
 #include "proc/terrain/fractal_terrain.hpp"
 #include "proc/io/mesh_io.hpp"
+#include "proc/mesh/polygon.hpp"
 #include "proc/io/svg.hpp"
 #include "proc/io/image.hpp"
 #include "proc/noise/texture.hpp"
@@ -103,7 +104,8 @@ int runGeometric(FractalOptions& o) {
     throw Error(ErrorKind::kUsage, solid ? "nothing to write: give --mesh FILE" : "nothing to write: give --svg FILE and/or -o IMAGE");
   if (solid && (!o.svg.empty() || !o.out.empty()))
     throw Error(ErrorKind::kUsage, cat(o.kind, " is a solid: write it with --mesh (render it with proc preview)"));
-  if (!solid && !o.mesh.empty()) throw Error(ErrorKind::kUsage, cat(o.kind, " is drawn, not meshed: use --svg or -o"));
+  if (!solid && !o.mesh.empty() && o.kind != "snowflake")
+    throw Error(ErrorKind::kUsage, cat(o.kind, " is drawn, not meshed: use --svg or -o (snowflake extrudes with --mesh)"));
   checkOutputs(plan);
   Report report("fractal", o.common);
   report.parameters()["kind"] = o.kind;
@@ -122,6 +124,19 @@ int runGeometric(FractalOptions& o) {
     report.results()["vertices"] = m.vertexCount();
     report.finish(total.seconds());
     return 0;
+  }
+  if (!o.mesh.empty()) {
+    // The snowflake's outline extruded into a solid tile (height 0.1 of its side).
+    mesh::TriMesh m = mesh::extrudePolygon(fractal::kochSnowflake(o.level), 0.1);
+    StageTimer t(&stats, "write mesh");
+    io::writeMesh(o.mesh, m, meta);
+    t.stop();
+    report.addOutput("mesh", o.mesh, cat(m.triangleCount(), " triangles"));
+    report.results()["triangles"] = m.triangleCount();
+    if (o.svg.empty() && o.out.empty()) {
+      report.finish(total.seconds());
+      return 0;
+    }
   }
   std::vector<io::SvgPath> paths;
   std::vector<dvec2> points;  // for box counting

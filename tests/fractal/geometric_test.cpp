@@ -10,6 +10,7 @@
 #include <glm/geometric.hpp>
 
 #include "proc/fractal/geometric.hpp"
+#include "proc/mesh/polygon.hpp"
 
 namespace proc::fractal {
 namespace {
@@ -55,6 +56,27 @@ TEST(Geometric, KochSnowflakeSegmentsAndPerimeter) {
     for (std::size_t i = 0; i + 1 < s.size(); ++i) perimeter += glm::length(s[i + 1] - s[i]);
     EXPECT_NEAR(perimeter, 3 * std::pow(4.0 / 3.0, n), 1e-9 * perimeter);
     EXPECT_NEAR(glm::length(s.back() - s.front()), 0, 1e-12);
+  }
+}
+
+TEST(Geometric, ExtrudedSnowflakeIsAClosedSolidOfTheRightVolume) {
+  for (int n : {0, 2, 4}) {
+    const mesh::TriMesh m = mesh::extrudePolygon(kochSnowflake(n), 0.1);
+    std::map<std::pair<std::uint32_t, std::uint32_t>, int> directed;
+    double volume = 0;
+    for (std::size_t t = 0; t < m.indices.size(); t += 3) {
+      const glm::dvec3 a(m.positions[m.indices[t]]), b(m.positions[m.indices[t + 1]]), c(m.positions[m.indices[t + 2]]);
+      volume += glm::dot(a, glm::cross(b, c)) / 6;
+      for (int k = 0; k < 3; ++k) ++directed[{m.indices[t + std::size_t(k)], m.indices[t + std::size_t((k + 1) % 3)]}];
+    }
+    // Watertight and consistently oriented: every directed edge once, its reverse once.
+    for (const auto& [e, count] : directed) {
+      EXPECT_EQ(count, 1);
+      EXPECT_EQ(directed.count({e.second, e.first}), 1u);
+    }
+    // Area of the level-n snowflake: (√3/4)·(1 + (3/5)(1 − (4/9)^n)); outward normals give +volume.
+    const double area = std::sqrt(3.0) / 4 * (1 + 0.6 * (1 - std::pow(4.0 / 9.0, n)));
+    EXPECT_NEAR(volume, area * 0.1, 1e-6) << n;
   }
 }
 

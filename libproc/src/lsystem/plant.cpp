@@ -115,9 +115,6 @@ vec3 hsv(double h, double s, double v) {
   }
 }
 
-double signedArea2(const dvec2& a, const dvec2& b, const dvec2& c) {
-  return (b.x - a.x) * (c.y - a.y) - (b.y - a.y) * (c.x - a.x);
-}
 
 }  // namespace
 
@@ -149,69 +146,6 @@ vec3 paletteColor(const TurtleSettings& settings, int index) {
   return hsv(std::fmod(0.618033988749895 * index, 1.0), 0.65, 0.85);
 }
 
-std::vector<std::uint32_t> triangulatePolygon(const std::vector<dvec3>& v) {
-  std::vector<std::uint32_t> out;
-  if (v.size() < 3) return out;
-  // Newell normal: its length is twice the area.
-  dvec3 n(0);
-  for (std::size_t i = 0; i < v.size(); ++i) {
-    const dvec3& a = v[i];
-    const dvec3& b = v[(i + 1) % v.size()];
-    n += dvec3((a.y - b.y) * (a.z + b.z), (a.z - b.z) * (a.x + b.x), (a.x - b.x) * (a.y + b.y));
-  }
-  double extent = 0;
-  for (const dvec3& p : v) extent = std::max(extent, glm::length(p - v[0]));
-  const double len = glm::length(n);
-  if (!(len > 1e-12 * extent * extent)) return out;
-  n /= len;
-  const dvec3 e1 = glm::normalize(std::fabs(n.x) < 0.9 ? glm::cross(n, dvec3(1, 0, 0)) : glm::cross(n, dvec3(0, 1, 0)));
-  const dvec3 e2 = glm::cross(n, e1);  // (e1, e2, n) right-handed: polygon counter-clockwise in (e1, e2)
-  std::vector<dvec2> p(v.size());
-  for (std::size_t i = 0; i < v.size(); ++i) p[i] = dvec2(glm::dot(v[i] - v[0], e1), glm::dot(v[i] - v[0], e2));
-  const double eps = 1e-12 * extent * extent;
-  std::vector<std::uint32_t> ring(v.size());
-  for (std::size_t i = 0; i < v.size(); ++i) ring[i] = std::uint32_t(i);
-  auto inside = [&](const dvec2& q, const dvec2& a, const dvec2& b, const dvec2& c) {
-    return signedArea2(a, b, q) > eps && signedArea2(b, c, q) > eps && signedArea2(c, a, q) > eps;
-  };
-  std::size_t guard = 0;
-  while (ring.size() >= 3 && guard++ < 4 * v.size() * v.size() + 16) {
-    const std::size_t m = ring.size();
-    bool clipped = false;
-    for (std::size_t i = 0; i < m && !clipped; ++i) {
-      const std::uint32_t ia = ring[(i + m - 1) % m], ib = ring[i], ic = ring[(i + 1) % m];
-      const double area = signedArea2(p[ia], p[ib], p[ic]);
-      if (std::fabs(area) <= eps) {  // collinear or repeated: drop the middle vertex
-        ring.erase(ring.begin() + std::ptrdiff_t(i));
-        clipped = true;
-        break;
-      }
-      if (area < 0) continue;  // reflex
-      bool ear = true;
-      for (std::size_t k = 0; k < m && ear; ++k) {
-        const std::uint32_t q = ring[k];
-        if (q != ia && q != ib && q != ic && inside(p[q], p[ia], p[ib], p[ic])) ear = false;
-      }
-      if (!ear) continue;
-      out.insert(out.end(), {ia, ib, ic});
-      ring.erase(ring.begin() + std::ptrdiff_t(i));
-      clipped = true;
-    }
-    if (!clipped) {
-      // Self-intersecting: clip the most convex vertex to make progress.
-      std::size_t bestI = 0;
-      double best = -1e300;
-      for (std::size_t i = 0; i < m; ++i) {
-        const double a = signedArea2(p[ring[(i + m - 1) % m]], p[ring[i]], p[ring[(i + 1) % m]]);
-        if (a > best) best = a, bestI = i;
-      }
-      if (best > eps)
-        out.insert(out.end(), {ring[(bestI + m - 1) % m], ring[bestI], ring[(bestI + 1) % m]});
-      ring.erase(ring.begin() + std::ptrdiff_t(bestI));
-    }
-  }
-  return out;
-}
 
 PlantMesh plantMesh(const TurtleResult& turtle, const TurtleSettings& settings, const PlantMeshOptions& options,
                     Stats* stats) {

@@ -20,6 +20,7 @@
 
 #include "proc/core/stats.hpp"
 #include "proc/lsystem/turtle.hpp"
+#include "proc/mesh/polygon.hpp"
 #include "proc/mesh/tri_mesh.hpp"
 
 namespace proc::lsystem {
@@ -34,11 +35,8 @@ std::string_view builtinSurfaceNames();
 /// sRGB colour (0 … 1) of palette index i with the grammar's overrides.
 vec3 paletteColor(const TurtleSettings& settings, int index);
 
-/// Triangulates a simple polygon (ear clipping in the plane of its Newell
-/// normal): index triples into `vertices`, counter-clockwise about that
-/// normal. Collinear runs and repeated vertices give no triangles; a
-/// degenerate polygon (zero area) gives none at all.
-std::vector<std::uint32_t> triangulatePolygon(const std::vector<dvec3>& vertices);
+/// Ear clipping (now in mesh/polygon.hpp).
+using mesh::triangulatePolygon;
 
 struct PlantMeshOptions {
   int sides = 8;         ///< branch tube sides, 3 … 256

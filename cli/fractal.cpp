@@ -67,8 +67,10 @@ std::pair<std::string, std::string> splitComplex(const std::string& text, const 
 }
 
 // Colour of one sample: linear RGB.
+enum class Colouring { kSmooth, kHistogram, kDistance };
+
 vec3 shadeSample(const fractal::EscapeImage& img, std::int64_t i, std::int64_t j, const noise::Ramp& ramp,
-                 const std::string& colouring, const std::vector<float>& cdf, int maxIterations) {
+                 Colouring colouring, const std::vector<float>& cdf, int maxIterations) {
   const float n = img.count(i, j);
   if (!img.root.empty()) {
     const std::uint8_t r = img.root(i, j);
@@ -78,13 +80,14 @@ vec3 shadeSample(const fractal::EscapeImage& img, std::int64_t i, std::int64_t j
     return ramp.at(t) * (0.25f + 0.75f * shade);
   }
   if (n < 0) return vec3(0.0f);
-  if (colouring == "histogram") return ramp.at(cdf[std::size_t(std::clamp<int>(int(n), 0, maxIterations))]);
-  if (colouring == "distance") {
+  if (colouring == Colouring::kHistogram) return ramp.at(cdf[std::size_t(std::clamp<int>(int(n), 0, maxIterations))]);
+  if (colouring == Colouring::kDistance) {
     const float d = img.distance(i, j);
     return ramp.at(std::clamp(std::pow(double(std::max(d, 0.0f)) / 4.0, 0.35), 0.0, 1.0));
   }
   const double nu = img.smooth.empty() ? double(n) : double(img.smooth(i, j));
-  const double t = std::fmod(std::log1p(std::max(nu, 0.0)) * 0.45, 1.0);
+  double t = std::log1p(std::max(nu, 0.0)) * 0.45;
+  t -= std::floor(t);
   return ramp.at(1.0 - std::abs(2.0 * t - 1.0));
 }
 
@@ -471,15 +474,20 @@ int run(FractalOptions& o) {
     img.pixels.resize(std::size_t(w * h * 3));
     img.metadata = meta;
     const int n = o.spp;
+    const Colouring mode = o.colouring == "histogram" ? Colouring::kHistogram
+                           : o.colouring == "distance" ? Colouring::kDistance
+                                                       : Colouring::kSmooth;
+    withThreads(o.common.threads, [&] {
     tbb::parallel_for(tbb::blocked_range<std::int64_t>(0, h), [&](const tbb::blocked_range<std::int64_t>& r) {
       for (std::int64_t j = r.begin(); j < r.end(); ++j)
         for (std::int64_t i = 0; i < w; ++i) {
           vec3 c(0.0f);
           for (int b = 0; b < n; ++b)
-            for (int a = 0; a < n; ++a) c += shadeSample(src, i * n + a, j * n + b, *ramp, o.colouring, cdf, o.iterations);
+            for (int a = 0; a < n; ++a) c += shadeSample(src, i * n + a, j * n + b, *ramp, mode, cdf, o.iterations);
           c /= float(n * n);
-          for (int k = 0; k < 3; ++k) img.pixels[std::size_t((j * w + i) * 3 + k)] = linearToSrgb(c[k]);
+          for (int k = 0; k < 3; ++k) img.pixels[std::size_t((j * w + i) * 3 + k)] = linearToSrgb8(c[k]);
         }
+    });
     });
     t.stop();
     StageTimer tw(&stats, "write image");

@@ -71,19 +71,9 @@ io::Image colorImage(render::Frame& f, bool linear, bool eightBit) {
     for (float& v : img.pixels) v = linearToSrgb(v);
     return img;
   }
-  static const std::vector<float> bounds = [] {
-    std::vector<float> b(255);
-    for (int k = 1; k <= 255; ++k) b[std::size_t(k - 1)] = srgbToLinear((float(k) - 0.5f) / 255.0f);
-    return b;
-  }();
   tbb::parallel_for(tbb::blocked_range<std::size_t>(0, img.pixels.size(), 1 << 16),
                     [&](const tbb::blocked_range<std::size_t>& r) {
-                      for (std::size_t i = r.begin(); i < r.end(); ++i) {
-                        const float v = img.pixels[i];
-                        const auto code = std::upper_bound(bounds.begin(), bounds.end(), std::isnan(v) ? 0.0f : v) -
-                                          bounds.begin();
-                        img.pixels[i] = float(code) / 255.0f;
-                      }
+                      for (std::size_t i = r.begin(); i < r.end(); ++i) img.pixels[i] = linearToSrgb8(img.pixels[i]);
                     });
   return img;
 }

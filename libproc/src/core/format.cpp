@@ -2,6 +2,7 @@
 #include "proc/core/color.hpp"
 
 #include <algorithm>
+#include <array>
 #include <charconv>
 #include <cmath>
 #include <cstdio>
@@ -15,6 +16,24 @@ float srgbToLinear(float c) {
 float linearToSrgb(float c) {
   c = std::clamp(c, 0.0f, 1.0f);
   return c <= 0.0031308f ? c * 12.92f : 1.055f * std::pow(c, 1.0f / 2.4f) - 0.055f;
+}
+
+namespace {
+// The linear values halfway between consecutive 8-bit sRGB codes.
+const std::array<float, 255> kSrgbBounds = [] {
+  std::array<float, 255> b{};
+  for (int k = 1; k <= 255; ++k) b[std::size_t(k - 1)] = srgbToLinear((float(k) - 0.5f) / 255.0f);
+  return b;
+}();
+}  // namespace
+
+float linearToSrgb8(float c) {
+  if (!(c > kSrgbBounds[0])) return 0.0f;  // also NaN
+  // Branch-free binary search over the 255 bounds (256 slots).
+  std::size_t lo = 0;
+  for (std::size_t step = 128; step > 0; step >>= 1)
+    if (lo + step <= 255 && kSrgbBounds[lo + step - 1] <= c) lo += step;
+  return float(lo) / 255.0f;
 }
 
 std::string shortest(double value) {

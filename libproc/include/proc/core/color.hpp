@@ -8,5 +8,8 @@ namespace proc {
 float srgbToLinear(float c);
 /// Linear light → sRGB-encoded value, clamped to [0, 1] first.
 float linearToSrgb(float c);
+/// The same rounded to the nearest 8-bit code, as code / 255: found among
+/// the 255 code boundaries in linear light (no pow per value). NaN → 0.
+float linearToSrgb8(float c);
 
 }  // namespace proc

@@ -1,6 +1,7 @@
 // proc fractal: escape-time fractals (Mandelbrot, Julia, Multibrot, Burning
 // Ship, Newton basins) as colour images and raw iteration counts.
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <iostream>
 #include <sstream>
@@ -471,21 +472,51 @@ int run(FractalOptions& o) {
     }
     io::Image img;
     img.width = w, img.height = h, img.channels = 3, img.colorSpace = "sRGB";
-    img.pixels.resize(std::size_t(w * h * 3));
+    img.bytes.resize(std::size_t(w * h * 3));
     img.metadata = meta;
     const int n = o.spp;
     const Colouring mode = o.colouring == "histogram" ? Colouring::kHistogram
                            : o.colouring == "distance" ? Colouring::kDistance
                                                        : Colouring::kSmooth;
+    // Smooth colouring at one sample per pixel: the ramp is periodic in
+    // log(1 + ν), so its 8-bit colours are tabulated once (4096 steps per
+    // period) instead of evaluated per pixel.
+    std::vector<std::array<std::uint8_t, 3>> lut;
+    const bool tabulated = n == 1 && mode == Colouring::kSmooth && src.root.empty();
+    if (tabulated) {
+      lut.resize(4097);
+      for (std::size_t k = 0; k <= 4096; ++k) {
+        const double x = double(k) / 4096;
+        const vec3 c = ramp->at(1.0 - std::abs(2.0 * x - 1.0));
+        for (int q = 0; q < 3; ++q) lut[k][std::size_t(q)] = std::uint8_t(std::lround(linearToSrgb8(c[q]) * 255.0f));
+      }
+    }
     withThreads(o.common.threads, [&] {
     tbb::parallel_for(tbb::blocked_range<std::int64_t>(0, h), [&](const tbb::blocked_range<std::int64_t>& r) {
+      if (tabulated) {
+        for (std::int64_t j = r.begin(); j < r.end(); ++j)
+          for (std::int64_t i = 0; i < w; ++i) {
+            std::uint8_t* out = img.bytes.data() + std::size_t((j * w + i) * 3);
+            if (src.count(i, j) < 0) {
+              out[0] = out[1] = out[2] = 0;
+              continue;
+            }
+            const double nu = src.smooth.empty() ? double(src.count(i, j)) : double(src.smooth(i, j));
+            double phase = std::log1p(std::max(nu, 0.0)) * 0.45;
+            phase -= std::floor(phase);
+            const auto& c = lut[std::size_t(phase * 4096 + 0.5)];
+            out[0] = c[0], out[1] = c[1], out[2] = c[2];
+          }
+        return;
+      }
       for (std::int64_t j = r.begin(); j < r.end(); ++j)
         for (std::int64_t i = 0; i < w; ++i) {
           vec3 c(0.0f);
           for (int b = 0; b < n; ++b)
             for (int a = 0; a < n; ++a) c += shadeSample(src, i * n + a, j * n + b, *ramp, mode, cdf, o.iterations);
           c /= float(n * n);
-          for (int k = 0; k < 3; ++k) img.pixels[std::size_t((j * w + i) * 3 + k)] = linearToSrgb8(c[k]);
+          for (int k = 0; k < 3; ++k)
+            img.bytes[std::size_t((j * w + i) * 3 + k)] = std::uint8_t(std::lround(linearToSrgb8(c[k]) * 255.0f));
         }
     });
     });

@@ -132,13 +132,19 @@ bool inCardioidOrBulb(double x, double y) {
 
 // ν = n + 1 − log2(log|z_n|) at |z| ≥ 256, continuing from an escape.
 float smoothFrom(double x, double y, double cx, double cy, std::int64_t n, const EscapeParams& p) {
+  const int d = p.formula == Formula::kMultibrot ? p.power : 2;
   for (int k = 0; k < 16 && x * x + y * y < kSmoothRadius2; ++k) {
     if (p.formula == Formula::kBurningShip) x = std::abs(x), y = std::abs(y);
-    std::complex<double> z(x, y);
-    std::complex<double> w = z;
-    const int power = p.formula == Formula::kMultibrot ? p.power : 2;
-    for (int e = 1; e < power; ++e) w *= z;
-    x = w.real() + cx, y = w.imag() + cy;
+    if (d == 2) {
+      const double nx = x * x - y * y + cx;
+      y = 2 * x * y + cy;
+      x = nx;
+    } else {
+      std::complex<double> z(x, y);
+      std::complex<double> w = z;
+      for (int e = 1; e < d; ++e) w *= z;
+      x = w.real() + cx, y = w.imag() + cy;
+    }
     ++n;
   }
   const double r2 = x * x + y * y;

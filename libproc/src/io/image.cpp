@@ -219,6 +219,11 @@ void writePng(const std::string& path, const std::string& tempPath, const Image&
   Progress progress(sink, "write", image.height);
   const float scale = sixteen ? 65535.0f : 255.0f;
   for (std::int64_t y = 0; y < image.height; ++y) {
+    if (!image.bytes.empty()) {
+      png_write_row(w.png, image.bytes.data() + std::size_t(y) * rowValues);
+      progress.advance();
+      continue;
+    }
     const float* src = image.pixels.data() + std::size_t(y) * rowValues;
     if (sixteen) {
       auto* dst = reinterpret_cast<std::uint16_t*>(row.data());
@@ -296,8 +301,15 @@ void writeImage(const std::string& path, const Image& image, PixelType requested
   const auto format = imageFormatFromPath(path);
   if (!format)
     throw Error(ErrorKind::kUsage, cat(path, ": unknown image format (use ", imageExtensions(), ")"));
-  PROC_CHECK(image.pixels.size() == std::size_t(image.width * image.height * image.channels));
-  const PixelType type = resolvePixelType(*format, requested);
+  const bool byteImage = !image.bytes.empty();
+  if (byteImage) {
+    PROC_CHECK(image.bytes.size() == std::size_t(image.width * image.height * image.channels));
+    if (imageFormatFromPath(path) != ImageFormat::kPng || (requested != PixelType::kAuto && requested != PixelType::kUInt8))
+      throwInternal(path, ": 8-bit byte images are written as 8-bit PNG only");
+  } else {
+    PROC_CHECK(image.pixels.size() == std::size_t(image.width * image.height * image.channels));
+  }
+  const PixelType type = byteImage ? PixelType::kUInt8 : resolvePixelType(*format, requested);
   if (*format == ImageFormat::kRaw16) {
     if (type != PixelType::kUInt16 || image.channels != 1)
       throw Error(ErrorKind::kUsage, cat(path, ": RAW holds one 16-bit channel only"));

@@ -30,6 +30,10 @@ struct Image {
   std::int64_t height = 0;
   int channels = 0;
   std::vector<float> pixels;
+  /// Alternatively 8-bit codes (interleaved, already encoded: sRGB or
+  /// linear as colorSpace says), used instead of `pixels` when not empty —
+  /// PNG only. A quarter of the memory of float pixels, and no conversion.
+  std::vector<std::uint8_t> bytes;
   Metadata metadata;
   PixelType storedType = PixelType::kAuto;  ///< pixel type found in the file (readImage)
   /// "Linear" (data: heights, normals) or "sRGB" (colour for display, 8/16-bit only).

@@ -12,30 +12,18 @@
 #include "proc/core/rng.hpp"
 #include "proc/render/renderer.hpp"
 #include "proc/render/texture.hpp"
+#include "fixtures.hpp"
 
 namespace proc::render {
 namespace {
 
+using test::quad;
+
 constexpr double kPi = 3.14159265358979323846;
 
-mesh::TriMesh quad(double half) {
-  mesh::TriMesh m;
-  const float h = float(half);
-  m.positions = {{-h, 0, -h}, {h, 0, -h}, {h, 0, h}, {-h, 0, h}};
-  m.normals.assign(4, vec3(0, 1, 0));
-  m.uvs = {{0, 1}, {1, 1}, {1, 0}, {0, 0}};
-  m.indices = {0, 2, 1, 0, 3, 2};
-  return m;
-}
 
 Camera ortho(dvec3 dir, double height, dvec3 up = dvec3(0, 1, 0), dvec3 at = dvec3(0)) {
-  Camera c;
-  c.orthographic = true;
-  c.position = at + 20.0 * glm::normalize(dir);
-  c.lookAt = at;
-  c.up = up;
-  c.height = height;
-  return c;
+  return test::orthoCamera(dir, height, up, at, 20.0);
 }
 
 Settings flat(int w, int h) {

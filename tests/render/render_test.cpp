@@ -18,21 +18,16 @@
 #include "proc/io/image.hpp"
 #include "proc/mesh/tri_mesh.hpp"
 #include "proc/render/renderer.hpp"
+#include "fixtures.hpp"
 
 namespace proc::render {
 namespace {
 
+using test::orthoCamera;
+using test::quad;
+
 constexpr double kPi = 3.14159265358979323846;
 
-Camera orthoCamera(dvec3 dir, double height, dvec3 up = dvec3(0, 1, 0), dvec3 at = dvec3(0)) {
-  Camera c;
-  c.orthographic = true;
-  c.position = at + 10.0 * glm::normalize(dir);
-  c.lookAt = at;
-  c.up = up;
-  c.height = height;
-  return c;
-}
 
 Settings settings(int w, int h) {
   Settings s;
@@ -74,15 +69,6 @@ mesh::TriMesh uvSphere(int slices, int stacks, double r) {
   return m;
 }
 
-mesh::TriMesh quad(double half, dvec3 origin = dvec3(0)) {
-  mesh::TriMesh m;
-  m.origin = origin;
-  const float h = float(half);
-  m.positions = {{-h, 0, -h}, {h, 0, -h}, {h, 0, h}, {-h, 0, h}};
-  m.normals.assign(4, vec3(0, 1, 0));
-  m.indices = {0, 2, 1, 0, 3, 2};
-  return m;
-}
 
 void expectFinite(const Frame& f) {
   std::int64_t bad = 0;

@@ -715,18 +715,27 @@ struct Differential {
   float sx, sy;
 };
 
+// A single ray from org along dir, unbounded, no hit yet.
+RTCRayHit rayHit(const vec3& org, const vec3& dir) {
+  RTCRayHit rh;
+  rh.ray.org_x = org.x, rh.ray.org_y = org.y, rh.ray.org_z = org.z;
+  rh.ray.dir_x = dir.x, rh.ray.dir_y = dir.y, rh.ray.dir_z = dir.z;
+  rh.ray.tnear = 0.0f;
+  rh.ray.tfar = std::numeric_limits<float>::infinity();
+  rh.ray.time = 0.0f;
+  rh.ray.mask = 0xFFFFFFFFu;
+  rh.ray.id = 0;
+  rh.ray.flags = 0;
+  rh.hit.geomID = RTC_INVALID_GEOMETRY_ID;
+  rh.hit.instID[0] = RTC_INVALID_GEOMETRY_ID;
+  return rh;
+}
+
 bool occluded(const Ctx& ctx, const vec3& org, const vec3& dir, float tfar, Counters& k) {
   RTCIntersectContext ic;
   rtcInitIntersectContext(&ic);
-  RTCRay ray;
-  ray.org_x = org.x, ray.org_y = org.y, ray.org_z = org.z;
-  ray.dir_x = dir.x, ray.dir_y = dir.y, ray.dir_z = dir.z;
-  ray.tnear = 0.0f;
+  RTCRay ray = rayHit(org, dir).ray;
   ray.tfar = tfar;
-  ray.time = 0.0f;
-  ray.mask = 0xFFFFFFFFu;
-  ray.id = 0;
-  ray.flags = 0;
   ++k.shadow;
   rtcOccluded1(ctx.s->scene, &ic, &ray);
   return ray.tfar < 0.0f;
@@ -1209,17 +1218,7 @@ Sample shadeHit(const Ctx& ctx, unsigned geomID, unsigned primID, float u, float
 vec3 traceRay(const Ctx& ctx, const vec3& org, const vec3& dir, int depth, float weight, Counters& k) {
   RTCIntersectContext ic;
   rtcInitIntersectContext(&ic);
-  RTCRayHit rh;
-  rh.ray.org_x = org.x, rh.ray.org_y = org.y, rh.ray.org_z = org.z;
-  rh.ray.dir_x = dir.x, rh.ray.dir_y = dir.y, rh.ray.dir_z = dir.z;
-  rh.ray.tnear = 0.0f;
-  rh.ray.tfar = std::numeric_limits<float>::infinity();
-  rh.ray.time = 0.0f;
-  rh.ray.mask = 0xFFFFFFFFu;
-  rh.ray.id = 0;
-  rh.ray.flags = 0;
-  rh.hit.geomID = RTC_INVALID_GEOMETRY_ID;
-  rh.hit.instID[0] = RTC_INVALID_GEOMETRY_ID;
+  RTCRayHit rh = rayHit(org, dir);
   rtcIntersect1(ctx.s->scene, &ic, &rh);
   return shadeHit(ctx, rh.hit.geomID, rh.hit.primID, rh.hit.u, rh.hit.v, vec3(rh.hit.Ng_x, rh.hit.Ng_y, rh.hit.Ng_z),
                   org, dir, rh.ray.tfar, depth, weight, nullptr, k)
@@ -1293,17 +1292,7 @@ std::vector<Scene::PathVertex> Scene::followPath(const dvec3& org, const dvec3& 
   RTCIntersectContext ic;
   rtcInitIntersectContext(&ic);
   for (int depth = 0; depth < maxDepth; ++depth) {
-    RTCRayHit rh;
-    rh.ray.org_x = o.x, rh.ray.org_y = o.y, rh.ray.org_z = o.z;
-    rh.ray.dir_x = d.x, rh.ray.dir_y = d.y, rh.ray.dir_z = d.z;
-    rh.ray.tnear = 0.0f;
-    rh.ray.tfar = std::numeric_limits<float>::infinity();
-    rh.ray.time = 0.0f;
-    rh.ray.mask = 0xFFFFFFFFu;
-    rh.ray.id = 0;
-    rh.ray.flags = 0;
-    rh.hit.geomID = RTC_INVALID_GEOMETRY_ID;
-    rh.hit.instID[0] = RTC_INVALID_GEOMETRY_ID;
+    RTCRayHit rh = rayHit(o, d);
     rtcIntersect1(s.scene, &ic, &rh);
     if (rh.hit.geomID == RTC_INVALID_GEOMETRY_ID) break;
     const Surface surf = surfaceAt(ctx, rh.hit.geomID, rh.hit.primID, rh.hit.u, rh.hit.v,
@@ -1450,17 +1439,7 @@ Frame Scene::render(const Camera& camera, const std::vector<Light>& lights, cons
               samplePos(px, py, sample, sx, sy);
               vec3 org, dir;
               primaryRay(cam, sx, sy, W, H, org, dir);
-              RTCRayHit rh;
-              rh.ray.org_x = org.x, rh.ray.org_y = org.y, rh.ray.org_z = org.z;
-              rh.ray.dir_x = dir.x, rh.ray.dir_y = dir.y, rh.ray.dir_z = dir.z;
-              rh.ray.tnear = 0.0f;
-              rh.ray.tfar = std::numeric_limits<float>::infinity();
-              rh.ray.time = 0.0f;
-              rh.ray.mask = 0xFFFFFFFFu;
-              rh.ray.id = 0;
-              rh.ray.flags = 0;
-              rh.hit.geomID = RTC_INVALID_GEOMETRY_ID;
-              rh.hit.instID[0] = RTC_INVALID_GEOMETRY_ID;
+              RTCRayHit rh = rayHit(org, dir);
               ++k.primary;
               rtcIntersect1(s.scene, &ic, &rh);
               const Differential diff{sx, sy};

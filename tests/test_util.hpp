@@ -4,16 +4,47 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <array>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <map>
+#include <optional>
 #include <sstream>
 #include <string>
 #include <vector>
 
+#include "proc/lsystem/derivation.hpp"
+#include "proc/lsystem/turtle.hpp"
+#include "proc/mesh/tri_mesh.hpp"
+
 namespace proc::test {
+
+/// grammars/<name>.lsys of the source tree.
+inline std::string grammarPath(const std::string& name) { return std::string(PROC_GRAMMARS) + "/" + name + ".lsys"; }
+
+/// Derives `g` for n steps (its own iterations by default) with `seed`.
+inline lsystem::Derivation run(const lsystem::Grammar& g, std::optional<int> n = std::nullopt,
+                               std::optional<std::uint64_t> seed = std::nullopt) {
+  lsystem::DeriveOptions o;
+  o.iterations = n;
+  o.seed = seed;
+  return lsystem::derive(g, o);
+}
+
+/// Derives, applies the interpretation rules and runs the turtle.
+inline lsystem::TurtleResult draw(const lsystem::Grammar& g, std::optional<int> n = std::nullopt) {
+  lsystem::DeriveOptions o;
+  o.iterations = n;
+  const lsystem::Derivation d = lsystem::derive(g, o);
+  const lsystem::ModuleString drawn = lsystem::interpret(g, d.string, g.seed, nullptr, 2000000000);
+  return lsystem::interpretTurtle(g, drawn, lsystem::TurtleSettings::from(g));
+}
+
+inline lsystem::TurtleResult drawText(const std::string& text, std::optional<int> n = std::nullopt) {
+  return draw(lsystem::parseGrammar(text, "test.lsys"), n);
+}
 
 /// A fresh folder under the system temp dir, removed at destruction.
 class TempDir {
@@ -92,6 +123,31 @@ inline std::vector<CountsRow> lsystemCountsTable() {
     rows.push_back(std::move(row));
   }
   return rows;
+}
+
+/// Edge counts of a triangle mesh: boundary (1 triangle), shared (2),
+/// over-shared (3 or more).
+struct EdgeCounts {
+  std::size_t boundary = 0, shared = 0, overShared = 0;
+};
+
+// Edges of a mesh after welding vertices at identical positions.
+inline EdgeCounts edgesOf(const mesh::TriMesh& m) {
+  std::map<std::array<float, 3>, std::uint32_t> weld;
+  std::vector<std::uint32_t> id(m.vertexCount());
+  for (std::size_t i = 0; i < m.vertexCount(); ++i)
+    id[i] = weld.emplace(std::array<float, 3>{m.positions[i].x, m.positions[i].y, m.positions[i].z},
+                         std::uint32_t(weld.size()))
+                .first->second;
+  std::map<std::pair<std::uint32_t, std::uint32_t>, int> edges;
+  for (std::size_t t = 0; t < m.triangleCount(); ++t)
+    for (int k = 0; k < 3; ++k) {
+      std::uint32_t a = id[m.indices[3 * t + std::size_t(k)]], b = id[m.indices[3 * t + std::size_t(k + 1) % 3]];
+      ++edges[{std::min(a, b), std::max(a, b)}];
+    }
+  EdgeCounts c;
+  for (const auto& [e, n] : edges) (n == 1 ? c.boundary : n == 2 ? c.shared : c.overShared) += 1;
+  return c;
 }
 
 }  // namespace proc::test

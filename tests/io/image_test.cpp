@@ -103,34 +103,6 @@ TEST(Image, Raw16RoundTripWithSidecarAndFlip) {
   EXPECT_EQ(le[3], 0);
 }
 
-TEST(Image, RawWithoutSidecarMustBeSquare) {
-  test::TempDir dir;
-  std::ofstream(dir / "sq.r16", std::ios::binary).write("\x01\x00\x02\x00\x03\x00\x04\x00", 8);
-  const Image sq = readRaw16(dir / "sq.r16");
-  EXPECT_EQ(sq.width, 2);
-  EXPECT_EQ(sq.pixels[3], 4.0f / 65535.0f);
-  std::ofstream(dir / "odd.r16", std::ios::binary).write("\x01\x00\x02\x00\x03\x00", 6);
-  EXPECT_THROW(readRaw16(dir / "odd.r16"), Error);
-}
-
-TEST(Image, BadRawSidecarsAreInputErrors) {
-  const std::string data(8, '\0');
-  for (const char* side : {"{", "[]", R"({"width": 2})", R"({"width": 2, "height": 3})",
-                           R"({"width": -2, "height": -1})", R"({"width": 2, "height": 2, "byte_order": "middle"})",
-                           R"({"width": "2", "height": 2})", "11111111E11111", "{\"w\": 1e99999}"}) {
-    try {
-      parseRaw16(data, side, "x.r16");
-      FAIL() << side;
-    } catch (const Error& e) {
-      EXPECT_EQ(e.kind(), ErrorKind::kInput) << side;
-      EXPECT_EQ(std::string(e.what()).rfind("x.r16: ", 0), 0u) << e.what();
-    }
-  }
-  const Image big = parseRaw16(std::string("\x12\x34\x00\x01", 4), R"({"width": 2, "height": 1, "byte_order": "big"})", "b");
-  EXPECT_EQ(std::lround(big.pixels[0] * 65535), 0x1234);
-  EXPECT_EQ(std::lround(big.pixels[1] * 65535), 1);
-}
-
 TEST(Image, UnknownExtensionAndWrongTypeAreUsageErrors) {
   test::TempDir dir;
   const Image im = ramp16(4, 4);

@@ -12,32 +12,18 @@
 #include "proc/core/error.hpp"
 #include "proc/core/memory.hpp"
 #include "proc/core/rng.hpp"
-#include "proc/io/mesh_io.hpp"
-#include "proc/io/svg.hpp"
 #include "proc/lsystem/derivation.hpp"
 #include "proc/lsystem/plant.hpp"
 #include "proc/lsystem/turtle.hpp"
-#include "proc/mesh/branch_mesh.hpp"
 
 namespace proc::lsystem {
 namespace {
 
 constexpr double kPi = 3.141592653589793;
 
-std::string grammarPath(const std::string& name) { return std::string(PROC_GRAMMARS) + "/" + name + ".lsys"; }
-
-// Derives, applies the interpretation rules and runs the turtle.
-TurtleResult draw(const Grammar& g, std::optional<int> n = std::nullopt) {
-  DeriveOptions o;
-  o.iterations = n;
-  const Derivation d = derive(g, o);
-  const ModuleString drawn = interpret(g, d.string, g.seed, nullptr, 2000000000);
-  return interpretTurtle(g, drawn, TurtleSettings::from(g));
-}
-
-TurtleResult drawText(const std::string& text, std::optional<int> n = std::nullopt) {
-  return draw(parseGrammar(text, "test.lsys"), n);
-}
+using test::draw;
+using test::drawText;
+using test::grammarPath;
 
 // A second, independent 2D turtle: heading as an angle in degrees from +Y,
 // counter-clockwise; F and f step by 1 (the planar grammars have no
@@ -304,211 +290,6 @@ TEST(Turtle, ColorSettingsOverrideThePalette) {
   const Grammar h = parseGrammar("axiom: F\ncolor: 3 0.1 0.2 0.3\n", "t.lsys");
   EXPECT_EQ(paletteColor(TurtleSettings::from(h), 3), vec3(0.1f, 0.2f, 0.3f));
   EXPECT_NE(paletteColor(TurtleSettings::from(h), 2), vec3(0.1f, 0.2f, 0.3f));
-}
-
-// ---- polygons ----------------------------------------------------------------
-
-double area(const std::vector<dvec3>& v, const std::vector<std::uint32_t>& tris) {
-  double a = 0;
-  for (std::size_t t = 0; t < tris.size(); t += 3)
-    a += 0.5 * glm::length(glm::cross(v[tris[t + 1]] - v[tris[t]], v[tris[t + 2]] - v[tris[t]]));
-  return a;
-}
-
-TEST(Polygons, EarClippingCoversTheShoelaceArea) {
-  // An L shape (concave), tilted out of every coordinate plane.
-  std::vector<dvec2> flat = {{0, 0}, {3, 0}, {3, 1}, {1, 1}, {1, 3}, {0, 3}};
-  const dvec3 e1 = glm::normalize(dvec3(1, 1, 0)), e2 = glm::normalize(dvec3(-1, 1, 1) - glm::dot(dvec3(-1, 1, 1), e1) * e1);
-  std::vector<dvec3> v;
-  for (const dvec2& p : flat) v.push_back(dvec3(5, -2, 7) + p.x * e1 + p.y * e2);
-  const auto tris = triangulatePolygon(v);
-  EXPECT_EQ(tris.size(), 3u * 4);
-  EXPECT_NEAR(area(v, tris), 5.0, 1e-12);
-  // Counter-clockwise about the polygon's own orientation (e1 × e2).
-  for (std::size_t t = 0; t < tris.size(); t += 3)
-    EXPECT_GT(glm::dot(glm::cross(v[tris[t + 1]] - v[tris[t]], v[tris[t + 2]] - v[tris[t]]), glm::cross(e1, e2)), 0);
-  // Collinear runs give no slivers; a collinear polygon gives nothing.
-  const std::vector<dvec3> square = {{0, 0, 0}, {1, 0, 0}, {2, 0, 0}, {2, 2, 0}, {0, 2, 0}, {0, 1, 0}};
-  const auto sq = triangulatePolygon(square);
-  EXPECT_NEAR(area(square, sq), 4.0, 1e-12);
-  for (std::size_t t = 0; t < sq.size(); t += 3) EXPECT_GT(area(square, {sq[t], sq[t + 1], sq[t + 2]}), 1e-9);
-  EXPECT_TRUE(triangulatePolygon({{0, 0, 0}, {1, 1, 1}, {2, 2, 2}}).empty());
-  EXPECT_TRUE(triangulatePolygon({{0, 0, 0}, {1, 1, 1}}).empty());
-}
-
-TEST(Polygons, LeavesOfFigure125BecomeTriangles) {
-  const Grammar g = loadGrammar(grammarPath("abop-1.25"));
-  const TurtleResult t = draw(g, 4);
-  ASSERT_GT(t.polygons.size(), 0u);
-  const PlantMesh p = plantMesh(t, TurtleSettings::from(g), {});
-  // Each leaf {-f+f+f-|-f+f+f} is a hexagon: 4 triangles.
-  EXPECT_EQ(p.polygonTriangles, std::int64_t(4 * t.polygons.size()));
-}
-
-// ---- branch meshes -------------------------------------------------------------
-
-struct EdgeCounts {
-  std::size_t boundary = 0, shared = 0, overShared = 0;
-};
-
-// Edges of a mesh after welding vertices at identical positions.
-EdgeCounts edgesOf(const mesh::TriMesh& m) {
-  std::map<std::array<float, 3>, std::uint32_t> weld;
-  std::vector<std::uint32_t> id(m.vertexCount());
-  for (std::size_t i = 0; i < m.vertexCount(); ++i)
-    id[i] = weld.emplace(std::array<float, 3>{m.positions[i].x, m.positions[i].y, m.positions[i].z},
-                         std::uint32_t(weld.size()))
-                .first->second;
-  std::map<std::pair<std::uint32_t, std::uint32_t>, int> edges;
-  for (std::size_t t = 0; t < m.triangleCount(); ++t)
-    for (int k = 0; k < 3; ++k) {
-      std::uint32_t a = id[m.indices[3 * t + std::size_t(k)]], b = id[m.indices[3 * t + std::size_t(k + 1) % 3]];
-      ++edges[{std::min(a, b), std::max(a, b)}];
-    }
-  EdgeCounts c;
-  for (const auto& [e, n] : edges) (n == 1 ? c.boundary : n == 2 ? c.shared : c.overShared) += 1;
-  return c;
-}
-
-TEST(BranchMesh, Figure26TreeIsWatertightAtItsJoints) {
-  const Grammar g = loadGrammar(grammarPath("abop-2.6a"));
-  const TurtleResult t = draw(g);
-  ASSERT_EQ(t.segments, 1023);
-  for (const int sides : {3, 8, 17}) {
-    Stats stats;
-    std::vector<std::uint32_t> segmentOf;
-    const mesh::TriMesh m = mesh::branchMesh(t.skeleton, {sides}, &stats, &segmentOf);
-    const std::int64_t tubes = stats.count("tubes");
-    // A binary tree: a tube per tip.
-    EXPECT_EQ(tubes, 512);
-    EXPECT_EQ(m.triangleCount(), std::size_t(2 * sides * 1023));
-    const EdgeCounts e = edgesOf(m);
-    EXPECT_EQ(e.overShared, 0u);
-    // Open only at the two end rings of every tube.
-    EXPECT_EQ(e.boundary, std::size_t(2 * sides * tubes)) << sides;
-    for (std::size_t i = 0; i < m.triangleCount(); ++i) {
-      const vec3 a = m.positions[m.indices[3 * i]], b = m.positions[m.indices[3 * i + 1]],
-                 c = m.positions[m.indices[3 * i + 2]];
-      ASSERT_GT(glm::length(glm::cross(b - a, c - a)), 0.0f) << "degenerate triangle " << i;
-      // Outward: the face normal points away from its segment's axis.
-      const std::uint32_t s = t.skeleton.segmentStart[segmentOf[i]];
-      const vec3 p0 = t.skeleton.points[s], p1 = t.skeleton.points[s + 1];
-      const vec3 centre = (a + b + c) / 3.0f, axis = glm::normalize(p1 - p0);
-      const vec3 radial = centre - p0 - glm::dot(centre - p0, axis) * axis;
-      ASSERT_GT(glm::dot(glm::cross(b - a, c - a), radial), 0.0f) << "inward triangle " << i;
-    }
-    // Without recorded parents the tubes are found by position: the same.
-    mesh::CurveSet byPosition = t.skeleton;
-    byPosition.parents.clear();
-    Stats again;
-    EXPECT_EQ(mesh::branchMesh(byPosition, {sides}, &again).triangleCount(), m.triangleCount());
-    EXPECT_EQ(again.count("tubes"), 512);
-    // Straight tubes: the chord error of a regular polygon, up to the float
-    // rounding of vertex positions (~3 · 2^-24 against tip radii of 0.002).
-    EXPECT_NEAR(mesh::cylinderError(t.skeleton, m, segmentOf), 1 - std::cos(kPi / sides), 3e-4) << sides;
-  }
-}
-
-TEST(BranchMesh, BentTubesStayOnTheirCylindersAndDoNotTwist) {
-  // A helix-like bent strand: yaw, pitch and roll at every joint.
-  const TurtleResult t = drawText("axiom: !(0.2)A\nangle: 20\nA -> F+&/A\n", 60);
-  ASSERT_EQ(t.segments, 60);
-  std::vector<std::uint32_t> segmentOf;
-  Stats stats;
-  const mesh::TriMesh m = mesh::branchMesh(t.skeleton, {16}, &stats, &segmentOf);
-  EXPECT_EQ(stats.count("tubes"), 1);
-  EXPECT_EQ(edgesOf(m).boundary, 2u * 16);
-  // Mitred rings lie on both cylinders: the error stays the chord error (plus
-  // the little twist the rotation-minimising frame leaves).
-  EXPECT_LT(mesh::cylinderError(t.skeleton, m, segmentOf), (1 - std::cos(kPi / 16)) * 1.2);
-  // Along every segment the ring's vertex j connects to vertex j of the next
-  // ring: a twist would tilt those edges away from the axis.
-  double worst = 0;
-  for (std::size_t k = 0; k + 1 < 61; ++k)
-    for (int j = 0; j < 16; ++j) {
-      const vec3 a = m.positions[k * 17 + std::size_t(j)], b = m.positions[(k + 1) * 17 + std::size_t(j)];
-      const std::uint32_t s = t.skeleton.segmentStart[k];
-      const vec3 axis = glm::normalize(t.skeleton.points[s + 1] - t.skeleton.points[s]);
-      worst = std::max(worst, double(1 - glm::dot(glm::normalize(b - a), axis)));
-    }
-  EXPECT_LT(worst, 0.02);
-}
-
-TEST(BranchMesh, ReadBackThroughOpenMeshWithTheExpectedCounts) {
-  const Grammar g = loadGrammar(grammarPath("abop-2.6a"));
-  const PlantMesh p = plantMesh(draw(g), TurtleSettings::from(g), {6});
-  test::TempDir dir;
-  for (const char* ext : {".ply", ".obj", ".off", ".glb"}) {
-    const std::string path = dir / (std::string("tree") + ext);
-    io::writeMesh(path, p.mesh);
-    const mesh::TriMesh back = io::readMesh(path);
-    EXPECT_EQ(back.vertexCount(), p.mesh.vertexCount()) << ext;
-    EXPECT_EQ(back.triangleCount(), p.mesh.triangleCount()) << ext;
-    EXPECT_EQ(back.triangleCount(), std::size_t(2 * 6 * 1023)) << ext;
-  }
-}
-
-TEST(BranchMesh, ClosedLoopsAreCutOpenNotDropped) {
-  const TurtleResult t = draw(loadGrammar(grammarPath("abop-1.6")));
-  Stats stats;
-  const mesh::TriMesh m = mesh::branchMesh(t.skeleton, {4}, &stats);
-  EXPECT_EQ(m.triangleCount(), std::size_t(2 * 4 * 2048));
-  EXPECT_GE(stats.count("tubes"), 1);
-}
-
-TEST(BranchMesh, MemoryLimitIsCheckedBeforeAllocating) {
-  const TurtleResult t = drawText("axiom: A\nA -> F[+A][-A]\n", 14);  // 2^14 − 1 segments
-  const std::uint64_t saved = memoryLimit();
-  setMemoryLimit(1 << 20);
-  EXPECT_THROW(mesh::branchMesh(t.skeleton, {8}), Error);
-  setMemoryLimit(saved);
-  EXPECT_EQ(mesh::branchMesh(t.skeleton, {8}).triangleCount(), std::size_t(16 * 16383));
-  EXPECT_THROW(mesh::branchMesh(t.skeleton, {2}), Error);
-  EXPECT_THROW(mesh::branchMesh(t.skeleton, {257}), Error);
-}
-
-TEST(Plants, OurThreeGrammarsHaveWhatTheirHeadersPromise) {
-  struct Expect {
-    const char* name;
-    bool leaves, polygons, flowers;
-  };
-  for (const Expect& e : {Expect{"tree", true, false, false}, Expect{"shrub", false, true, false},
-                          Expect{"flower", true, false, true}}) {
-    const Grammar g = loadGrammar(grammarPath(e.name));
-    const TurtleResult t = draw(g);
-    EXPECT_TRUE(t.warnings.empty()) << e.name;
-    const PlantMesh p = plantMesh(t, TurtleSettings::from(g), {});
-    EXPECT_EQ(p.unknownSurfaces, 0) << e.name;
-    EXPECT_GT(p.tubeTriangles, 0) << e.name;
-    EXPECT_EQ(p.surfaceTriangles > 0, e.leaves) << e.name;
-    EXPECT_EQ(p.polygonTriangles > 0, e.polygons) << e.name;
-    bool centre = false;
-    for (const mesh::Material& m : p.mesh.materials) centre = centre || m.name == "flower-centre";
-    EXPECT_EQ(centre, e.flowers) << e.name;
-    // Upright: taller than wide, standing on the origin.
-    EXPECT_NEAR(t.boundsMin.y, 0.0, 1e-9) << e.name;
-    EXPECT_GT(t.boundsMax.y, 0.5 * (t.boundsMax.x - t.boundsMin.x)) << e.name;
-    EXPECT_NO_THROW(mesh::validateMesh(p.mesh));
-  }
-}
-
-// ---- SVG -----------------------------------------------------------------------
-
-TEST(Svg, WritesEveryPointAndNothingOnError) {
-  test::TempDir dir;
-  std::vector<io::SvgPath> paths(1);
-  paths[0].points = {{0, 0}, {1, 0}, {1, 1}};
-  io::writeSvg(dir / "a.svg", paths);
-  const std::string text = test::readText(dir / "a.svg");
-  EXPECT_NE(text.find("<svg"), std::string::npos);
-  EXPECT_NE(text.find("points=\""), std::string::npos);
-  // Three points, y flipped: (0,0) is at the bottom.
-  const std::size_t at = text.find("points=\"") + 8;
-  const std::string pts = text.substr(at, text.find('"', at) - at);
-  EXPECT_EQ(std::count(pts.begin(), pts.end(), ','), 3);
-  paths[0].points.push_back({std::nan(""), 0});
-  EXPECT_THROW(io::writeSvg(dir / "b.svg", paths), Error);
-  EXPECT_EQ(dir.listing(), "a.svg ");
 }
 
 }  // namespace

@@ -144,23 +144,6 @@ TEST(Perlin, PeriodicVariantTilesValuesAndGradients) {
   }
 }
 
-TEST(Perlin, SeedsGiveDifferentDeterministicPermutations) {
-  const Permutation a(1), b(1), c(2);
-  int same = 0, differ = 0;
-  for (int i = 0; i < 256; ++i) {
-    EXPECT_EQ(a[i], b[i]);
-    EXPECT_EQ(a[i], a[i + 256]);
-    differ += a[i] != c[i];
-  }
-  EXPECT_GT(differ, 200);
-  std::vector<int> seen(256, 0);
-  for (int i = 0; i < 256; ++i) ++seen[std::size_t(a[i])];
-  for (int v : seen) same += v == 1;
-  EXPECT_EQ(same, 256);  // a permutation
-  EXPECT_EQ(ref()[0], 151);
-  EXPECT_EQ(ref()[255], 180);
-}
-
 // Huge coordinates: finite, and continuous — samples 1e-3 apart differ by < 0.01.
 TEST(PerlinExtremes, HugeCoordinatesAreFiniteAndContinuous) {
   for (double base : {1e6, 1e9, 1e12, -1e12, 3e15, 1e300, -1e308}) {

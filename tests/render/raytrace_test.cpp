@@ -187,55 +187,7 @@ TEST(RayTrace, IndexOfRefractionOneDoesNotBendAndTenStaysFinite) {
   EXPECT_NEAR(glm::length(path[1].direction - d), 0, 1e-4);  // leaving multiplies float error by 10
 }
 
-// --- Textures ---------------------------------------------------------------
-
-TEST(Texture, FiltersAgreeOnTexelCentresAndOneTexel) {
-  std::vector<float> v(16);
-  for (int i = 0; i < 16; ++i) v[std::size_t(i)] = float(i) / 15;
-  const ImageTexture t(4, 4, 1, v);
-  TexCoord c;
-  // Texel (2, 1) centre: u = 2.5/4, v = 1 − 1.5/4.
-  c.uv = {2.5 / 4, 1 - 1.5 / 4};
-  for (Filter f : {Filter::kNearest, Filter::kBilinear, Filter::kBicubic, Filter::kTrilinear, Filter::kAnisotropic})
-    EXPECT_NEAR(t.eval(c, f).x, 6.0 / 15, 1e-6) << filterName(f);
-  // A 1×1 texture is constant for every filter, coordinate and footprint.
-  const ImageTexture one(1, 1, 3, {0.2f, 0.4f, 0.6f});
-  for (Filter f : {Filter::kNearest, Filter::kBilinear, Filter::kBicubic, Filter::kTrilinear, Filter::kAnisotropic})
-    for (double u : {-3.7, 0.0, 0.5, 1e9}) {
-      c.uv = {u, 0.3};
-      c.dx = {0.5f, 0.0f}, c.dy = {0.0f, 0.01f};
-      EXPECT_NEAR(glm::length(one.eval(c, f) - vec3(0.2f, 0.4f, 0.6f)), 0, 1e-6);
-    }
-}
-
-TEST(Texture, CoordinatesOf1e9WrapInDouble) {
-  const auto checker = checkerTexture(64, 8);
-  TexCoord c;
-  for (double big : {1e9, -1e9, 1e12}) {
-    // A square's centre, 1e9 periods away: the same square as near 0.
-    c.uv = {big + 1.0 / 16, big + 1.0 / 16};
-    const dvec2 near{1.0 / 16, 1.0 / 16};
-    TexCoord n;
-    n.uv = near;
-    for (Filter f : {Filter::kNearest, Filter::kBilinear, Filter::kBicubic, Filter::kTrilinear})
-      EXPECT_EQ(checker->eval(c, f).x, checker->eval(n, f).x) << big;
-  }
-}
-
-TEST(Texture, TrilinearHasNoSeamsBetweenLevels) {
-  const auto checker = checkerTexture(256, 32);
-  TexCoord c;
-  c.uv = {0.3, 0.6};
-  for (float lod : {1.0f, 2.0f, 3.0f, 4.0f}) {
-    auto at = [&](float l) {
-      c.dx = {std::exp2(l) / 256.0f, 0.0f};
-      c.dy = {0.0f, std::exp2(l) / 256.0f};
-      return checker->eval(c, Filter::kTrilinear).x;
-    };
-    EXPECT_NEAR(ImageTexture::lodOf({std::exp2(lod) / 256.0f, 0}, {0, std::exp2(lod) / 256.0f}, 256, 256), lod, 1e-5);
-    EXPECT_NEAR(at(lod - 1e-3f), at(lod + 1e-3f), 2e-3) << "a jump at level " << lod;
-  }
-}
+// --- Textures (ray differentials; the texture filters are in texture_test) --
 
 // A texture that shows the mip level a trilinear lookup would use.
 class LodProbe : public Texture {
@@ -276,12 +228,6 @@ TEST(Texture, MipLevelOnARecedingPlaneRisesWithDistanceAsTheFootprintPredicts) {
     ++checked;
   }
   EXPECT_GT(checked, 30);
-}
-
-TEST(Texture, AnisotropicProbesFollowTheFootprint) {
-  EXPECT_EQ(ImageTexture::probesOf({0.01f, 0}, {0, 0.01f}, 1024, 1024), 1);
-  EXPECT_EQ(ImageTexture::probesOf({0.04f, 0}, {0, 0.01f}, 1024, 1024), 4);
-  EXPECT_EQ(ImageTexture::probesOf({1.0f, 0}, {0, 0.001f}, 1024, 1024), 16);  // capped
 }
 
 // --- Bump and environment maps ----------------------------------------------

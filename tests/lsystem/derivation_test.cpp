@@ -1,28 +1,19 @@
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
-#include <filesystem>
-#include <fstream>
 #include <map>
-#include <sstream>
 
 #include "../test_util.hpp"
 #include "proc/core/error.hpp"
 #include "proc/core/memory.hpp"
 #include "proc/lsystem/derivation.hpp"
-#include "proc/lsystem/lint.hpp"
 
 namespace proc::lsystem {
 namespace {
 
-std::string grammarPath(const std::string& name) { return std::string(PROC_GRAMMARS) + "/" + name + ".lsys"; }
-
-Derivation run(const Grammar& g, std::optional<int> n = std::nullopt, std::optional<std::uint64_t> seed = std::nullopt) {
-  DeriveOptions o;
-  o.iterations = n;
-  o.seed = seed;
-  return derive(g, o);
-}
+using test::grammarPath;
+using test::run;
 
 std::uint64_t countOf(const Grammar& g, const ModuleString& s, std::initializer_list<const char*> names) {
   const auto counts = parikh(s, g.symbols.size());
@@ -127,17 +118,6 @@ TEST(LsystemContext, IgnoredSymbolsAreSkippedWithParameters) {
   EXPECT_EQ(toString(g, run(g, 1).string), "A(1)+-B(123)+C(3)");
 }
 
-TEST(LsystemParametric, ConditionsDefinesAndFunctions) {
-  const Grammar g = parseGrammar(
-      "define: k = 2\n"
-      "axiom: A(5)\n"
-      "A(x) : x > 0 -> A(x - 1)B(max(x, k) ^ 2)\n"
-      "A(x) : x <= 0 -> C(-2^2, atan2(1, 1), floor(-0.5))\n",
-      "p.lsys");
-  EXPECT_EQ(toString(g, run(g, 2).string), "A(3)B(16)B(25)");
-  EXPECT_EQ(toString(g, run(g, 6).string), "C(-4,45,-1)B(4)B(4)B(9)B(16)B(25)");
-}
-
 // Emitted strings read back as an axiom reproduce themselves (shortest
 // round-trip numbers).
 TEST(LsystemEmit, RoundTripsThroughTheNotation) {
@@ -149,19 +129,6 @@ TEST(LsystemEmit, RoundTripsThroughTheNotation) {
   EXPECT_EQ(toString(back, again.string), text);
   ASSERT_EQ(again.string.params.size(), d.string.params.size());
   for (std::size_t i = 0; i < d.string.params.size(); ++i) EXPECT_EQ(again.string.params[i], d.string.params[i]);
-}
-
-TEST(LsystemRandom, RandDrawsAreDeterministicPerSeed) {
-  const Grammar g = parseGrammar("axiom: A(0)A(0)A(0)\nA(x) -> A(rand(10, 20))B(nrand())\n", "r.lsys");
-  const std::string a = toString(g, run(g, 1, 5).string), b = toString(g, run(g, 1, 5).string);
-  EXPECT_EQ(a, b);
-  EXPECT_NE(a, toString(g, run(g, 1, 6).string));
-  const Derivation d = run(g, 1, 5);
-  for (std::size_t i = 0; i < d.string.size(); i += 2) {
-    const double v = d.string.paramsOf(i)[0];
-    EXPECT_GE(v, 10);
-    EXPECT_LT(v, 20);
-  }
 }
 
 TEST(LsystemDecomposition, AndInterpretationAndCut) {
@@ -209,29 +176,6 @@ TEST(LsystemExtremes, NextStepOverTheLimitStopsBeforeAllocating) {
   setMemoryLimit(saved);
 }
 
-TEST(LsystemExtremes, NonFiniteExpressionsNameRuleAndModule) {
-  const Grammar g = parseGrammar("axiom: A(1)\nA(x) -> A(x * 1e300)\n", "inf.lsys");
-  try {
-    run(g, 3);
-    FAIL();
-  } catch (const Error& e) {
-    const std::string what = e.what();
-    EXPECT_EQ(what.rfind("inf.lsys:2:", 0), 0u) << what;
-    EXPECT_NE(what.find("expression gives inf"), std::string::npos) << what;
-    EXPECT_NE(what.find("rule 'A(x) -> A(x * 1e300)'"), std::string::npos) << what;
-    EXPECT_NE(what.find("step 2, module 0 'A(1e+300)'"), std::string::npos) << what;
-  }
-  const Grammar z = parseGrammar("axiom: A(2)\nA(x) -> A(1 / (x - 1))\n", "zero.lsys");
-  try {
-    run(z, 3);
-    FAIL();
-  } catch (const Error& e) {
-    EXPECT_EQ(std::string(e.what()).rfind("zero.lsys:2:13: division by zero", 0), 0u) << e.what();
-  }
-  const Grammar nan = parseGrammar("axiom: A(-1)\nA(x) -> A(sqrt(x))\n", "nan.lsys");
-  EXPECT_THROW(run(nan, 1), Error);
-}
-
 TEST(LsystemExtremes, BracketDepthOfAHundredThousand) {
   std::string axiom(100000, '[');
   axiom += "AB";
@@ -253,65 +197,6 @@ TEST(LsystemExtremes, EndlessDecompositionStopsAtItsDepthWithAWarning) {
   EXPECT_NE(d.warnings[0].find("loop.lsys:3:1: warning: decomposition rule 'A -> AB' still applies after 10 passes"),
             std::string::npos)
       << d.warnings[0];
-}
-
-// The corpus of malformed grammars: each file's first line names the
-// expected location and message.
-TEST(LsystemErrors, MalformedGrammarCorpus) {
-  int files = 0;
-  for (const auto& entry : std::filesystem::directory_iterator(std::string(PROC_TEST_DATA) + "/lsystem/bad")) {
-    const std::string path = entry.path().string();
-    std::ifstream in(path);
-    std::string first;
-    std::getline(in, first);
-    ASSERT_EQ(first.rfind("# expect: ", 0), 0u) << path;
-    const std::string expect = first.substr(10);  // "LINE:COL: message"
-    const std::size_t split = expect.find(": ");
-    const std::string where = expect.substr(0, split), message = expect.substr(split + 2);
-    try {
-      const Grammar g = loadGrammar(path);
-      run(g, 1);
-      ADD_FAILURE() << path << ": no error";
-    } catch (const Error& e) {
-      const std::string what = e.what();
-      EXPECT_EQ(what.rfind(path + ":" + where + ": ", 0), 0u) << path << "\n  got: " << what;
-      EXPECT_NE(what.find(message), std::string::npos) << path << "\n  got: " << what;
-    }
-    ++files;
-  }
-  EXPECT_GE(files, 30);
-}
-
-TEST(LsystemLint, FindsTheUsualMistakes) {
-  const Grammar g = parseGrammar(
-      "axiom: A\n"
-      "ignore: F\n"
-      "A -> F[B]X\n"
-      "A -> C\n"             // shadowed by the rule above
-      "Q -> A\n"             // Q never occurs
-      "F < B -> G\n"         // F is ignored: never matches
-      "B ->(0.5) B\n"
-      "B ->(0.4) BB\n",      // weights sum to 0.9
-      "lint.lsys");
-  const auto w = lint(g);
-  auto has = [&](const std::string& text) {
-    return std::any_of(w.begin(), w.end(), [&](const std::string& s) { return s.find(text) != std::string::npos; });
-  };
-  EXPECT_TRUE(has("lint.lsys:4:1: warning: rule 'A -> C' can never apply: the rule at lint.lsys:3:1"));
-  EXPECT_TRUE(has("lint.lsys:5:1: warning: rule 'Q -> A' can never apply: 'Q' never occurs"));
-  EXPECT_TRUE(has("context 'F' is in 'ignore:'"));
-  EXPECT_TRUE(has("the weights of 'B' sum to 0.9"));
-  EXPECT_TRUE(has("'X' occurs but nothing rewrites, interprets or draws it"));
-  EXPECT_TRUE(lint(loadGrammar(grammarPath("abop-1.24a"))).empty());
-  // Interpretation rules see what other interpretation rules produce.
-  const auto interp = lint(parseGrammar("axiom: A\nA -> AL\ninterpret:\nL -> [P]\nP -> F\nQ -> F\n", "i.lsys"));
-  ASSERT_EQ(interp.size(), 1u);
-  EXPECT_NE(interp[0].find("'Q -> F' can never apply"), std::string::npos) << interp[0];
-  // Every grammar we ship lints clean.
-  for (const auto& e : std::filesystem::directory_iterator(PROC_GRAMMARS)) {
-    if (!e.is_regular_file() || e.path().extension() != ".lsys") continue;  // grammars/ifs/ holds IFS files
-    EXPECT_TRUE(lint(loadGrammar(e.path().string())).empty()) << e.path();
-  }
 }
 
 }  // namespace

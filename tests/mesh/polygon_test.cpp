@@ -236,6 +236,12 @@ TEST(Polygon, ExtrusionIsAWatertightPrismOfAreaTimesHeight) {
   checkPrism(star, 1.0);
 }
 
+TEST(Polygon, ExtrusionWithCollinearOutlinePointsIsWatertight) {
+  // A square with a point in the middle of one side: the header promises a
+  // watertight prism for any closed outline.
+  checkPrism({{0, 0}, {1, 0}, {2, 0}, {2, 2}, {0, 2}}, 1.0);
+}
+
 TEST(Polygon, ExtrusionOfTooFewPointsOrNoHeightIsEmpty) {
   const std::vector<dvec2> tri = {{0, 0}, {1, 0}, {0, 1}};
   EXPECT_EQ(extrudePolygon(tri, 0.0).triangleCount(), 0u);

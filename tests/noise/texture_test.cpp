@@ -30,6 +30,26 @@ void expectColour(vec3 got, dvec3 want, double tol = 1e-5) {
   EXPECT_NEAR(got.z, want.z, tol);
 }
 
+// Moved from grid_fill_test.cpp.
+TEST(Texture, PresetsStayInUnitRangeAndRampsParse) {
+  for (Preset preset : {Preset::kMarble, Preset::kWood, Preset::kClouds, Preset::kGranite}) {
+    const Texture t(preset, presetFractal(preset, 1));
+    for (int k = 0; k < 5000; ++k) {
+      const Sample s = t.pattern(k * 0.0137, k * 0.0071, 0.5);
+      ASSERT_GE(s.value, 0.0);
+      ASSERT_LE(s.value, 1.0);
+    }
+  }
+  const Ramp r = Ramp::parse("0:#000000,1:#ffffff");
+  EXPECT_NEAR(r.at(0.5).x, 0.5f, 1e-6);  // interpolated in linear light
+  EXPECT_NEAR(linearToSrgb(srgbToLinear(0.3f)), 0.3f, 1e-6);
+  EXPECT_TRUE(Ramp::named("terrain").has_value());
+  EXPECT_FALSE(Ramp::named("nope").has_value());
+  for (const char* bad : {"", "0:#000000", "0:#00000,1:#ffffff", "0.5:#000000,0.2:#ffffff", "x:#000000,1:#ffffff",
+                          "0 #000000,1:#ffffff", "0:#000000,2:#ffffff"})
+    EXPECT_THROW(Ramp::parse(bad), Error) << bad;
+}
+
 TEST(Ramp, InterpolatesLinearlyBetweenStopsAndClampsAtTheEnds) {
   const Ramp grey = Ramp::parse("0:#000000,1:#ffffff");
   for (double t : {0.0, 0.1, 0.25, 0.5, 0.9, 1.0}) expectColour(grey.at(t), dvec3(t));

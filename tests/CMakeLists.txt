@@ -34,3 +34,15 @@ if(PROC_IDIFF)
     set_tests_properties(golden.${case_name} PROPERTIES LABELS golden)
   endforeach()
 endif()
+
+# Lint: the include graph against libproc/CMakeLists.txt's allowed arrows.
+set(_proc_table "set(PROC_MODULES ${PROC_MODULES})\n")
+foreach(m IN LISTS PROC_MODULES)
+  string(APPEND _proc_table "set(PROC_MODULE_USES_${m} \"${PROC_MODULE_USES_${m}}\")\n")
+endforeach()
+file(WRITE ${CMAKE_CURRENT_BINARY_DIR}/layering_table.cmake "${_proc_table}")
+add_test(NAME lint.layering
+         COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${PROJECT_SOURCE_DIR}
+                 -DTABLE=${CMAKE_CURRENT_BINARY_DIR}/layering_table.cmake -P ${CMAKE_CURRENT_SOURCE_DIR}/lint/layering.cmake)
+set_tests_properties(lint.layering PROPERTIES LABELS lint)
+

@@ -12,7 +12,8 @@
 
 #include <glm/geometric.hpp>
 
-#include "fractal/escape_rows.hpp"
+#include "escape_rows.hpp"
+#include "proc/core/enum_names.hpp"
 #include "proc/core/error.hpp"
 #include "proc/core/format.hpp"
 #include "proc/core/memory.hpp"
@@ -20,25 +21,13 @@
 
 namespace proc::fractal {
 
-std::optional<Formula> parseFormula(std::string_view n) {
-  if (n == "mandelbrot") return Formula::kMandelbrot;
-  if (n == "julia") return Formula::kJulia;
-  if (n == "multibrot") return Formula::kMultibrot;
-  if (n == "burning-ship") return Formula::kBurningShip;
-  if (n == "newton") return Formula::kNewton;
-  return std::nullopt;
-}
+namespace {
+constexpr auto kFormulaNames = enumNames<Formula>({{Formula::kMandelbrot, "mandelbrot"}, {Formula::kJulia, "julia"}, {Formula::kMultibrot, "multibrot"}, {Formula::kBurningShip, "burning-ship"}, {Formula::kNewton, "newton"}});
+}  // namespace
 
-std::string_view formulaName(Formula f) {
-  switch (f) {
-    case Formula::kMandelbrot: return "mandelbrot";
-    case Formula::kJulia: return "julia";
-    case Formula::kMultibrot: return "multibrot";
-    case Formula::kBurningShip: return "burning-ship";
-    case Formula::kNewton: return "newton";
-  }
-  return "?";
-}
+std::optional<Formula> parseFormula(std::string_view name) { return kFormulaNames.parse(name); }
+
+std::string_view formulaName(Formula value) { return kFormulaNames.name(value); }
 
 double decimalLog10(std::string_view t) {
   // [+-]digits[.digits][e[+-]digits]: log10 from the leading digits and the

@@ -1,10 +1,10 @@
 // SIMD rows of the Mandelbrot and Julia iterations (Highway, runtime
 // dispatch). Bit-identical to the scalar loop: the same operations in the
 // same order, no fused multiply-add.
-#include "fractal/escape_rows.hpp"
+#include "escape_rows.hpp"
 
 #undef HWY_TARGET_INCLUDE
-#define HWY_TARGET_INCLUDE "fractal/escape_rows.cpp"
+#define HWY_TARGET_INCLUDE "escape_rows.cpp"
 #include <hwy/foreach_target.h>  // IWYU pragma: keep
 #include <hwy/highway.h>
 

@@ -7,6 +7,7 @@
 
 #include <glm/common.hpp>
 
+#include "proc/core/enum_names.hpp"
 #include "proc/core/error.hpp"
 #include "proc/core/format.hpp"
 #include "proc/core/memory.hpp"
@@ -37,19 +38,15 @@ std::vector<dvec2> coastline(int level, double hurst, double sigma, std::uint64_
   return p;
 }
 
-std::optional<Variation> parseVariation(std::string_view n) {
-  static const std::pair<std::string_view, Variation> names[] = {
-      {"linear", Variation::kLinear},   {"sinusoidal", Variation::kSinusoidal}, {"spherical", Variation::kSpherical},
-      {"swirl", Variation::kSwirl},     {"horseshoe", Variation::kHorseshoe},   {"polar", Variation::kPolar},
-      {"handkerchief", Variation::kHandkerchief}, {"heart", Variation::kHeart}, {"disc", Variation::kDisc},
-      {"spiral", Variation::kSpiral}};
-  for (const auto& [k, v] : names)
-    if (k == n) return v;
-  return std::nullopt;
-}
+namespace {
+constexpr auto kVariationNames = enumNames<Variation>({{Variation::kLinear, "linear"}, {Variation::kSinusoidal, "sinusoidal"}, {Variation::kSpherical, "spherical"}, {Variation::kSwirl, "swirl"}, {Variation::kHorseshoe, "horseshoe"}, {Variation::kPolar, "polar"}, {Variation::kHandkerchief, "handkerchief"}, {Variation::kHeart, "heart"}, {Variation::kDisc, "disc"}, {Variation::kSpiral, "spiral"}});
+}  // namespace
+
+std::optional<Variation> parseVariation(std::string_view name) { return kVariationNames.parse(name); }
 
 std::string_view variationNames() {
-  return "linear, sinusoidal, spherical, swirl, horseshoe, polar, handkerchief, heart, disc, spiral";
+  static const std::string names = kVariationNames.list();
+  return names;
 }
 
 Flame parseFlame(std::string_view text, const std::string& file) {

@@ -13,6 +13,7 @@
 #include <cstring>
 #include <mutex>
 
+#include "proc/core/enum_names.hpp"
 #include "proc/core/error.hpp"
 #include "proc/core/memory.hpp"
 #include "proc/io/atomic_file.hpp"
@@ -68,15 +69,11 @@ std::optional<ImageFormat> imageFormatFromPath(const std::string& path) {
   return std::nullopt;
 }
 
-std::string_view imageFormatName(ImageFormat f) {
-  switch (f) {
-    case ImageFormat::kPng: return "png";
-    case ImageFormat::kExr: return "exr";
-    case ImageFormat::kTiff: return "tiff";
-    case ImageFormat::kRaw16: return "raw16";
-  }
-  return "?";
-}
+namespace {
+constexpr auto kImageFormatNames = enumNames<ImageFormat>({{ImageFormat::kPng, "png"}, {ImageFormat::kExr, "exr"}, {ImageFormat::kTiff, "tiff"}, {ImageFormat::kRaw16, "raw16"}});
+}  // namespace
+
+std::string_view imageFormatName(ImageFormat value) { return kImageFormatNames.name(value); }
 
 std::string_view imageExtensions() { return ".png, .exr, .tif, .tiff, .r16, .raw"; }
 

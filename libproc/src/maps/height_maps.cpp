@@ -9,6 +9,7 @@
 #include <tbb/parallel_for.h>
 #include <tbb/parallel_reduce.h>
 
+#include "proc/core/enum_names.hpp"
 #include "proc/core/grid_derivatives.hpp"
 
 namespace proc::maps {
@@ -49,9 +50,11 @@ Triple centred(int64_t i, int64_t n, Border border) {
 
 }  // namespace
 
-std::string_view conventionName(NormalConvention c) {
-  return c == NormalConvention::kOpenGL ? "opengl" : "directx";
-}
+namespace {
+constexpr auto kConventionNames = enumNames<NormalConvention>({{NormalConvention::kOpenGL, "opengl"}, {NormalConvention::kDirectX, "directx"}});
+}  // namespace
+
+std::string_view conventionName(NormalConvention value) { return kConventionNames.name(value); }
 
 Grid<vec3> normalMap(const Grid<float>& h, const NormalMapOptions& o) {
   Grid<vec3> out(h.width(), h.height(), h.cellSpacing());

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "proc/core/enum_names.hpp"
 #include "proc/core/rng.hpp"
 
 namespace proc::noise {
@@ -120,19 +121,17 @@ Cellular search(std::uint64_t seed, const double* x, Distance metric, const std:
 
 }  // namespace
 
-std::optional<Distance> parseDistance(std::string_view name) {
-  if (name == "euclidean") return Distance::kEuclidean;
-  if (name == "manhattan") return Distance::kManhattan;
-  if (name == "chebyshev") return Distance::kChebyshev;
-  return std::nullopt;
-}
+namespace {
+constexpr auto kDistanceNames = enumNames<Distance>({{Distance::kEuclidean, "euclidean"}, {Distance::kManhattan, "manhattan"}, {Distance::kChebyshev, "chebyshev"}});
+}  // namespace
 
-std::optional<CellularReturn> parseCellularReturn(std::string_view name) {
-  if (name == "f1") return CellularReturn::kF1;
-  if (name == "f2") return CellularReturn::kF2;
-  if (name == "f2-f1") return CellularReturn::kF2MinusF1;
-  return std::nullopt;
-}
+std::optional<Distance> parseDistance(std::string_view name) { return kDistanceNames.parse(name); }
+
+namespace {
+constexpr auto kCellularReturnNames = enumNames<CellularReturn>({{CellularReturn::kF1, "f1"}, {CellularReturn::kF2, "f2"}, {CellularReturn::kF2MinusF1, "f2-f1"}});
+}  // namespace
+
+std::optional<CellularReturn> parseCellularReturn(std::string_view name) { return kCellularReturnNames.parse(name); }
 
 Cellular cellular2(std::uint64_t seed, double x, double y, Distance metric, const Period& period) {
   const double p[2] = {x, y};

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "proc/core/enum_names.hpp"
 #include "proc/core/error.hpp"
 #include "proc/core/format.hpp"
 #include "proc/core/rng.hpp"
@@ -16,27 +17,13 @@ constexpr double kMinRelativeAmplitude = 0x1p-60;
 constexpr double kMaxRelativeFrequency = 0x1p40;
 }  // namespace
 
-std::optional<FractalType> parseFractalType(std::string_view name) {
-  if (name == "perlin") return FractalType::kPerlin;
-  if (name == "fbm") return FractalType::kFbm;
-  if (name == "turbulence") return FractalType::kTurbulence;
-  if (name == "billow") return FractalType::kBillow;
-  if (name == "ridged") return FractalType::kRidged;
-  if (name == "cellular") return FractalType::kCellular;
-  return std::nullopt;
-}
+namespace {
+constexpr auto kFractalTypeNames = enumNames<FractalType>({{FractalType::kPerlin, "perlin"}, {FractalType::kFbm, "fbm"}, {FractalType::kTurbulence, "turbulence"}, {FractalType::kBillow, "billow"}, {FractalType::kRidged, "ridged"}, {FractalType::kCellular, "cellular"}});
+}  // namespace
 
-std::string_view fractalTypeName(FractalType t) {
-  switch (t) {
-    case FractalType::kPerlin: return "perlin";
-    case FractalType::kFbm: return "fbm";
-    case FractalType::kTurbulence: return "turbulence";
-    case FractalType::kBillow: return "billow";
-    case FractalType::kRidged: return "ridged";
-    case FractalType::kCellular: return "cellular";
-  }
-  return "?";
-}
+std::optional<FractalType> parseFractalType(std::string_view name) { return kFractalTypeNames.parse(name); }
+
+std::string_view fractalTypeName(FractalType value) { return kFractalTypeNames.name(value); }
 
 void validate(const FractalParams& p) {
   const bool cellular = p.type == FractalType::kCellular;

@@ -12,8 +12,8 @@
 #include <tbb/parallel_for.h>
 #include <tbb/parallel_reduce.h>
 
-#include "noise/perlin_impl.hpp"
-#include "noise/perlin_rows.hpp"
+#include "perlin_impl.hpp"
+#include "perlin_rows.hpp"
 #include "proc/core/simd.hpp"
 
 namespace proc::noise {

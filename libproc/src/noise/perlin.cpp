@@ -1,6 +1,6 @@
 #include "proc/noise/perlin.hpp"
 
-#include "noise/perlin_impl.hpp"
+#include "perlin_impl.hpp"
 
 #include <cmath>
 

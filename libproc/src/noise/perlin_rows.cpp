@@ -1,10 +1,10 @@
 // Highway versions of the Perlin row kernel; see perlin_rows.hpp.
-#include "noise/perlin_rows.hpp"
+#include "perlin_rows.hpp"
 
 #include <cstring>
 
 #undef HWY_TARGET_INCLUDE
-#define HWY_TARGET_INCLUDE "noise/perlin_rows.cpp"
+#define HWY_TARGET_INCLUDE "perlin_rows.cpp"
 #include <hwy/foreach_target.h>  // IWYU pragma: keep
 #include <hwy/highway.h>
 

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <cstdlib>
 
+#include "proc/core/enum_names.hpp"
 #include "proc/core/error.hpp"
 #include "proc/core/format.hpp"
 
@@ -88,25 +89,18 @@ vec3 Ramp::at(double t) const {
   return stops_.back().linear;
 }
 
-std::optional<Preset> parsePreset(std::string_view name) {
-  if (name == "marble") return Preset::kMarble;
-  if (name == "wood") return Preset::kWood;
-  if (name == "clouds") return Preset::kClouds;
-  if (name == "granite") return Preset::kGranite;
-  return std::nullopt;
-}
+namespace {
+constexpr auto kPresetNames = enumNames<Preset>({{Preset::kMarble, "marble"}, {Preset::kWood, "wood"}, {Preset::kClouds, "clouds"}, {Preset::kGranite, "granite"}});
+}  // namespace
 
-std::string_view presetName(Preset p) {
-  switch (p) {
-    case Preset::kMarble: return "marble";
-    case Preset::kWood: return "wood";
-    case Preset::kClouds: return "clouds";
-    case Preset::kGranite: return "granite";
-  }
-  return "?";
-}
+std::optional<Preset> parsePreset(std::string_view name) { return kPresetNames.parse(name); }
 
-std::string_view presetNames() { return "marble, wood, clouds, granite"; }
+std::string_view presetName(Preset value) { return kPresetNames.name(value); }
+
+std::string_view presetNames() {
+  static const std::string names = kPresetNames.list();
+  return names;
+}
 
 FractalParams presetFractal(Preset preset, std::uint64_t seed) {
   FractalParams f;

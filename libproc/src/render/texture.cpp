@@ -5,31 +5,20 @@
 
 #include <glm/geometric.hpp>
 
+#include "proc/core/enum_names.hpp"
 #include "proc/core/error.hpp"
 #include "proc/core/format.hpp"
 #include "proc/core/memory.hpp"
 
 namespace proc::render {
 
-std::optional<Filter> parseFilter(std::string_view n) {
-  if (n == "nearest") return Filter::kNearest;
-  if (n == "bilinear") return Filter::kBilinear;
-  if (n == "bicubic") return Filter::kBicubic;
-  if (n == "trilinear") return Filter::kTrilinear;
-  if (n == "anisotropic") return Filter::kAnisotropic;
-  return std::nullopt;
-}
+namespace {
+constexpr auto kFilterNames = enumNames<Filter>({{Filter::kNearest, "nearest"}, {Filter::kBilinear, "bilinear"}, {Filter::kBicubic, "bicubic"}, {Filter::kTrilinear, "trilinear"}, {Filter::kAnisotropic, "anisotropic"}});
+}  // namespace
 
-std::string_view filterName(Filter f) {
-  switch (f) {
-    case Filter::kNearest: return "nearest";
-    case Filter::kBilinear: return "bilinear";
-    case Filter::kBicubic: return "bicubic";
-    case Filter::kTrilinear: return "trilinear";
-    case Filter::kAnisotropic: return "anisotropic";
-  }
-  return "?";
-}
+std::optional<Filter> parseFilter(std::string_view name) { return kFilterNames.parse(name); }
+
+std::string_view filterName(Filter value) { return kFilterNames.name(value); }
 
 ImageTexture::ImageTexture(std::int64_t width, std::int64_t height, int channels, std::vector<float> texels, Wrap wrap)
     : width_(width), height_(height), channels_(channels), wrap_(wrap) {

@@ -8,9 +8,10 @@
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
 
+#include "proc/core/enum_names.hpp"
 #include "proc/core/memory.hpp"
 #include "proc/core/rng.hpp"
-#include "terrain/subdivision_kernels.hpp"
+#include "subdivision_kernels.hpp"
 
 namespace proc::terrain {
 
@@ -287,15 +288,13 @@ void runLevel(const Kernel& kernel, const Level& child, Progress& progress) {
 
 }  // namespace
 
-std::optional<Method> parseMethod(std::string_view name) {
-  if (name == "diamond-square" || name == "ds") return Method::kDiamondSquare;
-  if (name == "square-square" || name == "ss") return Method::kSquareSquare;
-  return std::nullopt;
-}
+namespace {
+constexpr auto kMethodNames = enumNames<Method>({{Method::kDiamondSquare, "diamond-square"}, {Method::kSquareSquare, "square-square"}, {Method::kDiamondSquare, "ds"}, {Method::kSquareSquare, "ss"}});
+}  // namespace
 
-std::string_view methodName(Method method) {
-  return method == Method::kDiamondSquare ? "diamond-square" : "square-square";
-}
+std::optional<Method> parseMethod(std::string_view name) { return kMethodNames.parse(name); }
+
+std::string_view methodName(Method value) { return kMethodNames.name(value); }
 
 int coveringLatticeLog2(std::int64_t size, bool wrap) {
   int n = 1;

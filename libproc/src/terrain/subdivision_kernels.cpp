@@ -1,10 +1,10 @@
 // Highway SIMD versions of the subdivision row kernels, compiled for every
 // x86 target and chosen at run time; the scalar versions below are the
 // reference and the --simd scalar path. Both give identical bits.
-#include "terrain/subdivision_kernels.hpp"
+#include "subdivision_kernels.hpp"
 
 #undef HWY_TARGET_INCLUDE
-#define HWY_TARGET_INCLUDE "terrain/subdivision_kernels.cpp"
+#define HWY_TARGET_INCLUDE "subdivision_kernels.cpp"
 #include <hwy/foreach_target.h>  // IWYU pragma: keep
 #include <hwy/highway.h>
 

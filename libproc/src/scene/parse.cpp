@@ -1,51 +1,44 @@
+// Scene files (TOML): parsing and validation with file:line:col errors and
+// did-you-mean, path resolution, overrides from the command line.
 #include "proc/scene/scene.hpp"
 
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
-#include <cstdio>
 #include <limits>
 #include <map>
 #include <sstream>
 
 #include <toml++/toml.h>
 
-#include "proc/core/color.hpp"
+#include "proc/core/enum_names.hpp"
 #include "proc/core/error.hpp"
 #include "proc/core/format.hpp"
 #include "proc/io/image.hpp"
 #include "proc/io/mesh_io.hpp"
-#include "proc/lsystem/derivation.hpp"
-#include "proc/lsystem/grammar.hpp"
-#include "proc/lsystem/plant.hpp"
-#include "proc/mesh/heightfield_mesh.hpp"
 #include "proc/noise/texture.hpp"
 #include "proc/render/texture.hpp"
 #include "proc/terrain/fractal_terrain.hpp"
+#include "toml_ascii.hpp"
 
 namespace proc::scene {
 
-std::string_view objectTypeName(ObjectType t) {
-  switch (t) {
-    case ObjectType::kMesh: return "mesh";
-    case ObjectType::kHeightmap: return "heightmap";
-    case ObjectType::kTerrain: return "terrain";
-    case ObjectType::kLsystem: return "lsystem";
-    case ObjectType::kSphere: return "sphere";
-    case ObjectType::kPlane: return "plane";
-  }
-  return "?";
-}
+using detail::AsciiText;
+using detail::toAscii;
+
+namespace {
+constexpr auto kObjectTypeNames =
+    enumNames<ObjectType>({{ObjectType::kMesh, "mesh"}, {ObjectType::kHeightmap, "heightmap"},
+                           {ObjectType::kTerrain, "terrain"}, {ObjectType::kLsystem, "lsystem"},
+                           {ObjectType::kSphere, "sphere"}, {ObjectType::kPlane, "plane"}});
+}  // namespace
+
+std::string_view objectTypeName(ObjectType t) { return kObjectTypeNames.name(t); }
 
 namespace {
 
-std::optional<ObjectType> parseObjectType(std::string_view n) {
-  for (ObjectType t : {ObjectType::kMesh, ObjectType::kHeightmap, ObjectType::kTerrain, ObjectType::kLsystem,
-                       ObjectType::kSphere, ObjectType::kPlane})
-    if (objectTypeName(t) == n) return t;
-  return std::nullopt;
-}
+std::optional<ObjectType> parseObjectType(std::string_view n) { return kObjectTypeNames.parse(n); }
 
 class Parser {
  public:
@@ -455,98 +448,6 @@ void parseObject(const Parser& P, const std::string& name, const toml::table& t,
   s.objects.push_back(std::move(o));
 }
 
-// toml++ 3.3 reaches __builtin_unreachable on some non-ASCII code points
-// (found by fuzz_scene), so toml++ only ever sees ASCII: non-ASCII characters
-// in basic strings become \u escapes, in comments '?'; elsewhere (TOML allows
-// them nowhere else) and in literal strings they are refused with their
-// position. `columns` maps each changed line's columns back to the original.
-struct AsciiText {
-  std::string text;
-  std::map<int, std::vector<int>> columns;  // line → original column of each new column
-};
-
-AsciiText toAscii(std::string_view t, const std::string& path) {
-  AsciiText out;
-  out.text.reserve(t.size());
-  int line = 1, col = 1;
-  std::vector<int> map;  // for the current line
-  bool changed = false;
-  enum { kCode, kComment, kBasic, kLiteral, kMultiBasic, kMultiLiteral } state = kCode;
-  auto emit = [&](std::string_view s, int origCol) {
-    out.text += s;
-    for (std::size_t k = 0; k < s.size(); ++k) map.push_back(origCol);
-  };
-  for (std::size_t i = 0; i < t.size();) {
-    const unsigned char c = static_cast<unsigned char>(t[i]);
-    const auto starts = [&](std::string_view s) { return t.substr(i, s.size()) == s; };
-    if (c == '\n') {
-      if (changed) out.columns[line] = map;
-      map.clear(), changed = false;
-      out.text += '\n';
-      ++line, col = 1, ++i;
-      if (state == kComment || state == kBasic || state == kLiteral) state = kCode;
-      continue;
-    }
-    if (c >= 0x80) {
-      // Decode one UTF-8 sequence.
-      const int len = c >= 0xF0 ? 4 : c >= 0xE0 ? 3 : c >= 0xC0 ? 2 : 0;
-      std::uint32_t cp = len == 4 ? c & 7u : len == 3 ? c & 15u : c & 31u;
-      bool ok = len > 0 && i + std::size_t(len) <= t.size();
-      for (int k = 1; ok && k < len; ++k) {
-        const unsigned char d = static_cast<unsigned char>(t[i + std::size_t(k)]);
-        ok = (d & 0xC0) == 0x80;
-        cp = (cp << 6) | (d & 63u);
-      }
-      ok = ok && cp <= 0x10FFFF && !(cp >= 0xD800 && cp <= 0xDFFF) &&
-           cp >= (len == 2 ? 0x80u : len == 3 ? 0x800u : 0x10000u);
-      if (!ok) throwInput(path, ":", line, ":", col, ": invalid UTF-8");
-      if (state == kBasic || state == kMultiBasic) {
-        char buf[16];
-        std::snprintf(buf, sizeof buf, cp > 0xFFFF ? "\\U%08X" : "\\u%04X", unsigned(cp));
-        emit(buf, col);
-      } else if (state == kComment) {
-        emit("?", col);
-      } else if (state == kCode) {
-        throwInput(path, ":", line, ":", col,
-                   ": unexpected non-ASCII character (allowed only in strings and comments; quote the key)");
-      } else {
-        throwInput(path, ":", line, ":", col, ": non-ASCII characters are not supported in 'literal' strings: use a \"basic\" string");
-      }
-      changed = true;
-      i += std::size_t(len), ++col;
-      continue;
-    }
-    std::size_t take = 1;
-    switch (state) {
-      case kCode:
-        if (c == '#') state = kComment;
-        else if (starts("\"\"\"")) state = kMultiBasic, take = 3;
-        else if (starts("'''")) state = kMultiLiteral, take = 3;
-        else if (c == '"') state = kBasic;
-        else if (c == '\'') state = kLiteral;
-        break;
-      case kComment: break;
-      case kBasic:
-      case kMultiBasic:
-        if (c == '\\' && i + 1 < t.size() && static_cast<unsigned char>(t[i + 1]) >= 0x80)
-          throwInput(path, ":", line, ":", col, ": invalid escape sequence in a string");
-        if (c == '\\' && i + 1 < t.size() && t[i + 1] != '\n') take = 2;
-        else if (state == kBasic && c == '"') state = kCode;
-        else if (state == kMultiBasic && starts("\"\"\"")) state = kCode, take = 3;
-        break;
-      case kLiteral:
-        if (c == '\'') state = kCode;
-        break;
-      case kMultiLiteral:
-        if (starts("'''")) state = kCode, take = 3;
-        break;
-    }
-    for (std::size_t k = 0; k < take && i < t.size() && t[i] != '\n'; ++k, ++i, ++col) emit(t.substr(i, 1), col);
-  }
-  if (changed) out.columns[line] = map;
-  return out;
-}
-
 }  // namespace
 
 SceneDesc parseScene(std::string_view text, const std::string& path) {
@@ -646,386 +547,6 @@ void applyOverrides(SceneDesc& s, const Overrides& o) {
   if (o.noTextures) s.settings.textures = false;
   if (o.fast) s.quality = render::BuildQuality::kLow;
   render::validate(s.settings);
-}
-
-// ---------------------------------------------------------------------------
-// Saving
-
-namespace {
-
-std::string num(double v) { return shortest(v); }
-std::string arr(const dvec3& v) { return cat("[", num(v.x), ", ", num(v.y), ", ", num(v.z), "]"); }
-std::string arr(const vec3& v) { return arr(dvec3(v)); }
-std::string str(std::string_view s) {
-  std::string out = "\"";
-  for (char c : s) {
-    if (c == '"' || c == '\\') out += '\\', out += c;
-    else if (static_cast<unsigned char>(c) < 0x20) out += cat("\\u00", "0123456789abcdef"[(c >> 4) & 15], "0123456789abcdef"[c & 15]);
-    else out += c;
-  }
-  return out + "\"";
-}
-std::string key(std::string_view k) {
-  const bool bare = !k.empty() && std::all_of(k.begin(), k.end(), [](char c) {
-    return (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || (c >= '0' && c <= '9') || c == '_' || c == '-';
-  });
-  return bare ? std::string(k) : str(k);
-}
-std::string seedValue(std::uint64_t seed) {
-  return seed > std::uint64_t(std::numeric_limits<std::int64_t>::max()) ? str(std::to_string(seed)) : std::to_string(seed);
-}
-const char* b(bool v) { return v ? "true" : "false"; }
-
-}  // namespace
-
-std::string saveScene(const SceneDesc& s, const render::Bounds* bounds) {
-  std::ostringstream o;
-  o << "# Resolved scene: every value explicit (written by proc render --save-scene).\n";
-  o << "objects = [";
-  for (std::size_t i = 0; i < s.rendered.size(); ++i) o << (i ? ", " : "") << str(s.rendered[i]);
-  o << "]\n\n[render]\n";
-  const render::Settings& st = s.settings;
-  o << "size = [" << st.width << ", " << st.height << "]\nspp = " << st.spp << "\nshading = "
-    << str(render::shadingName(st.shading)) << "\nforce_shading = " << b(st.forceShading)
-    << "\nhighlight = " << str(render::highlightName(st.highlight)) << "\nshadows = " << b(st.shadows)
-    << "\nquality = " << str(render::buildQualityName(s.quality)) << "\nambient = " << arr(st.globalAmbient)
-    << "\nbackground = " << arr(st.background) << "\nterminator_fix = " << b(st.terminatorFix)
-    << "\npackets = " << b(st.packets) << "\nmax_depth = " << st.maxDepth << "\nmin_weight = " << num(st.minWeight)
-    << "\ntextures = " << b(st.textures) << "\n";
-  {
-    const render::Environment& e = st.environment;
-    using T = render::Environment::Type;
-    o << "\n[environment]\ntype = " << str(e.type == T::kBackground ? "background" : e.type == T::kSky ? "sky" : "image")
-      << "\n";
-    if (e.type == T::kImage) o << "file = " << str(s.environmentImage.spec) << "\n";
-    o << "zenith = " << arr(e.zenith) << "\nhorizon = " << arr(e.horizon) << "\nground = " << arr(e.ground)
-      << "\nsun_direction = " << arr(e.sunDirection) << "\nsun_color = " << arr(e.sunColor)
-      << "\nsun_angle = " << num(e.sunAngle) << "\nintensity = " << num(e.intensity) << "\nrotate = " << num(e.rotate)
-      << "\n";
-  }
-  o << "\n[camera]\n";
-  render::Camera c = s.camera;
-  bool autoCam = s.cameraAuto;
-  if (autoCam && bounds) {
-    c = resolveCamera(s, *bounds);
-    autoCam = false;
-  }
-  o << "auto = " << b(autoCam) << "\ntype = " << str(c.orthographic ? "orthographic" : "perspective")
-    << "\nposition = " << arr(c.position) << "\nlook_at = " << arr(c.lookAt) << "\nup = " << arr(c.up)
-    << "\nfov = " << num(c.fov) << "\nheight = " << num(c.height) << "\n";
-  for (const render::Light& l : resolveLights(s)) {
-    o << "\n[[light]]\ntype = " << str(render::lightTypeName(l.type)) << "\n";
-    if (l.type == render::LightType::kDirectional || l.type == render::LightType::kSpot)
-      o << "direction = " << arr(l.direction) << "\n";
-    if (l.type != render::LightType::kDirectional)
-      o << "position = " << arr(l.position) << "\nattenuation = [" << num(l.constant) << ", " << num(l.linear) << ", "
-        << num(l.quadratic) << "]\n";
-    if (l.type == render::LightType::kSpot) o << "cutoff = " << num(l.cutoff) << "\nexponent = " << num(l.exponent) << "\n";
-    if (l.type == render::LightType::kSphere) o << "radius = " << num(l.radius) << "\n";
-    if (l.type == render::LightType::kRect) o << "edge_u = " << arr(l.edgeU) << "\nedge_v = " << arr(l.edgeV) << "\n";
-    if (l.type == render::LightType::kSphere || l.type == render::LightType::kRect) o << "samples = " << l.samples << "\n";
-    o << "ambient = " << arr(l.ambient) << "\ndiffuse = " << arr(l.diffuse) << "\nspecular = " << arr(l.specular)
-      << "\nshadows = " << b(l.shadows) << "\n";
-  }
-  for (const MaterialDesc& md : s.materials) {
-    const render::Material& m = md.material;
-    o << "\n[material." << key(md.name) << "]\nambient = " << arr(m.ambient) << "\ndiffuse = " << arr(m.diffuse)
-      << "\nspecular = " << arr(m.specular) << "\nemission = " << arr(m.emission) << "\nshininess = "
-      << num(m.shininess) << "\ntwo_sided = " << b(m.twoSided) << "\nshading = "
-      << str(m.shading ? render::shadingName(*m.shading) : "default") << "\nvertex_colors = " << b(m.vertexColors)
-      << "\nreflective = " << arr(m.reflective) << "\ntransmissive = " << arr(m.transmissive) << "\nior = " << num(m.ior)
-      << "\n";
-    if (!md.texture.empty()) o << "texture = " << str(md.texture.spec) << "\n";
-    if (!md.bump.empty()) o << "bump = " << str(md.bump.spec) << "\n";
-    o << "texture_filter = " << str(render::filterName(m.filter)) << "\ntexture_scale = [" << num(m.uvScale.x) << ", "
-      << num(m.uvScale.y) << "]\ntexture_seed = " << seedValue(md.textureSeed) << "\nmapping = "
-      << str(render::mappingName(m.mapping)) << "\nbump_scale = " << num(m.bumpScale) << "\n";
-  }
-  for (const ObjectDesc& ob : s.objects) {
-    o << "\n[object." << key(ob.name) << "]\ntype = " << str(objectTypeName(ob.type)) << "\n";
-    if (!ob.material.empty()) o << "material = " << str(ob.material) << "\n";
-    o << "translate = " << arr(ob.translate) << "\nrotate = " << arr(ob.rotate) << "\nscale = " << arr(ob.scale) << "\n";
-    switch (ob.type) {
-      case ObjectType::kMesh: o << "file = " << str(ob.file) << "\n"; break;
-      case ObjectType::kHeightmap:
-        o << "file = " << str(ob.file) << "\nheight_scale = " << num(ob.heightScale) << "\ncell = " << num(ob.cell)
-          << "\nas = " << str(ob.as) << "\n";
-        break;
-      case ObjectType::kTerrain:
-        o << "size = " << ob.size << "\nmethod = " << str(ob.method) << "\nhurst = " << num(ob.hurst)
-          << "\namplitude = " << num(ob.amplitude) << "\ncell = " << num(ob.cell) << "\nseed = " << seedValue(ob.seed)
-          << "\nas = " << str(ob.as) << "\n";
-        break;
-      case ObjectType::kLsystem:
-        o << "file = " << str(ob.file) << "\n";
-        if (ob.iterations) o << "iterations = " << *ob.iterations << "\n";
-        if (ob.seedSet) o << "seed = " << seedValue(ob.seed) << "\n";
-        o << "sides = " << ob.sides << "\nas = " << str(ob.as) << "\n";
-        break;
-      case ObjectType::kSphere: o << "center = " << arr(ob.center) << "\nradius = " << num(ob.radius) << "\n"; break;
-      case ObjectType::kPlane: o << "size = [" << num(ob.extent.x) << ", " << num(ob.extent.y) << "]\n"; break;
-    }
-  }
-  return o.str();
-}
-
-SceneDesc sceneForFile(const std::string& path) {
-  SceneDesc s;
-  s.path = path;
-  ObjectDesc o;
-  o.name = "preview";
-  o.where = path;
-  o.file = o.path = path;
-  o.fileWhere = path;
-  const std::string ext = std::filesystem::path(path).extension().string();
-  if (ext == ".lsys") {
-    o.type = ObjectType::kLsystem;
-    o.as = "mesh";
-  } else if (io::meshFormatFromPath(path)) {
-    o.type = ObjectType::kMesh;
-  } else if (io::imageFormatFromPath(path)) {
-    o.type = ObjectType::kHeightmap;
-    o.as = "grid";
-    const io::Image img = io::readImage(path);
-    const std::string cell = img.get("proc:cell_size");
-    if (!cell.empty()) o.cell = std::stod(cell);
-  } else {
-    throwInput(path, ": cannot preview this file: expected a mesh (", io::meshExtensions(), "), a height map (",
-               io::imageExtensions(), ") or a grammar (.lsys)");
-  }
-  std::error_code ec;
-  if (!std::filesystem::is_regular_file(path, ec)) throwInput(path, ": file not found");
-  s.objects.push_back(o);
-  s.rendered.push_back(o.name);
-  s.settings.width = 960;
-  s.settings.height = 720;
-  s.settings.background = vec3(0.30f, 0.36f, 0.45f);
-  s.settings.globalAmbient = vec3(0.25f);
-  s.settings.spp = 4;
-  return s;
-}
-
-// ---------------------------------------------------------------------------
-// Building
-
-render::Camera resolveCamera(const SceneDesc& s, const render::Bounds& bounds) {
-  if (!s.cameraAuto) return s.camera;
-  render::Camera c = render::frameBounds(bounds, double(s.settings.width) / double(s.settings.height), s.camera.fov);
-  c.up = s.camera.up;
-  c.orthographic = s.camera.orthographic;
-  if (c.orthographic) c.height = bounds.empty ? 2.0 : glm::length(bounds.hi - bounds.lo) * 1.05;
-  return c;
-}
-
-std::vector<render::Light> resolveLights(const SceneDesc& s) {
-  if (s.defaultLight) return {render::defaultSun()};
-  return s.lights;
-}
-
-namespace {
-
-render::Material fromMesh(const mesh::Material& m) {
-  render::Material r;
-  r.diffuse = m.diffuse;
-  r.ambient = m.diffuse;
-  r.specular = m.specular;
-  r.shininess = std::clamp(m.shininess, 0.0f, 10000.0f);
-  return r;
-}
-
-std::vector<render::Material> meshMaterials(const mesh::TriMesh& m) {
-  std::vector<render::Material> out;
-  for (const mesh::Material& mm : m.materials) out.push_back(fromMesh(mm));
-  return out;
-}
-
-mesh::TriMesh planeMesh(dvec2 size) {
-  mesh::TriMesh m;
-  const float hx = float(size.x / 2), hz = float(size.y / 2);
-  m.positions = {{-hx, 0, -hz}, {hx, 0, -hz}, {hx, 0, hz}, {-hx, 0, hz}};
-  m.normals.assign(4, vec3(0, 1, 0));
-  m.uvs = {{0, 1}, {1, 1}, {1, 0}, {0, 0}};
-  m.indices = {0, 2, 1, 0, 3, 2};
-  return m;
-}
-
-}  // namespace
-
-namespace {
-
-// Loads or builds a texture (once per spec and use).
-class TextureCache {
- public:
-  std::shared_ptr<const render::Texture> get(const TextureDesc& d, std::uint64_t seed, bool height) {
-    if (d.empty()) return nullptr;
-    const std::string key = cat(d.spec, "|", seed, "|", height);
-    auto it = cache_.find(key);
-    if (it != cache_.end()) return it->second;
-    std::shared_ptr<const render::Texture> t;
-    try {
-      t = make(d, seed, height);
-    } catch (const Error& e) {
-      throw Error(e.kind(), cat(d.where, ": ", e.what()));
-    }
-    cache_[key] = t;
-    return t;
-  }
-
- private:
-  static std::shared_ptr<const render::Texture> make(const TextureDesc& d, std::uint64_t seed, bool height) {
-    if (d.spec == "checker") return render::checkerTexture(512, 8, 0.15f, 0.85f);
-    if (auto preset = noise::parsePreset(d.spec)) {
-      auto tex = std::make_shared<noise::Texture>(*preset, noise::presetFractal(*preset, seed));
-      const noise::Ramp ramp = noise::presetRamp(*preset);
-      // Evaluated in texture space: (u, v, 0).
-      return std::make_shared<render::ProceduralTexture>([tex, ramp, height](const render::TexCoord& c) {
-        const double t = tex->pattern(c.uv.x, c.uv.y, 0.0).value;
-        return height ? vec3(float(t)) : ramp.at(t);
-      });
-    }
-    io::Image img = io::readImage(d.path);
-    const int c = img.channels >= 3 ? 3 : 1;
-    std::vector<float> texels(std::size_t(img.width) * std::size_t(img.height) * std::size_t(c));
-    const bool srgb = img.colorSpace == "sRGB" && !height;
-    for (std::size_t i = 0; i < std::size_t(img.width * img.height); ++i)
-      for (int k = 0; k < c; ++k) {
-        const float v = img.pixels[i * std::size_t(img.channels) + std::size_t(k)];
-        texels[i * std::size_t(c) + std::size_t(k)] = srgb ? srgbToLinear(v) : v;
-      }
-    return std::make_shared<render::ImageTexture>(img.width, img.height, c, std::move(texels));
-  }
-  std::map<std::string, std::shared_ptr<const render::Texture>> cache_;
-};
-
-}  // namespace
-
-render::Settings resolveSettings(const SceneDesc& s) {
-  render::Settings st = s.settings;
-  if (st.environment.type == render::Environment::Type::kImage) {
-    TextureCache cache;
-    st.environment.image = cache.get(s.environmentImage, 0, false);
-  }
-  return st;
-}
-
-void buildScene(const SceneDesc& s, render::Scene& out, Stats* stats, ProgressSink* progress) {
-  StageTimer timer(stats, "generate");
-  TextureCache textures;
-  // Textures are made only for the materials of rendered objects, and only
-  // when the render uses textures at all.
-  auto materialOf = [&](const ObjectDesc& o) -> std::optional<render::Material> {
-    if (o.material.empty()) return std::nullopt;
-    for (const MaterialDesc& m : s.materials)
-      if (m.name == o.material) {
-        render::Material r = m.material;
-        if (s.settings.textures) {
-          r.texture = textures.get(m.texture, m.textureSeed, false);
-          r.bump = textures.get(m.bump, m.textureSeed, true);
-        }
-        return r;
-      }
-    return std::nullopt;
-  };
-  for (const std::string& name : s.rendered) {
-    const ObjectDesc& o = *std::find_if(s.objects.begin(), s.objects.end(), [&](const ObjectDesc& d) { return d.name == name; });
-    const render::dmat4 T = render::makeTransform(o.translate, o.rotate, o.scale);
-    const std::optional<render::Material> mat = materialOf(o);
-    auto addMesh = [&](mesh::TriMesh m) {
-      std::vector<render::Material> mats;
-      if (mat) {
-        mats = {*mat};
-        m.materialIds.clear();
-      } else {
-        mats = meshMaterials(m);
-      }
-      out.addMesh(std::move(m), T, std::move(mats));
-    };
-    auto addGrid = [&](Grid<float> g, double heightScale) {
-      if (o.as == "mesh") {
-        mesh::HeightfieldMeshOptions mo;
-        mo.heightScale = heightScale;
-        mo.uvs = false;
-        addMesh(mesh::heightfieldToMesh(g, mo, stats));
-      } else {
-        out.addHeightfield(std::move(g), heightScale, T, mat.value_or(render::Material{}));
-      }
-    };
-    try {
-      switch (o.type) {
-        case ObjectType::kMesh: addMesh(io::readMesh(o.path)); break;
-        case ObjectType::kHeightmap: {
-          io::Image img = io::readImage(o.path);
-          Grid<float> g(img.width, img.height, o.cell);
-          // Integer height maps written by `proc terrain` carry their world
-          // range; map the stored 0 … 1 back onto it.
-          double lo = 0.0, range = 1.0;
-          const std::string hmin = img.get("proc:height_min"), hmax = img.get("proc:height_max");
-          const bool integer = img.storedType == io::PixelType::kUInt8 || img.storedType == io::PixelType::kUInt16;
-          if (integer && !hmin.empty() && !hmax.empty()) {
-            lo = std::stod(hmin);
-            range = std::stod(hmax) - lo;
-          }
-          for (std::int64_t i = 0; i < g.size(); ++i)
-            g.data()[i] = float(lo + range * double(img.pixels[std::size_t(i) * std::size_t(img.channels)]));
-          addGrid(std::move(g), o.heightScale);
-          break;
-        }
-        case ObjectType::kTerrain: {
-          terrain::TerrainParams p;
-          p.method = *terrain::parseMethod(o.method);
-          p.hurst = o.hurst;
-          p.amplitude = o.amplitude;
-          p.seed = o.seed;
-          p.cellSpacing = o.cell;
-          p.latticeLog2 = terrain::coveringLatticeLog2(o.size, false);
-          terrain::Window w{0, 0, o.size, o.size};
-          addGrid(terrain::generate(p, w, stats, progress), 1.0);
-          break;
-        }
-        case ObjectType::kLsystem: {
-          const lsystem::Grammar g = lsystem::loadGrammar(o.path);
-          lsystem::DeriveOptions d;
-          d.iterations = o.iterations;
-          if (o.seedSet) d.seed = o.seed;
-          const lsystem::Derivation der = lsystem::derive(g, d, stats, progress);
-          const lsystem::TurtleSettings settings = lsystem::TurtleSettings::from(g);
-          std::vector<std::string> warnings;
-          lsystem::TurtleResult turtle =
-              lsystem::drawDerivation(g, der.string, settings, d.seed.value_or(g.seed), d.maxModules, &warnings, stats);
-          if (o.as == "curves") {
-            std::vector<render::Material> mats;
-            if (mat) {
-              mats = {*mat};
-              turtle.skeleton.materialIds.clear();
-            } else {
-              std::uint32_t top = 0;
-              for (std::uint32_t id : turtle.skeleton.materialIds) top = std::max(top, id);
-              for (std::uint32_t i = 0; i <= top; ++i) {
-                render::Material m;
-                const vec3 c = lsystem::paletteColor(settings, int(i));
-                m.diffuse = m.ambient = vec3(srgbToLinear(c.x), srgbToLinear(c.y), srgbToLinear(c.z));
-                mats.push_back(m);
-              }
-            }
-            out.addCurves(std::move(turtle.skeleton), T, std::move(mats));
-          } else {
-            lsystem::PlantMeshOptions po;
-            po.sides = o.sides;
-            lsystem::PlantMesh plant = lsystem::plantMesh(turtle, settings, po, stats);
-            addMesh(std::move(plant.mesh));
-          }
-          break;
-        }
-        case ObjectType::kSphere:
-          out.addSpheres({glm::dvec4(o.center, o.radius)}, T, mat.value_or(render::Material{}));
-          break;
-        case ObjectType::kPlane: addMesh(planeMesh(o.extent)); break;
-      }
-    } catch (const Error& e) {
-      throw Error(e.kind(), cat(o.where, ": object '", o.name, "': ", e.what()));
-    }
-    if (stats) stats->addCount(cat("objects.", objectTypeName(o.type)), 1);
-  }
 }
 
 }  // namespace proc::scene

@@ -1,0 +1,375 @@
+// render::Scene's geometry: validation and bounds as objects are added,
+// then commit() re-centres everything on the scene's centre in double and
+// hands float copies to Embree as shared buffers (triangles, GRID height
+// fields tiled past 32767 a side, round linear curves, sphere points).
+#include "embree_scene.hpp"
+
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
+
+#include <algorithm>
+#include <atomic>
+#include <cmath>
+#include <limits>
+
+#include <glm/geometric.hpp>
+#include <glm/gtc/matrix_inverse.hpp>
+#include <glm/gtc/matrix_transform.hpp>
+#include <glm/mat3x3.hpp>
+
+#include "proc/core/color.hpp"
+#include "proc/core/error.hpp"
+#include "render_context.hpp"
+
+namespace proc::render {
+
+using detail::finite3;
+using detail::Geom;
+using detail::Kind;
+using detail::SubGrid;
+
+namespace {
+
+void grow(Bounds& b, const dvec3& p) {
+  if (b.empty) {
+    b.lo = b.hi = p;
+    b.empty = false;
+  } else {
+    b.lo = glm::min(b.lo, p);
+    b.hi = glm::max(b.hi, p);
+  }
+}
+
+dvec3 apply(const dmat4& m, const dvec3& p) { return dvec3(m * glm::dvec4(p, 1.0)); }
+
+double radiusScale(const dmat4& m) { return std::cbrt(std::abs(glm::determinant(glm::dmat3(m)))); }
+
+void checkTransform(const dmat4& m) {
+  for (int i = 0; i < 4; ++i)
+    for (int j = 0; j < 4; ++j)
+      if (!std::isfinite(m[i][j])) throwInput("object transform is not finite");
+  if (!(std::abs(glm::determinant(glm::dmat3(m))) > 0)) throwInput("object transform is singular (a zero scale?)");
+}
+
+void embreeError(void*, RTCError code, const char* message) {
+  // Errors are also polled after every call that can fail; this just keeps
+  // Embree from printing to stdout.
+  (void)code;
+  (void)message;
+}
+
+void checkDevice(RTCDevice device, const char* what) {
+  const RTCError e = rtcGetDeviceError(device);
+  if (e == RTC_ERROR_NONE) return;
+  if (e == RTC_ERROR_OUT_OF_MEMORY) throwLimit("Embree ran out of memory in ", what);
+  throwInternal("Embree error ", int(e), " in ", what);
+}
+
+}  // namespace
+
+Scene::Impl::Impl() {
+  device = rtcNewDevice(nullptr);
+  if (!device) throwInternal("cannot create an Embree device (error ", int(rtcGetDeviceError(nullptr)), ")");
+  rtcSetDeviceErrorFunction(device, embreeError, nullptr);
+}
+Scene::Impl::~Impl() {
+  if (scene) rtcReleaseScene(scene);
+  rtcReleaseDevice(device);
+}
+int Scene::Impl::add(Geom&& g) {
+  if (committed) throwInternal("render::Scene: add after commit");
+  if (g.materials.empty()) g.materials.push_back(Material{});
+  for (const Material& m : g.materials) validate(m);
+  if (!g.bounds.empty) {
+    grow(bounds, g.bounds.lo);
+    grow(bounds, g.bounds.hi);
+  }
+  geoms.push_back(std::move(g));
+  return static_cast<int>(geoms.size() - 1);
+}
+
+Scene::Scene() : impl_(std::make_unique<Impl>()) {}
+Scene::~Scene() = default;
+
+int Scene::objectCount() const { return static_cast<int>(impl_->geoms.size()); }
+Bounds Scene::bounds() const { return impl_->bounds; }
+
+int Scene::addMesh(mesh::TriMesh m, const dmat4& transform, std::vector<Material> materials) {
+  checkTransform(transform);
+  mesh::validateMesh(m);
+  Geom g;
+  g.kind = Kind::kMesh;
+  g.transform = transform;
+  for (std::size_t i = 0; i < m.positions.size(); ++i) {
+    const dvec3 p = apply(transform, m.worldPosition(i));
+    if (!finite3(p)) throwInput("mesh vertex ", i, " is not finite");
+    grow(g.bounds, p);
+  }
+  if (!m.materialIds.empty()) {
+    const std::size_t count = std::max<std::size_t>(materials.size(), 1);
+    for (std::uint32_t id : m.materialIds)
+      if (id >= count) throwInput("mesh material id ", id, " has no material (", count, " given)");
+  }
+  g.mesh = std::move(m);
+  g.materials = std::move(materials);
+  return impl_->add(std::move(g));
+}
+
+int Scene::addHeightfield(Grid<float> heights, double heightScale, const dmat4& transform, Material material) {
+  checkTransform(transform);
+  if (heights.width() < 2 || heights.height() < 2)
+    throwInput("a height field needs at least 2×2 samples, got ", heights.width(), "×", heights.height());
+  if (heights.size() > (std::int64_t(1) << 31)) throwInput("height field of ", heights.size(), " samples is too large");
+  if (!std::isfinite(heightScale)) throwInput("height scale must be finite");
+  Geom g;
+  g.kind = Kind::kGrid;
+  g.transform = transform;
+  float lo = std::numeric_limits<float>::infinity(), hi = -lo;
+  for (std::int64_t i = 0; i < heights.size(); ++i) {
+    const float h = heights.data()[i];
+    if (!std::isfinite(h)) throwInput("height field sample ", i % heights.width(), ",", i / heights.width(), " is not finite");
+    lo = std::min(lo, h);
+    hi = std::max(hi, h);
+  }
+  const double s = heights.cellSpacing();
+  const dvec2 o = heights.origin();
+  const double x1 = double(heights.width() - 1) * s, z1 = double(heights.height() - 1) * s;
+  for (int c = 0; c < 8; ++c) {
+    const dvec3 local(o.x + ((c & 1) ? x1 : 0.0), ((c & 2) ? hi : lo) * heightScale, o.y + ((c & 4) ? z1 : 0.0));
+    grow(g.bounds, apply(transform, local));
+  }
+  g.grid = std::move(heights);
+  g.heightScale = heightScale;
+  g.materials = {material};
+  return impl_->add(std::move(g));
+}
+
+int Scene::addCurves(mesh::CurveSet c, const dmat4& transform, std::vector<Material> materials) {
+  checkTransform(transform);
+  if (c.radii.size() != c.points.size()) throwInternal("curve set: ", c.radii.size(), " radii for ", c.points.size(), " points");
+  const double rs = radiusScale(transform);
+  for (std::size_t i = 0; i < c.points.size(); ++i) {
+    const dvec3 p = apply(transform, c.origin + dvec3(c.points[i]));
+    if (!finite3(p) || !std::isfinite(c.radii[i]) || c.radii[i] < 0) throwInput("curve point ", i, " is not finite");
+  }
+  Geom g;
+  g.kind = Kind::kCurves;
+  g.transform = transform;
+  for (std::size_t s = 0; s < c.segmentStart.size(); ++s) {
+    const std::uint32_t i = c.segmentStart[s];
+    if (std::size_t(i) + 1 >= c.points.size()) throwInternal("curve segment ", s, " starts past the points");
+    for (std::uint32_t k = i; k <= i + 1; ++k) {
+      const dvec3 p = apply(transform, c.origin + dvec3(c.points[k]));
+      const double r = c.radii[k] * rs;
+      grow(g.bounds, p - dvec3(r));
+      grow(g.bounds, p + dvec3(r));
+    }
+  }
+  if (!c.materialIds.empty()) {
+    const std::size_t count = std::max<std::size_t>(materials.size(), 1);
+    for (std::uint32_t id : c.materialIds)
+      if (id >= count) throwInput("curve material id ", id, " has no material (", count, " given)");
+  }
+  g.curves = std::move(c);
+  g.materials = std::move(materials);
+  return impl_->add(std::move(g));
+}
+
+int Scene::addSpheres(std::vector<glm::dvec4> spheres, const dmat4& transform, Material material) {
+  checkTransform(transform);
+  Geom g;
+  g.kind = Kind::kSpheres;
+  g.transform = transform;
+  const double rs = radiusScale(transform);
+  for (const glm::dvec4& s : spheres) {
+    const dvec3 p = apply(transform, dvec3(s));
+    if (!finite3(p) || !std::isfinite(s.w) || s.w <= 0) throwInput("sphere centre and radius must be finite, radius > 0");
+    grow(g.bounds, p - dvec3(s.w * rs));
+    grow(g.bounds, p + dvec3(s.w * rs));
+  }
+  g.spheres = std::move(spheres);
+  g.materials = {material};
+  return impl_->add(std::move(g));
+}
+
+namespace {
+
+RTCBuildQuality toEmbree(BuildQuality q) {
+  return q == BuildQuality::kLow ? RTC_BUILD_QUALITY_LOW
+         : q == BuildQuality::kHigh ? RTC_BUILD_QUALITY_HIGH
+                                    : RTC_BUILD_QUALITY_MEDIUM;
+}
+
+vec3 transformNormal(const glm::dmat3& nm, const vec3& n) {
+  const dvec3 t = nm * dvec3(n);
+  const double len = glm::length(t);
+  if (!(len > 1e-30) || !std::isfinite(len)) return vec3(0.0f);
+  return vec3(t / len);
+}
+
+}  // namespace
+
+void Scene::Impl::build(Geom& g, BuildQuality quality) {
+  const dmat4& M = g.transform;
+  const glm::dmat3 normalMatrix = glm::inverseTranspose(glm::dmat3(M));
+  // Translate first so that the re-centring subtraction is exact in double
+  // before the cast to float.
+  dmat4 T = glm::translate(dmat4(1.0), -centre) * M;
+  g.toObject = glm::inverse(T);
+  RTCGeometry geom = nullptr;
+  switch (g.kind) {
+    case Kind::kMesh: {
+      mesh::TriMesh& m = g.mesh;
+      if (m.normals.empty()) mesh::computeVertexNormals(m);
+      const std::size_t n = m.positions.size();
+      g.pos.resize(n + 1);
+      g.nrm.resize(n);
+      const dmat4 TM = T * glm::translate(dmat4(1.0), m.origin);
+      std::atomic<std::int64_t> invalid{0};
+      tbb::parallel_for(tbb::blocked_range<std::size_t>(0, n, 4096), [&](const tbb::blocked_range<std::size_t>& r) {
+        std::int64_t bad = 0;
+        for (std::size_t i = r.begin(); i < r.end(); ++i) {
+          g.pos[i] = vec3(apply(TM, dvec3(m.positions[i])));
+          g.nrm[i] = finite3(m.normals[i]) ? transformNormal(normalMatrix, m.normals[i]) : vec3(0.0f);
+          if (g.nrm[i] == vec3(0.0f)) ++bad;
+        }
+        invalid += bad;
+      });
+      invalidNormals += invalid.load();
+      g.pos[n] = vec3(0.0f);
+      if (!m.colors.empty()) {
+        g.col.resize(n);
+        for (std::size_t i = 0; i < n; ++i)
+          g.col[i] = vec3(srgbToLinear(m.colors[i].x / 255.0f), srgbToLinear(m.colors[i].y / 255.0f),
+                          srgbToLinear(m.colors[i].z / 255.0f));
+      }
+      g.uv = std::move(m.uvs);
+      g.idx = std::move(m.indices);
+      g.primitives = std::int64_t(g.idx.size() / 3);
+      g.idx.insert(g.idx.end(), {0u, 0u, 0u});
+      g.mat = std::move(m.materialIds);
+      m = mesh::TriMesh{};
+      geom = rtcNewGeometry(device, RTC_GEOMETRY_TYPE_TRIANGLE);
+      rtcSetSharedGeometryBuffer(geom, RTC_BUFFER_TYPE_VERTEX, 0, RTC_FORMAT_FLOAT3, g.pos.data(), 0, sizeof(vec3), n);
+      rtcSetSharedGeometryBuffer(geom, RTC_BUFFER_TYPE_INDEX, 0, RTC_FORMAT_UINT3, g.idx.data(), 0,
+                                 3 * sizeof(std::uint32_t), std::size_t(g.primitives));
+      break;
+    }
+    case Kind::kGrid: {
+      const Grid<float>& h = g.grid;
+      const std::int64_t W = h.width(), H = h.height();
+      const double s = h.cellSpacing(), hs = g.heightScale;
+      const dvec2 o = h.origin();
+      g.gridWidth = std::uint32_t(W);
+      g.gridHeight = std::uint32_t(H);
+      g.pos.resize(std::size_t(W * H) + 1);
+      g.nrm.resize(std::size_t(W * H));
+      tbb::parallel_for(tbb::blocked_range<std::int64_t>(0, H, 8), [&](const tbb::blocked_range<std::int64_t>& r) {
+        for (std::int64_t y = r.begin(); y < r.end(); ++y) {
+          const float* row = h.data() + y * W;
+          const float* up = h.data() + std::max<std::int64_t>(y - 1, 0) * W;
+          const float* dn = h.data() + std::min<std::int64_t>(y + 1, H - 1) * W;
+          const double dz = double(std::min<std::int64_t>(y + 1, H - 1) - std::max<std::int64_t>(y - 1, 0)) * s;
+          for (std::int64_t x = 0; x < W; ++x) {
+            const std::size_t i = std::size_t(y * W + x);
+            g.pos[i] = vec3(apply(T, dvec3(o.x + double(x) * s, double(row[x]) * hs, o.y + double(y) * s)));
+            const std::int64_t xl = std::max<std::int64_t>(x - 1, 0), xr = std::min<std::int64_t>(x + 1, W - 1);
+            const double gx = (double(row[xr]) - double(row[xl])) * hs / (double(xr - xl) * s);
+            const double gz = (double(dn[x]) - double(up[x])) * hs / dz;
+            g.nrm[i] = transformNormal(normalMatrix, vec3(glm::normalize(dvec3(-gx, 1.0, -gz))));
+          }
+        }
+      });
+      g.pos.back() = vec3(0.0f);
+      g.grid = Grid<float>();
+      // Embree grids are at most 32767 vertices a side: tile larger fields,
+      // neighbouring tiles sharing their edge vertices.
+      constexpr std::int64_t kMax = 32767;
+      for (std::int64_t y0 = 0; y0 < H - 1; y0 += kMax - 1)
+        for (std::int64_t x0 = 0; x0 < W - 1; x0 += kMax - 1)
+          g.subgrids.push_back({std::uint32_t(x0), std::uint32_t(y0), std::uint32_t(std::min(kMax, W - x0)),
+                                std::uint32_t(std::min(kMax, H - y0))});
+      g.primitives = (W - 1) * (H - 1);
+      geom = rtcNewGeometry(device, RTC_GEOMETRY_TYPE_GRID);
+      rtcSetSharedGeometryBuffer(geom, RTC_BUFFER_TYPE_VERTEX, 0, RTC_FORMAT_FLOAT3, g.pos.data(), 0, sizeof(vec3),
+                                 std::size_t(W * H));
+      auto* grids = static_cast<RTCGrid*>(rtcSetNewGeometryBuffer(geom, RTC_BUFFER_TYPE_GRID, 0, RTC_FORMAT_GRID,
+                                                                  sizeof(RTCGrid), g.subgrids.size()));
+      checkDevice(device, "grid buffer");
+      for (std::size_t i = 0; i < g.subgrids.size(); ++i) {
+        const SubGrid& sg = g.subgrids[i];
+        grids[i].startVertexID = sg.y0 * std::uint32_t(W) + sg.x0;
+        grids[i].stride = std::uint32_t(W);
+        grids[i].width = static_cast<unsigned short>(sg.w);
+        grids[i].height = static_cast<unsigned short>(sg.h);
+      }
+      break;
+    }
+    case Kind::kCurves: {
+      mesh::CurveSet& c = g.curves;
+      const double rs = radiusScale(M);
+      const dmat4 TM = T * glm::translate(dmat4(1.0), c.origin);
+      g.pts.resize(c.points.size() + 1);
+      for (std::size_t i = 0; i < c.points.size(); ++i)
+        g.pts[i] = vec4(vec3(apply(TM, dvec3(c.points[i]))), float(double(c.radii[i]) * rs));
+      g.pts.back() = vec4(0.0f);
+      g.seg = std::move(c.segmentStart);
+      g.primitives = std::int64_t(g.seg.size());
+      g.seg.push_back(0);
+      g.mat = std::move(c.materialIds);
+      c = mesh::CurveSet{};
+      geom = rtcNewGeometry(device, RTC_GEOMETRY_TYPE_ROUND_LINEAR_CURVE);
+      rtcSetSharedGeometryBuffer(geom, RTC_BUFFER_TYPE_VERTEX, 0, RTC_FORMAT_FLOAT4, g.pts.data(), 0, sizeof(vec4),
+                                 g.pts.size() - 1);
+      rtcSetSharedGeometryBuffer(geom, RTC_BUFFER_TYPE_INDEX, 0, RTC_FORMAT_UINT, g.seg.data(), 0,
+                                 sizeof(std::uint32_t), std::size_t(g.primitives));
+      break;
+    }
+    case Kind::kSpheres: {
+      const double rs = radiusScale(M);
+      g.pts.resize(g.spheres.size() + 1);
+      for (std::size_t i = 0; i < g.spheres.size(); ++i)
+        g.pts[i] = vec4(vec3(apply(T, dvec3(g.spheres[i]))), float(g.spheres[i].w * rs));
+      g.pts.back() = vec4(0.0f);
+      g.primitives = std::int64_t(g.spheres.size());
+      g.spheres.clear();
+      geom = rtcNewGeometry(device, RTC_GEOMETRY_TYPE_SPHERE_POINT);
+      rtcSetSharedGeometryBuffer(geom, RTC_BUFFER_TYPE_VERTEX, 0, RTC_FORMAT_FLOAT4, g.pts.data(), 0, sizeof(vec4),
+                                 g.pts.size() - 1);
+      break;
+    }
+  }
+  checkDevice(device, "geometry set-up");
+  rtcSetGeometryBuildQuality(geom, toEmbree(quality));
+  rtcCommitGeometry(geom);
+  rtcAttachGeometryByID(scene, geom, static_cast<unsigned>(&g - geoms.data()));
+  rtcReleaseGeometry(geom);
+  checkDevice(device, "geometry commit");
+}
+
+void Scene::commit(BuildQuality quality, Stats* stats) {
+  Impl& s = *impl_;
+  if (s.committed) throwInternal("render::Scene committed twice");
+  StageTimer timer(stats, "bvh");
+  s.centre = s.bounds.empty ? dvec3(0.0) : 0.5 * (s.bounds.lo + s.bounds.hi);
+  s.scene = rtcNewScene(s.device);
+  rtcSetSceneFlags(s.scene, RTC_SCENE_FLAG_ROBUST);
+  rtcSetSceneBuildQuality(s.scene, toEmbree(quality));
+  std::int64_t counts[4] = {0, 0, 0, 0};
+  for (Geom& g : s.geoms) {
+    s.build(g, quality);
+    counts[int(g.kind)] += g.primitives;
+  }
+  rtcCommitScene(s.scene);
+  checkDevice(s.device, "BVH build");
+  s.committed = true;
+  if (stats) {
+    stats->setCount("triangles", counts[0]);
+    stats->setCount("grid_quads", counts[1]);
+    stats->setCount("curve_segments", counts[2]);
+    stats->setCount("spheres", counts[3]);
+    stats->setCount("invalid_normals", s.invalidNormals);
+  }
+}
+
+}  // namespace proc::render

@@ -1,0 +1,172 @@
+// What the integrator, the lighting model and the surface shading share
+// (internal to the render module): the per-render context, a shaded
+// surface point, ray set-up and the robust ray offset. Small functions are
+// inline: they sit on every ray.
+#pragma once
+#include <bit>
+#include <cmath>
+#include <cstdint>
+#include <limits>
+#include <vector>
+
+#include <embree3/rtcore.h>
+#include <glm/geometric.hpp>
+#include <glm/mat3x3.hpp>
+
+#include "embree_scene.hpp"
+#include "proc/render/renderer.hpp"
+
+namespace proc::render::detail {
+
+inline bool finite3(const dvec3& v) { return std::isfinite(v.x) && std::isfinite(v.y) && std::isfinite(v.z); }
+inline bool finite3(const vec3& v) { return std::isfinite(v.x) && std::isfinite(v.y) && std::isfinite(v.z); }
+
+// Wächter & Binder, "A Fast and Robust Method for Avoiding Self-Intersection",
+// Ray Tracing Gems ch. 6: move p along the normal by a fixed number of ulps of
+// its own coordinates (near zero, by a small absolute amount).
+inline vec3 offsetRay(const vec3& p, const vec3& n) {
+  constexpr float kOrigin = 1.0f / 32.0f, kFloatScale = 1.0f / 65536.0f, kIntScale = 256.0f;
+  vec3 r;
+  for (int i = 0; i < 3; ++i) {
+    const auto of = static_cast<std::int32_t>(kIntScale * n[i]);
+    const std::int32_t bits = std::bit_cast<std::int32_t>(p[i]);
+    const float pi = std::bit_cast<float>(bits + (p[i] < 0 ? -of : of));
+    r[i] = std::abs(p[i]) < kOrigin ? p[i] + kFloatScale * n[i] : pi;
+  }
+  return r;
+}
+
+struct LightRT {
+  LightType type;
+  vec3 toLight;  // directional: unit vector towards the light
+  vec3 pos;      // point / spot / area centre, re-centred
+  vec3 axis;     // spot axis (unit)
+  float cosCutoff;
+  bool spot;
+  float exponent;
+  vec3 ambient, diffuse, specular;
+  float kc, kl, kq;
+  bool shadows;
+  float radius;      // sphere light
+  vec3 edgeU, edgeV; // rect light
+  int samples, n;    // area lights: n × n strata
+};
+
+struct Counters {
+  std::int64_t primary = 0, shadow = 0, nan = 0, reflection = 0, refraction = 0, depthLimited = 0;
+};
+
+struct Tri {
+  vec3 v[3];
+  vec3 n[3];
+  vec3 c[3];
+  float b[3];
+  std::uint32_t id[3];
+};
+
+// A shaded point: position, normals, material and (for triangles) the
+// triangle for Gouraud shading, the terminator fix and texture coordinates.
+struct Surface {
+  vec3 p;
+  vec3 ng;
+  vec3 ns;
+  vec3 tint{1.0f};     // vertex colour × texture
+  vec3 texTint{1.0f};  // texture alone (Gouraud's vertices have their own colours)
+  const Material* mat = nullptr;
+  const Geom* geom = nullptr;
+  Shading mode = Shading::kPhong;
+  bool hasTri = false;
+  bool front = true;  // the ray arrived on the side the geometric normal points to
+  Tri tri;
+  vec4 sphere{0.0f};  // spheres: centre, radius
+};
+
+struct CameraRT {
+  vec3 origin, u, v, w;
+  float halfW, halfH;
+  bool ortho;
+};
+
+inline void primaryRay(const CameraRT& cam, float px, float py, int W, int H, vec3& org, vec3& dir) {
+  const float x = (2.0f * px / float(W) - 1.0f) * cam.halfW;
+  const float y = (1.0f - 2.0f * py / float(H)) * cam.halfH;
+  if (cam.ortho) {
+    org = cam.origin + x * cam.u + y * cam.v;
+    dir = -cam.w;
+  } else {
+    org = cam.origin;
+    dir = glm::normalize(x * cam.u + y * cam.v - cam.w);
+  }
+}
+
+struct Ctx {
+  const Scene::Impl* s;
+  const Settings* settings;
+  std::vector<LightRT> lights;
+  vec3 camPos;  // re-centred
+  bool ortho;
+  vec3 orthoDir;
+  CameraRT cam;
+  int W = 1, H = 1;
+  float footprint = 1.0f;  // pixel fraction a sample covers (1/n)
+  glm::dmat3 envRotate{1.0};
+  vec3 sunDir{0.0f};
+  float cosSun = 1.0f;
+};
+
+// Where a primary ray's neighbours (one sample spacing away) land.
+struct Differential {
+  float sx, sy;
+};
+
+// A single ray from org along dir, unbounded, no hit yet.
+inline RTCRayHit rayHit(const vec3& org, const vec3& dir) {
+  RTCRayHit rh;
+  rh.ray.org_x = org.x, rh.ray.org_y = org.y, rh.ray.org_z = org.z;
+  rh.ray.dir_x = dir.x, rh.ray.dir_y = dir.y, rh.ray.dir_z = dir.z;
+  rh.ray.tnear = 0.0f;
+  rh.ray.tfar = std::numeric_limits<float>::infinity();
+  rh.ray.time = 0.0f;
+  rh.ray.mask = 0xFFFFFFFFu;
+  rh.ray.id = 0;
+  rh.ray.flags = 0;
+  rh.hit.geomID = RTC_INVALID_GEOMETRY_ID;
+  rh.hit.instID[0] = RTC_INVALID_GEOMETRY_ID;
+  return rh;
+}
+
+inline bool occluded(const Ctx& ctx, const vec3& org, const vec3& dir, float tfar, Counters& k) {
+  RTCIntersectContext ic;
+  rtcInitIntersectContext(&ic);
+  RTCRay ray = rayHit(org, dir).ray;
+  ray.tfar = tfar;
+  ++k.shadow;
+  rtcOccluded1(ctx.s->scene, &ic, &ray);
+  return ray.tfar < 0.0f;
+}
+
+/// Equirectangular coordinates of a direction (see Environment).
+dvec2 equirect(const dvec3& d);
+
+// --- lighting.cpp ---------------------------------------------------------
+// OpenGL's lighting equation at one point: p (for distances), n the lighting
+// normal, v towards the viewer, shadowFrom the shadow-ray origin before the
+// offset, ng the geometric normal (offset direction). Area lights average
+// N stratified point samples, each with its own shadow ray.
+vec3 light(const Ctx& ctx, const vec3& p, const vec3& n, const vec3& v, const Material& m, const vec3& tint,
+           const vec3& shadowFrom, const vec3& ng, Counters& k);
+// Hanika, "Hacking the shadow terminator" (Ray Tracing Gems II ch. 4): lift
+// the shadow-ray origin onto the interpolated tangent planes of the vertices.
+vec3 terminatorOrigin(const Tri& t, const vec3& p);
+/// The lights of a render, re-centred and in float.
+std::vector<LightRT> lightsRT(const std::vector<Light>& lights, const Settings& st, const dvec3& centre);
+
+// --- surface.cpp ----------------------------------------------------------
+// Textures and bump mapping at a surface point: the tint multiplier and the
+// bumped shading normal. diff: the primary ray's neighbours for the footprint.
+void applyTextures(const Ctx& ctx, Surface& s, const Differential* diff);
+// Builds the surface at a hit. org/dir/t: the ray; u, v, Ng: Embree's hit.
+Surface surfaceAt(const Ctx& ctx, unsigned geomID, unsigned primID, float u, float v, const vec3& embreeNg,
+                  const vec3& org, const vec3& dir, float t);
+
+}  // namespace proc::render::detail

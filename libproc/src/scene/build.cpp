@@ -1,0 +1,199 @@
+// From a scene description to a render scene: camera, lights and settings
+// resolved, and for each rendered object its generator run (terrain,
+// L-system) or its file read (mesh, height map), bound with its material
+// and textures — only what the rendered objects use.
+#include "proc/scene/scene.hpp"
+
+#include <algorithm>
+
+#include <glm/geometric.hpp>
+
+#include "proc/core/color.hpp"
+#include "proc/core/error.hpp"
+#include "proc/core/format.hpp"
+#include "proc/io/image.hpp"
+#include "proc/io/mesh_io.hpp"
+#include "proc/lsystem/derivation.hpp"
+#include "proc/lsystem/grammar.hpp"
+#include "proc/lsystem/plant.hpp"
+#include "proc/mesh/heightfield_mesh.hpp"
+#include "proc/terrain/fractal_terrain.hpp"
+#include "texture_cache.hpp"
+
+namespace proc::scene {
+
+using detail::TextureCache;
+
+render::Camera resolveCamera(const SceneDesc& s, const render::Bounds& bounds) {
+  if (!s.cameraAuto) return s.camera;
+  render::Camera c = render::frameBounds(bounds, double(s.settings.width) / double(s.settings.height), s.camera.fov);
+  c.up = s.camera.up;
+  c.orthographic = s.camera.orthographic;
+  if (c.orthographic) c.height = bounds.empty ? 2.0 : glm::length(bounds.hi - bounds.lo) * 1.05;
+  return c;
+}
+
+std::vector<render::Light> resolveLights(const SceneDesc& s) {
+  if (s.defaultLight) return {render::defaultSun()};
+  return s.lights;
+}
+
+namespace {
+
+render::Material fromMesh(const mesh::Material& m) {
+  render::Material r;
+  r.diffuse = m.diffuse;
+  r.ambient = m.diffuse;
+  r.specular = m.specular;
+  r.shininess = std::clamp(m.shininess, 0.0f, 10000.0f);
+  return r;
+}
+
+std::vector<render::Material> meshMaterials(const mesh::TriMesh& m) {
+  std::vector<render::Material> out;
+  for (const mesh::Material& mm : m.materials) out.push_back(fromMesh(mm));
+  return out;
+}
+
+mesh::TriMesh planeMesh(dvec2 size) {
+  mesh::TriMesh m;
+  const float hx = float(size.x / 2), hz = float(size.y / 2);
+  m.positions = {{-hx, 0, -hz}, {hx, 0, -hz}, {hx, 0, hz}, {-hx, 0, hz}};
+  m.normals.assign(4, vec3(0, 1, 0));
+  m.uvs = {{0, 1}, {1, 1}, {1, 0}, {0, 0}};
+  m.indices = {0, 2, 1, 0, 3, 2};
+  return m;
+}
+
+}  // namespace
+
+render::Settings resolveSettings(const SceneDesc& s) {
+  render::Settings st = s.settings;
+  if (st.environment.type == render::Environment::Type::kImage) {
+    TextureCache cache;
+    st.environment.image = cache.get(s.environmentImage, 0, false);
+  }
+  return st;
+}
+
+void buildScene(const SceneDesc& s, render::Scene& out, Stats* stats, ProgressSink* progress) {
+  StageTimer timer(stats, "generate");
+  TextureCache textures;
+  // Textures are made only for the materials of rendered objects, and only
+  // when the render uses textures at all.
+  auto materialOf = [&](const ObjectDesc& o) -> std::optional<render::Material> {
+    if (o.material.empty()) return std::nullopt;
+    for (const MaterialDesc& m : s.materials)
+      if (m.name == o.material) {
+        render::Material r = m.material;
+        if (s.settings.textures) {
+          r.texture = textures.get(m.texture, m.textureSeed, false);
+          r.bump = textures.get(m.bump, m.textureSeed, true);
+        }
+        return r;
+      }
+    return std::nullopt;
+  };
+  for (const std::string& name : s.rendered) {
+    const ObjectDesc& o = *std::find_if(s.objects.begin(), s.objects.end(), [&](const ObjectDesc& d) { return d.name == name; });
+    const render::dmat4 T = render::makeTransform(o.translate, o.rotate, o.scale);
+    const std::optional<render::Material> mat = materialOf(o);
+    auto addMesh = [&](mesh::TriMesh m) {
+      std::vector<render::Material> mats;
+      if (mat) {
+        mats = {*mat};
+        m.materialIds.clear();
+      } else {
+        mats = meshMaterials(m);
+      }
+      out.addMesh(std::move(m), T, std::move(mats));
+    };
+    auto addGrid = [&](Grid<float> g, double heightScale) {
+      if (o.as == "mesh") {
+        mesh::HeightfieldMeshOptions mo;
+        mo.heightScale = heightScale;
+        mo.uvs = false;
+        addMesh(mesh::heightfieldToMesh(g, mo, stats));
+      } else {
+        out.addHeightfield(std::move(g), heightScale, T, mat.value_or(render::Material{}));
+      }
+    };
+    try {
+      switch (o.type) {
+        case ObjectType::kMesh: addMesh(io::readMesh(o.path)); break;
+        case ObjectType::kHeightmap: {
+          io::Image img = io::readImage(o.path);
+          Grid<float> g(img.width, img.height, o.cell);
+          // Integer height maps written by `proc terrain` carry their world
+          // range; map the stored 0 … 1 back onto it.
+          double lo = 0.0, range = 1.0;
+          const std::string hmin = img.get("proc:height_min"), hmax = img.get("proc:height_max");
+          const bool integer = img.storedType == io::PixelType::kUInt8 || img.storedType == io::PixelType::kUInt16;
+          if (integer && !hmin.empty() && !hmax.empty()) {
+            lo = std::stod(hmin);
+            range = std::stod(hmax) - lo;
+          }
+          for (std::int64_t i = 0; i < g.size(); ++i)
+            g.data()[i] = float(lo + range * double(img.pixels[std::size_t(i) * std::size_t(img.channels)]));
+          addGrid(std::move(g), o.heightScale);
+          break;
+        }
+        case ObjectType::kTerrain: {
+          terrain::TerrainParams p;
+          p.method = *terrain::parseMethod(o.method);
+          p.hurst = o.hurst;
+          p.amplitude = o.amplitude;
+          p.seed = o.seed;
+          p.cellSpacing = o.cell;
+          p.latticeLog2 = terrain::coveringLatticeLog2(o.size, false);
+          terrain::Window w{0, 0, o.size, o.size};
+          addGrid(terrain::generate(p, w, stats, progress), 1.0);
+          break;
+        }
+        case ObjectType::kLsystem: {
+          const lsystem::Grammar g = lsystem::loadGrammar(o.path);
+          lsystem::DeriveOptions d;
+          d.iterations = o.iterations;
+          if (o.seedSet) d.seed = o.seed;
+          const lsystem::Derivation der = lsystem::derive(g, d, stats, progress);
+          const lsystem::TurtleSettings settings = lsystem::TurtleSettings::from(g);
+          std::vector<std::string> warnings;
+          lsystem::TurtleResult turtle =
+              lsystem::drawDerivation(g, der.string, settings, d.seed.value_or(g.seed), d.maxModules, &warnings, stats);
+          if (o.as == "curves") {
+            std::vector<render::Material> mats;
+            if (mat) {
+              mats = {*mat};
+              turtle.skeleton.materialIds.clear();
+            } else {
+              std::uint32_t top = 0;
+              for (std::uint32_t id : turtle.skeleton.materialIds) top = std::max(top, id);
+              for (std::uint32_t i = 0; i <= top; ++i) {
+                render::Material m;
+                const vec3 c = lsystem::paletteColor(settings, int(i));
+                m.diffuse = m.ambient = vec3(srgbToLinear(c.x), srgbToLinear(c.y), srgbToLinear(c.z));
+                mats.push_back(m);
+              }
+            }
+            out.addCurves(std::move(turtle.skeleton), T, std::move(mats));
+          } else {
+            lsystem::PlantMeshOptions po;
+            po.sides = o.sides;
+            lsystem::PlantMesh plant = lsystem::plantMesh(turtle, settings, po, stats);
+            addMesh(std::move(plant.mesh));
+          }
+          break;
+        }
+        case ObjectType::kSphere:
+          out.addSpheres({glm::dvec4(o.center, o.radius)}, T, mat.value_or(render::Material{}));
+          break;
+        case ObjectType::kPlane: addMesh(planeMesh(o.extent)); break;
+      }
+    } catch (const Error& e) {
+      throw Error(e.kind(), cat(o.where, ": object '", o.name, "': ", e.what()));
+    }
+    if (stats) stats->addCount(cat("objects.", objectTypeName(o.type)), 1);
+  }
+}
+
+}  // namespace proc::scene

@@ -1,0 +1,50 @@
+// The scene `proc preview` renders for a single file: a mesh, a height map
+// or a grammar, with an automatic camera and a sun.
+#include "proc/scene/scene.hpp"
+
+#include <filesystem>
+
+#include "proc/core/error.hpp"
+#include "proc/core/format.hpp"
+#include "proc/io/image.hpp"
+#include "proc/io/mesh_io.hpp"
+
+namespace proc::scene {
+
+SceneDesc sceneForFile(const std::string& path) {
+  SceneDesc s;
+  s.path = path;
+  ObjectDesc o;
+  o.name = "preview";
+  o.where = path;
+  o.file = o.path = path;
+  o.fileWhere = path;
+  const std::string ext = std::filesystem::path(path).extension().string();
+  if (ext == ".lsys") {
+    o.type = ObjectType::kLsystem;
+    o.as = "mesh";
+  } else if (io::meshFormatFromPath(path)) {
+    o.type = ObjectType::kMesh;
+  } else if (io::imageFormatFromPath(path)) {
+    o.type = ObjectType::kHeightmap;
+    o.as = "grid";
+    const io::Image img = io::readImage(path);
+    const std::string cell = img.get("proc:cell_size");
+    if (!cell.empty()) o.cell = std::stod(cell);
+  } else {
+    throwInput(path, ": cannot preview this file: expected a mesh (", io::meshExtensions(), "), a height map (",
+               io::imageExtensions(), ") or a grammar (.lsys)");
+  }
+  std::error_code ec;
+  if (!std::filesystem::is_regular_file(path, ec)) throwInput(path, ": file not found");
+  s.objects.push_back(o);
+  s.rendered.push_back(o.name);
+  s.settings.width = 960;
+  s.settings.height = 720;
+  s.settings.background = vec3(0.30f, 0.36f, 0.45f);
+  s.settings.globalAmbient = vec3(0.25f);
+  s.settings.spp = 4;
+  return s;
+}
+
+}  // namespace proc::scene

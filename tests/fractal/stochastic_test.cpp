@@ -66,3 +66,62 @@ TEST(Stochastic, FlamesParseRenderAndStayFinite) {
 
 }  // namespace
 }  // namespace proc::fractal
+
+// Plasma and clouds: the terrain and noise fields through the ramp, computed
+// here a second time from the modules they come from.
+#include <algorithm>
+
+#include "proc/noise/texture.hpp"
+#include "proc/terrain/fractal_terrain.hpp"
+
+namespace proc::fractal {
+namespace {
+
+TEST(Stochastic, PlasmaIsDiamondSquareThroughTheRamp) {
+  const noise::Ramp ramp = *noise::Ramp::named("terrain");
+  const std::int64_t w = 70, h = 40;
+  const std::vector<float> rgb = plasma(w, h, 0.7, 42, ramp);
+  terrain::TerrainParams tp;
+  tp.hurst = 0.7, tp.amplitude = 1, tp.seed = 42;
+  tp.latticeLog2 = 7;  // 128 ≥ 70
+  const Grid<float> g = terrain::generate(tp, {0, 0, w, h});
+  const auto [lo, hi] = std::minmax_element(g.data(), g.data() + g.size());
+  ASSERT_EQ(rgb.size(), std::size_t(w * h * 3));
+  int atLow = 0, atHigh = 0;
+  for (std::int64_t i = 0; i < w * h; ++i) {
+    const double t = double((g.data()[i] - *lo) / (*hi - *lo));
+    const vec3 c = ramp.at(t);
+    for (int k = 0; k < 3; ++k) ASSERT_EQ(rgb[std::size_t(i * 3 + k)], c[k]) << i;
+    atLow += t == 0.0, atHigh += t == 1.0;
+  }
+  EXPECT_EQ(atLow, 1);  // the minimum maps to the ramp's start, the maximum to its end
+  EXPECT_EQ(atHigh, 1);
+  EXPECT_NE(plasma(w, h, 0.7, 43, ramp), rgb);
+}
+
+TEST(Stochastic, CloudsAreTheCloudsPattern) {
+  const noise::Ramp grey = *noise::Ramp::named("grey");
+  const std::vector<float> rgb = clouds(16, 8, 5, grey);
+  const noise::Texture tex(noise::Preset::kClouds, noise::presetFractal(noise::Preset::kClouds, 5));
+  for (std::int64_t y = 0; y < 8; ++y)
+    for (std::int64_t x = 0; x < 16; ++x) {
+      const float t = float(tex.pattern(double(x) / 16 * 4, double(y) / 16 * 4).value);
+      ASSERT_EQ(rgb[std::size_t((y * 16 + x) * 3)], grey.at(double(t)).x);
+    }
+}
+
+TEST(Stochastic, PaletteAndClusterImage) {
+  const std::vector<vec3> pal = rampPalette(noise::Ramp::parse("0:#000000,1:#ffffff"));
+  ASSERT_EQ(pal.size(), 256u);
+  EXPECT_EQ(pal.front(), vec3(0.0f));
+  EXPECT_EQ(pal.back(), vec3(1.0f));
+  Grid<std::uint8_t> cluster(3, 3, std::uint8_t(0), 1.0);
+  cluster(1, 2) = 1;
+  const std::vector<float> img = clusterImage(cluster, 4, 3);
+  ASSERT_EQ(img.size(), 36u);
+  for (std::int64_t i = 0; i < 12; ++i)
+    for (int k = 0; k < 3; ++k) EXPECT_EQ(img[std::size_t(i * 3 + k)], i == 2 * 4 + 1 ? 0.0f : 1.0f);
+}
+
+}  // namespace
+}  // namespace proc::fractal

@@ -36,6 +36,8 @@ float linearToSrgb8(float c) {
   return float(lo) / 255.0f;
 }
 
+std::uint8_t linearToSrgbCode(float c) { return std::uint8_t(std::lround(linearToSrgb8(c) * 255.0f)); }
+
 std::string shortest(double value) {
   if (std::isnan(value)) return "nan";
   if (std::isinf(value)) return value > 0 ? "inf" : "-inf";

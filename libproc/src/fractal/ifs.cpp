@@ -195,4 +195,19 @@ std::vector<dvec2> iterateSeedSet(const Ifs& ifs, int depth) {
   return pts;
 }
 
+Grid<float> rasteriseSeedSet(const std::vector<dvec2>& pts, std::int64_t w, std::int64_t h) {
+  dvec2 lo = pts[0], hi = pts[0];
+  for (const dvec2& q : pts) lo = glm::min(lo, q), hi = glm::max(hi, q);
+  const double scale =
+      std::min(double(w) / std::max(hi.x - lo.x, 1e-300), double(h) / std::max(hi.y - lo.y, 1e-300)) / 1.04;
+  const dvec2 mid = (lo + hi) / 2.0;
+  Grid<float> density(w, h, 0.0f, 1.0);
+  for (const dvec2& q : pts) {
+    const auto x = std::int64_t(double(w) / 2 + (q.x - mid.x) * scale),
+               y = std::int64_t(double(h) / 2 - (q.y - mid.y) * scale);
+    if (x >= 0 && y >= 0 && x < w && y < h) density(x, y) = 1.0f;
+  }
+  return density;
+}
+
 }  // namespace proc::fractal

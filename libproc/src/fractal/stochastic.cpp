@@ -11,6 +11,7 @@
 #include "proc/core/format.hpp"
 #include "proc/core/memory.hpp"
 #include "proc/core/rng.hpp"
+#include "proc/terrain/fractal_terrain.hpp"
 
 namespace proc::fractal {
 
@@ -266,6 +267,57 @@ Grid<std::uint8_t> diffusionLimitedAggregation(std::int64_t particles, std::int6
     stats->setCount("steps", steps);
   }
   return g;
+}
+
+namespace {
+
+// The ramp's colours of g mapped from [lo, hi] onto [0, 1], in float.
+std::vector<float> colourScalar(const Grid<float>& g, float lo, float hi, const noise::Ramp& ramp) {
+  std::vector<float> rgb(std::size_t(g.size()) * 3);
+  for (std::int64_t i = 0; i < g.size(); ++i) {
+    const vec3 c = ramp.at(double((g.data()[i] - lo) / std::max(hi - lo, 1e-30f)));
+    for (int k = 0; k < 3; ++k) rgb[std::size_t(i * 3 + k)] = c[k];
+  }
+  return rgb;
+}
+
+}  // namespace
+
+std::vector<float> plasma(std::int64_t width, std::int64_t height, double hurst, std::uint64_t seed,
+                          const noise::Ramp& ramp, Stats* stats) {
+  terrain::TerrainParams tp;
+  tp.hurst = hurst;
+  tp.amplitude = 1;
+  tp.seed = seed;
+  tp.latticeLog2 = terrain::coveringLatticeLog2(std::max(width, height), false);
+  const Grid<float> g = terrain::generate(tp, {0, 0, width, height}, stats);
+  const auto [lo, hi] = std::minmax_element(g.data(), g.data() + g.size());
+  return colourScalar(g, *lo, *hi, ramp);
+}
+
+std::vector<float> clouds(std::int64_t width, std::int64_t height, std::uint64_t seed, const noise::Ramp& ramp) {
+  const noise::Texture tex(noise::Preset::kClouds, noise::presetFractal(noise::Preset::kClouds, seed));
+  Grid<float> g(width, height, 1.0);
+  for (std::int64_t y = 0; y < height; ++y)
+    for (std::int64_t x = 0; x < width; ++x)
+      g(x, y) = float(tex.pattern(double(x) / double(width) * 4, double(y) / double(width) * 4).value);
+  return colourScalar(g, 0, 1, ramp);
+}
+
+std::vector<vec3> rampPalette(const noise::Ramp& ramp, int size) {
+  std::vector<vec3> palette;
+  for (int i = 0; i < size; ++i) palette.push_back(ramp.at(double(i) / double(size - 1)));
+  return palette;
+}
+
+std::vector<float> clusterImage(const Grid<std::uint8_t>& cluster, std::int64_t width, std::int64_t height) {
+  std::vector<float> rgb(std::size_t(width * height * 3), 1.0f);
+  const std::int64_t w = std::min(width, cluster.width()), h = std::min(height, cluster.height());
+  for (std::int64_t y = 0; y < h; ++y)
+    for (std::int64_t x = 0; x < w; ++x)
+      if (cluster(x, y))
+        for (int k = 0; k < 3; ++k) rgb[std::size_t((y * width + x) * 3 + k)] = 0.0f;
+  return rgb;
 }
 
 }  // namespace proc::fractal

@@ -42,6 +42,13 @@ std::optional<Ramp> Ramp::named(std::string_view name) {
   return std::nullopt;
 }
 
+Ramp Ramp::fromText(std::string_view text) {
+  if (std::optional<Ramp> ramp = named(text)) return *ramp;
+  if (text.find(':') != std::string_view::npos) return parse(text);
+  throw Error(ErrorKind::kUsage,
+              cat("--ramp: unknown ramp '", text, "' (named: ", names(), "; or stops like 0:#000000,1:#ffffff)"));
+}
+
 Ramp Ramp::parse(std::string_view text) {
   Ramp ramp;
   std::size_t start = 0;
@@ -127,6 +134,22 @@ FractalParams presetFractal(Preset preset, std::uint64_t seed) {
       break;
   }
   return f;
+}
+
+std::vector<float> colourValues(const Grid<float>& values, double lo, double hi, const Ramp* ramp) {
+  const std::size_t channels = ramp ? 3 : 1;
+  std::vector<float> out(std::size_t(values.size()) * channels);
+  for (std::int64_t i = 0; i < values.size(); ++i) {
+    const float v = values.data()[i];
+    const float t = std::clamp(hi > lo ? float((double(v) - lo) / (hi - lo)) : 0.5f, 0.0f, 1.0f);
+    if (ramp) {
+      const vec3 c = ramp->at(t);
+      for (std::size_t k = 0; k < 3; ++k) out[std::size_t(i) * 3 + k] = c[int(k)];
+    } else {
+      out[std::size_t(i)] = t;
+    }
+  }
+  return out;
 }
 
 Ramp presetRamp(Preset preset) { return *Ramp::named(presetName(preset)); }

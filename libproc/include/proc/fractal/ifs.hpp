@@ -59,4 +59,9 @@ Density chaosGame(const Ifs& ifs, const ChaosOptions& options, Stats* stats = nu
 /// words of `depth` maps (maps^depth points). Throws past 10^8 points.
 std::vector<dvec2> iterateSeedSet(const Ifs& ifs, int depth);
 
+/// A width × height raster of a point set (iterateSeedSet's): 0 background,
+/// 1 at each point's pixel; the points' bounds fill 1/1.04 of the limiting
+/// side, centred, y down. points must not be empty. Serial, one pass.
+Grid<float> rasteriseSeedSet(const std::vector<dvec2>& points, std::int64_t width, std::int64_t height);
+
 }  // namespace proc::fractal

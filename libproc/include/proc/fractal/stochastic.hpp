@@ -2,8 +2,8 @@
 // (IFS with non-linear variations and log-density colouring) and
 // diffusion-limited aggregation. Random numbers are hashed from the seed and
 // the step, so results are the same on every machine.
-// (Plasma and fBm clouds come from the terrain and noise modules; `proc
-// fractal plasma|clouds` colours them.)
+// Plasma and fBm clouds are the terrain and noise modules' fields coloured
+// through a ramp.
 #pragma once
 #include <cstdint>
 #include <optional>
@@ -16,6 +16,7 @@
 #include "proc/core/stats.hpp"
 #include "proc/core/types.hpp"
 #include "proc/fractal/ifs.hpp"
+#include "proc/noise/texture.hpp"
 
 namespace proc::fractal {
 
@@ -63,5 +64,27 @@ FlameImage renderFlame(const Flame& flame, std::int64_t points, std::int64_t wid
 /// Stats: counts "particles", "steps".
 Grid<std::uint8_t> diffusionLimitedAggregation(std::int64_t particles, std::int64_t size, std::uint64_t seed,
                                                Stats* stats = nullptr, ProgressSink* progress = nullptr);
+
+/// Plasma: diamond-square terrain (terrain::generate with this Hurst
+/// exponent and seed, amplitude 1, on the lattice covering max(width,
+/// height), window at the origin) mapped linearly from its min … max onto the
+/// ramp. Linear RGB, out[(y·width + x)·3 + c]. Stats: terrain::generate's.
+std::vector<float> plasma(std::int64_t width, std::int64_t height, double hurst, std::uint64_t seed,
+                          const noise::Ramp& ramp, Stats* stats = nullptr);
+
+/// Clouds: the kClouds texture preset's pattern t ∈ [0, 1] for `seed` at
+/// (4x/width, 4y/width) for pixel (x, y) — four texture units across the
+/// width — through the ramp. Linear RGB, out[(y·width + x)·3 + c]. Serial,
+/// one fBm sample per pixel.
+std::vector<float> clouds(std::int64_t width, std::int64_t height, std::uint64_t seed, const noise::Ramp& ramp);
+
+/// `size` colours of the ramp at i/(size − 1), i = 0 … size − 1 (size ≥ 2):
+/// the palette renderFlame takes.
+std::vector<vec3> rampPalette(const noise::Ramp& ramp, int size = 256);
+
+/// A DLA cluster (diffusionLimitedAggregation) as a width × height linear
+/// RGB image: white, the cluster's cells black at their own coordinates
+/// (cells outside the image dropped). out[(y·width + x)·3 + c].
+std::vector<float> clusterImage(const Grid<std::uint8_t>& cluster, std::int64_t width, std::int64_t height);
 
 }  // namespace proc::fractal

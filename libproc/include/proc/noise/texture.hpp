@@ -15,6 +15,7 @@
 #include <utility>
 #include <vector>
 
+#include "proc/core/grid.hpp"
 #include "proc/core/types.hpp"
 #include "proc/noise/fractal.hpp"
 
@@ -35,6 +36,11 @@ class Ramp {
   /// "0:#000000,0.5:#ff8000,1:#ffffff" (positions increasing in [0, 1], at
   /// least two stops). Throws Error(kUsage) naming the bad stop.
   static Ramp parse(std::string_view text);
+  /// What a --ramp argument means: a name from names() if it is one, else
+  /// stops as parse() reads them when the text has a ':'. Throws
+  /// Error(kUsage) "--ramp: unknown ramp 'x' (named: …; or stops like …)"
+  /// for any other text, and parse()'s errors for bad stops.
+  static Ramp fromText(std::string_view text);
 
   /// Linear RGB at t (clamped to [0, 1]).
   vec3 at(double t) const;
@@ -43,6 +49,12 @@ class Ramp {
  private:
   std::vector<Stop> stops_;
 };
+
+/// An image of `values`: each mapped from [lo, hi] onto t ∈ [0, 1] (t =
+/// float((v − lo)/(hi − lo)) clamped, in double; 0.5 everywhere when hi ≤
+/// lo), then without a ramp t itself (one channel), with one ramp->at(t)
+/// (linear RGB). out[(y·width + x)·channels + c]. Serial, one pass.
+std::vector<float> colourValues(const Grid<float>& values, double lo, double hi, const Ramp* ramp);
 
 using proc::linearToSrgb;
 using proc::srgbToLinear;

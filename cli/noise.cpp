@@ -11,7 +11,9 @@
 #include "proc/core/error.hpp"
 #include "proc/core/memory.hpp"
 #include "proc/core/parallel.hpp"
+#include "proc/io/height_map.hpp"
 #include "proc/io/image.hpp"
+#include "proc/io/srgb.hpp"
 #include "proc/maps/height_maps.hpp"
 #include "proc/noise/grid_fill.hpp"
 #include "proc/noise/texture.hpp"
@@ -186,10 +188,7 @@ int runNoise(NoiseOptions& o) {
   }
   std::optional<noise::Ramp> ramp;
   if (!o.ramp.empty()) {
-    ramp = o.ramp.find(':') != std::string::npos ? noise::Ramp::parse(o.ramp) : noise::Ramp::named(o.ramp);
-    if (!ramp)
-      throw Error(ErrorKind::kUsage, cat("--ramp: unknown ramp '", o.ramp, "' (named: ", noise::Ramp::names(),
-                                         "; or stops like 0:#000000,1:#ffffff)"));
+    ramp = noise::Ramp::fromText(o.ramp);
   } else if (preset) {
     ramp = noise::presetRamp(*preset);
   }
@@ -266,7 +265,6 @@ int runNoise(NoiseOptions& o) {
     }
     stats.setMetric("range_min", lo);
     stats.setMetric("range_max", hi);
-    auto normalised = [&](float v) { return hi > lo ? float((double(v) - lo) / (hi - lo)) : 0.5f; };
 
     if (!o.out.empty()) {
       StageTimer timer(&stats, "write image");
@@ -275,53 +273,32 @@ int runNoise(NoiseOptions& o) {
       image.height = height;
       const bool exr = io::imageFormatFromPath(o.out) == io::ImageFormat::kExr;
       image.channels = ramp ? 3 : 1;
-      image.pixels.resize(std::size_t(samples) * std::size_t(image.channels));
-      for (std::int64_t i = 0; i < width * height; ++i) {
-        const float t = std::clamp(normalised(field.data()[i]), 0.0f, 1.0f);
-        if (ramp) {
-          const vec3 c = ramp->at(t);
-          for (int k = 0; k < 3; ++k)
-            image.pixels[std::size_t(i) * 3 + std::size_t(k)] = exr ? c[k] : noise::linearToSrgb(c[k]);
-        } else {
-          image.pixels[std::size_t(i)] = t;
-        }
-      }
+      image.pixels = noise::colourValues(field, lo, hi, ramp ? &*ramp : nullptr);
+      if (ramp && !exr) io::encodeSrgb(image, io::SrgbPrecision::kFloat);
       image.metadata = meta;
       image.metadata.emplace_back("proc:kind", ramp ? "colour" : "value");
       image.metadata.emplace_back("proc:range", cat(shortest(lo), ",", shortest(hi)));
-      if (ramp && !exr) image.colorSpace = "sRGB";
       io::writeImage(o.out, image, pixelType(o.out, o.bits), progress.get());
       report.addOutput(ramp ? "colour" : "value", o.out, ramp && !exr ? "sRGB" : "linear", width, height);
     }
     if (!o.height.empty()) {
       StageTimer timer(&stats, "write height");
-      io::Image image;
-      image.width = width, image.height = height, image.channels = 1;
       const bool floating = io::imageFormatFromPath(o.height) == io::ImageFormat::kExr;
-      image.pixels.resize(std::size_t(samples));
-      for (std::int64_t i = 0; i < width * height; ++i)
-        image.pixels[std::size_t(i)] = floating ? field.data()[i] : std::clamp(normalised(field.data()[i]), 0.0f, 1.0f);
-      image.metadata = meta;
-      image.metadata.emplace_back("proc:kind", "height");
-      if (!floating) {
-        image.metadata.emplace_back("proc:height_min", shortest(lo));
-        image.metadata.emplace_back("proc:height_max", shortest(hi));
-      }
-      io::writeImage(o.height, image, floating ? io::PixelType::kFloat : io::PixelType::kUInt16, progress.get());
+      io::Metadata m = meta;
+      m.emplace_back("proc:kind", "height");
+      io::HeightMapWriteOptions hw;
+      hw.range = std::pair(lo, hi);
+      io::writeHeightMap(o.height, field, std::move(m), hw, progress.get());
       report.addOutput("height", o.height, floating ? "float" : cat("16-bit, ", o.range, " mapped to [0,1]"), width, height);
     }
     if (!o.bump.empty()) {
       StageTimer timer(&stats, "write bump");
-      io::Image image;
-      image.width = width, image.height = height, image.channels = 1;
-      image.pixels.resize(std::size_t(samples));
-      for (std::int64_t i = 0; i < width * height; ++i)
-        image.pixels[std::size_t(i)] = std::clamp(normalised(field.data()[i]), 0.0f, 1.0f);
-      image.metadata = meta;
-      image.metadata.emplace_back("proc:kind", "bump");
-      image.metadata.emplace_back("proc:height_min", shortest(lo));
-      image.metadata.emplace_back("proc:height_max", shortest(hi));
-      io::writeImage(o.bump, image, pixelType(o.bump, 16), progress.get());
+      io::Metadata m = meta;
+      m.emplace_back("proc:kind", "bump");
+      io::HeightMapWriteOptions hw;
+      hw.range = std::pair(lo, hi);
+      hw.normaliseFloat = true;
+      io::writeHeightMap(o.bump, field, std::move(m), hw, progress.get());
       report.addOutput("bump", o.bump, "16-bit", width, height);
     }
     if (!o.normal.empty()) {

@@ -6,16 +6,13 @@
 #include <iostream>
 #include <sstream>
 
-#include <tbb/blocked_range.h>
-#include <tbb/parallel_for.h>
-
 #include "common.hpp"
-#include "proc/core/color.hpp"
 #include "proc/core/error.hpp"
 #include "proc/core/format.hpp"
 #include "proc/core/parallel.hpp"
 #include "proc/io/atomic_file.hpp"
 #include "proc/io/image.hpp"
+#include "proc/io/srgb.hpp"
 #include "proc/render/renderer.hpp"
 #include "proc/scene/scene.hpp"
 #include "verbs.hpp"
@@ -57,24 +54,12 @@ std::string aovPath(const std::string& output, const std::string& aov) {
   return (p.parent_path() / (p.stem().string() + "." + aov + ".exr")).string();
 }
 
-// Linear → sRGB for display files. For 8-bit output the encoded value is
-// found among the 255 code boundaries (in linear light) by binary search —
-// exactly the code that rounding linearToSrgb(v)·255 gives, without a pow per
-// channel.
+// Linear → sRGB for display files; 8-bit files get the exact 8-bit codes.
 io::Image colorImage(render::Frame& f, bool linear, bool eightBit) {
   io::Image img;
   img.width = f.width, img.height = f.height, img.channels = 3;
   img.pixels = std::move(f.color);
-  if (linear) return img;
-  img.colorSpace = "sRGB";
-  if (!eightBit) {
-    for (float& v : img.pixels) v = linearToSrgb(v);
-    return img;
-  }
-  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, img.pixels.size(), 1 << 16),
-                    [&](const tbb::blocked_range<std::size_t>& r) {
-                      for (std::size_t i = r.begin(); i < r.end(); ++i) img.pixels[i] = linearToSrgb8(img.pixels[i]);
-                    });
+  if (!linear) io::encodeSrgb(img, eightBit ? io::SrgbPrecision::kCode8 : io::SrgbPrecision::kFloat);
   return img;
 }
 

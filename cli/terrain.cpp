@@ -8,9 +8,9 @@
 #include "proc/core/error.hpp"
 #include "proc/core/memory.hpp"
 #include "proc/core/parallel.hpp"
+#include "proc/io/height_map.hpp"
 #include "proc/io/image.hpp"
 #include "proc/io/mesh_io.hpp"
-#include "proc/io/raw.hpp"
 #include "proc/maps/height_maps.hpp"
 #include "proc/mesh/decimate.hpp"
 #include "proc/mesh/heightfield_mesh.hpp"
@@ -121,36 +121,14 @@ io::PixelType integerType(int bits) {
   return bits == 8 ? io::PixelType::kUInt8 : bits == 32 ? io::PixelType::kFloat : io::PixelType::kUInt16;
 }
 
-// Writes a one-channel grid; integer formats get it normalised over [lo, hi].
-std::string writeScalarMap(const std::string& path, const Grid<float>& grid, io::Metadata metadata,
-                           int bits, bool rawFlip, std::optional<std::pair<float, float>> range,
-                           ProgressSink* progress) {
-  const auto format = *io::imageFormatFromPath(path);
-  io::Image image;
-  image.width = grid.width();
-  image.height = grid.height();
-  image.channels = 1;
-  const bool floating = format == io::ImageFormat::kExr || (format == io::ImageFormat::kTiff && bits == 32);
-  std::string detail;
-  if (floating || !range) {
-    image.pixels.assign(grid.data(), grid.data() + grid.size());
-    detail = floating ? cat("float ", io::imageFormatName(format)) : "";
-  } else {
-    const Grid<float> n = maps::normalizeHeight(grid, range->first, range->second);
-    image.pixels.assign(n.data(), n.data() + n.size());
-    metadata.emplace_back("proc:height_min", shortest(range->first));
-    metadata.emplace_back("proc:height_max", shortest(range->second));
-  }
-  image.metadata = std::move(metadata);
-  if (format == io::ImageFormat::kRaw16) {
-    io::RawOptions raw;
-    raw.flipVertical = rawFlip;
-    io::writeRaw16(path, image, raw);
-    return "16-bit RAW";
-  }
-  const io::PixelType type = floating ? io::PixelType::kFloat : integerType(bits);
-  io::writeImage(path, image, type, progress);
-  return detail.empty() ? cat(bits, "-bit ", io::imageFormatName(format)) : detail;
+io::HeightMapWriteOptions mapOptions(const TerrainOptions& o, std::optional<std::pair<float, float>> range,
+                                     bool normaliseFloat = false) {
+  io::HeightMapWriteOptions w;
+  w.bits = o.bits;
+  w.rawFlip = o.rawFlip;
+  if (range) w.range = std::pair<double, double>(range->first, range->second);
+  w.normaliseFloat = normaliseFloat;
+  return w;
 }
 
 int run(TerrainOptions& o) {
@@ -283,18 +261,16 @@ int run(TerrainOptions& o) {
       StageTimer t(&stats, "write height");
       auto m = meta;
       m.emplace_back("proc:kind", "height");
-      report.addOutput("height", o.height, writeScalarMap(o.height, height, m, o.bits, o.rawFlip, range, progress.get()),
+      report.addOutput("height", o.height, io::writeHeightMap(o.height, height, m, mapOptions(o, range), progress.get()),
                        height.width(), height.height());
     }
     if (!o.bump.empty()) {
       StageTimer t(&stats, "write bump");
       auto m = meta;
       m.emplace_back("proc:kind", "bump");
-      const Grid<float> bump = maps::normalizeHeight(height, range.first, range.second);
-      m.emplace_back("proc:height_min", shortest(range.first));
-      m.emplace_back("proc:height_max", shortest(range.second));
-      report.addOutput("bump", o.bump, writeScalarMap(o.bump, bump, m, o.bits, o.rawFlip, std::nullopt, progress.get()),
-                       bump.width(), bump.height());
+      report.addOutput("bump", o.bump,
+                       io::writeHeightMap(o.bump, height, m, mapOptions(o, range, true), progress.get()),
+                       height.width(), height.height());
     }
     if (!o.normal.empty()) {
       StageTimer t(&stats, "normal map");
@@ -327,9 +303,9 @@ int run(TerrainOptions& o) {
       const bool floating = slopeFormat == io::ImageFormat::kExr || (slopeFormat == io::ImageFormat::kTiff && o.bits == 32);
       m.emplace_back("proc:unit", floating ? "degrees" : "degrees/90");
       report.addOutput("slope", o.slope,
-                       writeScalarMap(o.slope, slope, m, o.bits, o.rawFlip,
-                                      floating ? std::nullopt : std::optional(std::pair(0.0f, 90.0f)),
-                                      progress.get()),
+                       io::writeHeightMap(o.slope, slope, m,
+                                          mapOptions(o, floating ? std::nullopt : std::optional(std::pair(0.0f, 90.0f))),
+                                          progress.get()),
                        slope.width(), slope.height());
     }
     if (!o.curvature.empty()) {
@@ -341,9 +317,9 @@ int run(TerrainOptions& o) {
       m.emplace_back("proc:kind", "curvature");
       m.emplace_back("proc:unit", "1/world units");
       report.addOutput("curvature", o.curvature,
-                       writeScalarMap(o.curvature, curvature, m, o.bits, o.rawFlip,
-                                      std::pair(-std::max(bound, 1e-30f), std::max(bound, 1e-30f)),
-                                      progress.get()),
+                       io::writeHeightMap(o.curvature, curvature, m,
+                                          mapOptions(o, std::pair(-std::max(bound, 1e-30f), std::max(bound, 1e-30f))),
+                                          progress.get()),
                        curvature.width(), curvature.height());
     }
     if (!o.mesh.empty()) {

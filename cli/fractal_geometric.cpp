@@ -1,0 +1,174 @@
+// proc fractal KIND for the geometric fractals (SVG drawings, PNG rasters,
+// meshes) and for IFS files (chaos game or deterministic iteration).
+#include <algorithm>
+#include <cmath>
+#include <iostream>
+
+#include "fractal_options.hpp"
+#include "proc/core/error.hpp"
+#include "proc/core/format.hpp"
+#include "proc/core/parallel.hpp"
+#include "proc/fractal/colouring.hpp"
+#include "proc/fractal/drawing.hpp"
+#include "proc/fractal/geometric.hpp"
+#include "proc/fractal/ifs.hpp"
+#include "proc/io/image.hpp"
+#include "proc/io/mesh_io.hpp"
+#include "proc/io/srgb.hpp"
+#include "proc/io/svg.hpp"
+#include "proc/mesh/polygon.hpp"
+#include "proc/noise/texture.hpp"
+
+namespace proc::cli {
+
+namespace {
+
+const std::vector<std::string> kGeometric = {"koch",   "snowflake",  "dragon",
+                                             "levy",   "sierpinski", "carpet",
+                                             "cantor", "menger",     "sierpinski-tetrahedron"};
+
+}  // namespace
+
+bool isGeometricKind(const std::string& kind) {
+  return std::find(kGeometric.begin(), kGeometric.end(), kind) != kGeometric.end();
+}
+
+int runGeometric(FractalOptions& o) {
+  Timer total;
+  applyCommonOptions(o.common);
+  const bool solid = o.kind == "menger" || o.kind == "sierpinski-tetrahedron";
+  std::vector<OutputPlan> plan;
+  if (!o.svg.empty()) plan.push_back({"svg", o.svg});
+  if (!o.out.empty()) plan.push_back({"image", o.out});
+  if (!o.mesh.empty()) plan.push_back({"mesh", o.mesh});
+  if (plan.empty())
+    throw Error(ErrorKind::kUsage, solid ? "nothing to write: give --mesh FILE"
+                                         : "nothing to write: give --svg FILE and/or -o IMAGE");
+  if (solid && (!o.svg.empty() || !o.out.empty()))
+    throw Error(ErrorKind::kUsage,
+                cat(o.kind, " is a solid: write it with --mesh (render it with proc preview)"));
+  if (!solid && !o.mesh.empty() && o.kind != "snowflake")
+    throw Error(ErrorKind::kUsage,
+                cat(o.kind, " is drawn, not meshed: use --svg or -o (snowflake extrudes with --mesh)"));
+  checkOutputs(plan);
+  Report report("fractal", o.common);
+  report.parameters()["kind"] = o.kind;
+  report.parameters()["level"] = o.level;
+  Stats& stats = report.stats();
+  io::Metadata meta = baseMetadata("fractal");
+  meta.emplace_back("proc:fractal", o.kind);
+  meta.emplace_back("proc:level", std::to_string(o.level));
+  if (solid) {
+    mesh::TriMesh m = o.kind == "menger" ? fractal::mengerSponge(o.level, &stats)
+                                         : fractal::sierpinskiTetrahedron(o.level, &stats);
+    StageTimer t(&stats, "write mesh");
+    io::writeMesh(o.mesh, m, meta);
+    t.stop();
+    report.addOutput("mesh", o.mesh, cat(m.triangleCount(), " triangles, ", m.vertexCount(), " vertices"));
+    report.results()["triangles"] = m.triangleCount();
+    report.results()["vertices"] = m.vertexCount();
+    report.finish(total.seconds());
+    return 0;
+  }
+  if (!o.mesh.empty()) {
+    // The snowflake's outline extruded into a solid tile (height 0.1 of its side).
+    mesh::TriMesh m = mesh::extrudePolygon(fractal::kochSnowflake(o.level), 0.1);
+    StageTimer t(&stats, "write mesh");
+    io::writeMesh(o.mesh, m, meta);
+    t.stop();
+    report.addOutput("mesh", o.mesh, cat(m.triangleCount(), " triangles"));
+    report.results()["triangles"] = m.triangleCount();
+    if (o.svg.empty() && o.out.empty()) {
+      report.finish(total.seconds());
+      return 0;
+    }
+  }
+  const fractal::Drawing drawing = *fractal::drawGeometric(o.kind, o.level);
+  if (!o.svg.empty()) {
+    StageTimer t(&stats, "write svg");
+    std::vector<io::SvgPath> paths;
+    for (const fractal::DrawnPath& d : drawing.paths) {
+      io::SvgPath p;
+      p.points = d.points;
+      p.filled = d.filled;
+      paths.push_back(std::move(p));
+    }
+    io::writeSvg(o.svg, paths, {}, meta);
+    report.addOutput("svg", o.svg, cat(paths.size(), " paths"));
+  }
+  if (!o.out.empty()) {
+    const auto wh = parseSize(o.size, "--size", 1, 16384);
+    const std::int64_t w = wh.first, h = wh.second;
+    const Grid<float> grey = fractal::rasterise(drawing, w, h);
+    io::Image img;
+    img.width = w, img.height = h, img.channels = 1, img.colorSpace = "sRGB";
+    img.pixels.assign(grey.data(), grey.data() + grey.size());
+    StageTimer t(&stats, "write image");
+    img.metadata = meta;
+    io::writeImage(o.out, img, io::PixelType::kUInt8);
+    report.addOutput("image", o.out, cat(w, "x", h), w, h);
+  }
+  if (const auto check = fractal::checkDimension(o.kind, o.level, drawing)) {
+    report.results()["box_counting_dimension"] = check->boxCounting;
+    report.results()["similarity_dimension"] = check->similarity;
+    stats.setMetric("dimension_error", check->boxCounting - check->similarity,
+                    "box counting minus similarity dimension");
+  }
+  report.results()["paths"] = drawing.paths.size();
+  report.finish(total.seconds());
+  return 0;
+}
+
+int runIfs(FractalOptions& o) {
+  Timer total;
+  applyCommonOptions(o.common);
+  if (o.file.empty()) throw Error(ErrorKind::kUsage, "ifs needs --file FILE.ifs (see grammars/ifs/)");
+  if (o.out.empty()) throw Error(ErrorKind::kUsage, "nothing to write: give -o IMAGE");
+  checkOutputs({{"image", o.out}});
+  const fractal::Ifs ifs = fractal::loadIfs(o.file);
+  for (const std::string& w : ifs.warnings) std::cerr << w << "\n";
+  const auto wh = parseSize(o.size, "--size", 1, 65536);
+  const std::int64_t w = wh.first, h = wh.second;
+  Report report("fractal", o.common);
+  report.parameters()["kind"] = "ifs";
+  report.parameters()["file"] = o.file;
+  Stats& stats = report.stats();
+  const noise::Ramp ramp = noise::Ramp::fromText(o.ramp);
+  Grid<float> density;
+  if (o.depth > 0) {
+    StageTimer t(&stats, "iterate");
+    const auto pts = fractal::iterateSeedSet(ifs, o.depth);
+    density = fractal::rasteriseSeedSet(pts, w, h);
+    report.results()["points"] = pts.size();
+    report.results()["box_counting_dimension"] =
+        fractal::boxCountingDimension(pts, 2, 2, std::max(3, int(std::log2(double(pts.size())) / 2)))
+            .dimension;
+  } else {
+    fractal::ChaosOptions co;
+    co.points = o.points;
+    co.burnIn = o.burnIn;
+    co.seed = parseSeed(o.seed);
+    co.width = w, co.height = h;
+    auto progress = makeProgressSink(o.common);
+    fractal::Density d;
+    withThreads(o.common.threads, [&] { d = fractal::chaosGame(ifs, co, &stats, progress.get()); });
+    density = std::move(d.density);
+    report.results()["bounds"] = {d.orbitLo.x, d.orbitLo.y, d.orbitHi.x, d.orbitHi.y};
+    report.results()["max_density"] = d.maxCount;
+  }
+  io::Image img;
+  img.width = w, img.height = h, img.channels = 3;
+  img.pixels = fractal::colourDensity(density, ramp);
+  io::encodeSrgb(img, io::SrgbPrecision::kFloat);
+  img.metadata = baseMetadata("fractal");
+  img.metadata.emplace_back("proc:ifs", o.file);
+  StageTimer t(&stats, "write image");
+  io::writeImage(o.out, img, io::PixelType::kUInt8);
+  t.stop();
+  report.addOutput("image", o.out,
+                   cat(w, "x", h, o.depth > 0 ? ", deterministic" : ", chaos game log density"), w, h);
+  report.finish(total.seconds());
+  return 0;
+}
+
+}  // namespace proc::cli

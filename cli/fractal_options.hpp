@@ -1,0 +1,47 @@
+// The options of `proc fractal` and its sub-verb families: escape time
+// (fractal.cpp), drawn and solid geometric fractals and IFS
+// (fractal_geometric.cpp), stochastic fractals (fractal_stochastic.cpp).
+#pragma once
+
+#include <cstdint>
+#include <string>
+
+#include "common.hpp"
+
+namespace proc::cli {
+
+struct FractalOptions {
+  std::string kind;
+  std::string center = "-0.5,0";
+  std::string radius = "1.25";
+  int iterations = 1000;
+  std::string size = "1280x720";
+  std::string out, iterationsOut;
+  std::string julia = "-0.8,0.156";
+  int power = 3;
+  std::string poly = "1,0,0,-1";
+  std::string ramp = "fire";
+  std::string colouring = "smooth";
+  int spp = 1;
+  int level = 4;
+  std::string file;
+  std::int64_t points = 2000000;
+  int burnIn = 100;
+  int depth = 0;
+  std::string seed = "1";
+  double hurst = 0.8;
+  std::string mesh, svg;
+  bool noInterior = false;
+  bool guess = false;
+  CommonOptions common;
+};
+
+/// koch … sierpinski-tetrahedron: SVG drawings, PNG rasters, meshes.
+bool isGeometricKind(const std::string& kind);
+int runGeometric(FractalOptions& o);
+/// ifs: the chaos game's log-density image, or the deterministic iteration.
+int runIfs(FractalOptions& o);
+/// plasma, clouds, coastline, flame, dla.
+int runStochastic(FractalOptions& o);
+
+}  // namespace proc::cli

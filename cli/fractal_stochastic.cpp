@@ -1,0 +1,78 @@
+// proc fractal KIND for the stochastic fractals: plasma (diamond-square
+// through a ramp), fBm clouds, coastlines (SVG), flames, diffusion-limited
+// aggregation.
+#include "fractal_options.hpp"
+#include "proc/core/error.hpp"
+#include "proc/core/format.hpp"
+#include "proc/fractal/geometric.hpp"
+#include "proc/fractal/stochastic.hpp"
+#include "proc/io/image.hpp"
+#include "proc/io/srgb.hpp"
+#include "proc/io/svg.hpp"
+#include "proc/noise/texture.hpp"
+
+namespace proc::cli {
+
+int runStochastic(FractalOptions& o) {
+  Timer total;
+  applyCommonOptions(o.common);
+  const auto wh = parseSize(o.size, "--size", 1, 16384);
+  const std::int64_t w = wh.first, h = wh.second;
+  std::vector<OutputPlan> plan;
+  if (!o.out.empty()) plan.push_back({"image", o.out});
+  if (!o.svg.empty()) plan.push_back({"svg", o.svg});
+  if (plan.empty())
+    throw Error(ErrorKind::kUsage, o.kind == "coastline" ? "nothing to write: give --svg FILE"
+                                                         : "nothing to write: give -o IMAGE");
+  checkOutputs(plan);
+  Report report("fractal", o.common);
+  report.parameters()["kind"] = o.kind;
+  Stats& stats = report.stats();
+  const std::uint64_t seed = parseSeed(o.seed);
+  const noise::Ramp ramp = noise::Ramp::fromText(o.ramp);
+  io::Image img;
+  img.width = w, img.height = h, img.channels = 3;
+  img.metadata = baseMetadata("fractal");
+  img.metadata.emplace_back("proc:fractal", o.kind);
+  if (o.kind == "coastline") {
+    const auto line = fractal::coastline(o.level, o.hurst, 0.15, seed);
+    io::SvgPath p;
+    p.points = line;
+    if (!o.svg.empty()) io::writeSvg(o.svg, {p}, {}, img.metadata);
+    report.results()["segments"] = line.size() - 1;
+    if (!o.svg.empty()) report.addOutput("svg", o.svg, cat(line.size() - 1, " segments"));
+    if (!o.out.empty()) throw Error(ErrorKind::kUsage, "a coastline is drawn as SVG: use --svg");
+    report.finish(total.seconds());
+    return 0;
+  }
+  if (o.kind == "plasma") {
+    img.pixels = fractal::plasma(w, h, o.hurst, seed, ramp, &stats);
+    io::encodeSrgb(img, io::SrgbPrecision::kFloat);
+  } else if (o.kind == "clouds") {
+    img.pixels = fractal::clouds(w, h, seed, ramp);
+    io::encodeSrgb(img, io::SrgbPrecision::kFloat);
+  } else if (o.kind == "flame") {
+    if (o.file.empty())
+      throw Error(ErrorKind::kUsage, "flame needs --file FILE.ifs (maps with var/color lines)");
+    const fractal::Flame flame = fractal::loadFlame(o.file);
+    const fractal::FlameImage f =
+        fractal::renderFlame(flame, o.points, w, h, seed, fractal::rampPalette(ramp), 2.2, &stats);
+    img.pixels.assign(f.rgb.data(), f.rgb.data() + w * h * 3);
+    io::encodeSrgb(img, io::SrgbPrecision::kFloat);
+  } else {  // dla
+    const std::int64_t side = std::min(w, h);
+    const Grid<std::uint8_t> g = fractal::diffusionLimitedAggregation(o.points, side, seed, &stats);
+    img.pixels = fractal::clusterImage(g, w, h);
+    img.colorSpace = "sRGB";
+    report.results()["mass_radius_dimension"] =
+        fractal::massRadiusDimension(g, {double(side / 2), double(side / 2)}, 4, double(side) / 8);
+  }
+  StageTimer t(&stats, "write image");
+  io::writeImage(o.out, img, io::PixelType::kUInt8);
+  t.stop();
+  report.addOutput("image", o.out, cat(w, "x", h), w, h);
+  report.finish(total.seconds());
+  return 0;
+}
+
+}  // namespace proc::cli

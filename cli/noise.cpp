@@ -3,11 +3,8 @@
 // evaluates points from stdin.
 #include <algorithm>
 #include <cmath>
-#include <iostream>
-#include <map>
-#include <sstream>
 
-#include "common.hpp"
+#include "noise_options.hpp"
 #include "proc/core/error.hpp"
 #include "proc/core/memory.hpp"
 #include "proc/core/parallel.hpp"
@@ -23,25 +20,8 @@ namespace proc::cli {
 
 namespace {
 
-struct FractalOptions {
-  FractalOptions(std::string t, int o, double f) : type(std::move(t)), octaves(o), frequency(f) {}
-  std::string type;
-  int dimensions = 3;
-  int octaves;
-  double frequency;
-  double lacunarity = 2.0;
-  std::optional<double> gain;
-  std::optional<double> hurst;
-  std::optional<std::string> seed;
-  double warp = 0;
-  double ridgeOffset = 1.0, ridgeGain = 2.0;
-  std::string distance = "euclidean";
-  std::string cellular = "f1";
-  std::string period;
-};
-
 struct NoiseOptions {
-  FractalOptions fractal{"fbm", 8, 4.0};
+  NoiseFractalOptions fractal{"fbm", 8, 4.0};
   std::string size = "1024";
   bool tileable = false;
   std::string origin = "0,0";
@@ -56,92 +36,6 @@ struct NoiseOptions {
   CommonOptions common;
 };
 
-struct SampleOptions {
-  FractalOptions fractal{"perlin", 1, 1.0};
-  CommonOptions common;
-};
-
-const char* kGainHelp =
-    "Amplitude ratio between octaves (0…1). Or give --hurst H: gain = lacunarity^-H; "
-    "gain 0.5 at lacunarity 2 is H = 1, very smooth; H = 0 keeps all octaves at full strength";
-
-void addFractalOptions(CLI::App& cmd, FractalOptions& o) {
-  const auto* g = "Noise";
-  cmd.add_option("--type", o.type, "perlin, fbm, turbulence, billow, ridged, cellular")
-      ->capture_default_str()
-      ->check(CLI::IsMember({"perlin", "fbm", "turbulence", "billow", "ridged", "cellular"}))
-      ->group(g);
-  cmd.add_option("--dimensions", o.dimensions, "Noise dimension: 2, 3 or 4 (images are z/w slices)")
-      ->capture_default_str()
-      ->group(g);
-  cmd.add_option("--octaves", o.octaves, "Octaves (1…64)")->capture_default_str()->group(g);
-  cmd.add_option("--frequency", o.frequency, "Lattice cells per unit at octave 0 (images: per texture width)")
-      ->capture_default_str()
-      ->group(g);
-  cmd.add_option("--lacunarity", o.lacunarity, "Frequency ratio between octaves (>= 1)")->capture_default_str()->group(g);
-  auto* gain = cmd.add_option("--gain", o.gain, kGainHelp)->group(g);
-  cmd.add_option("--hurst", o.hurst, "Hurst exponent H >= 0 instead of --gain (gain = lacunarity^-H)")
-      ->excludes(gain)
-      ->group(g);
-  cmd.add_option("--seed", o.seed, "Seed: a shuffled permutation (default: Perlin's reference permutation)")->group(g);
-  cmd.add_option("--warp", o.warp, "Domain-warp amplitude in input units (0 = none)")->capture_default_str()->group(g);
-  cmd.add_option("--ridge-offset", o.ridgeOffset, "Ridged multifractal offset")->capture_default_str()->group(g);
-  cmd.add_option("--ridge-gain", o.ridgeGain, "Ridged multifractal gain")->capture_default_str()->group(g);
-  cmd.add_option("--distance", o.distance, "Cellular metric: euclidean, manhattan, chebyshev")
-      ->capture_default_str()
-      ->check(CLI::IsMember({"euclidean", "manhattan", "chebyshev"}))
-      ->group(g);
-  cmd.add_option("--period", o.period,
-                 "PX,PY[,PZ[,PW]]: integer lattice periods of octave 0 (tileable noise in input space)")
-      ->group(g);
-  cmd.add_option("--cellular", o.cellular, "Cellular value: f1, f2, f2-f1")
-      ->capture_default_str()
-      ->check(CLI::IsMember({"f1", "f2", "f2-f1"}))
-      ->group(g);
-}
-
-noise::FractalParams toParams(const FractalOptions& o) {
-  noise::FractalParams p;
-  p.type = *noise::parseFractalType(o.type);
-  p.dimensions = o.dimensions;
-  p.octaves = o.octaves;
-  p.frequency = o.frequency;
-  p.lacunarity = o.lacunarity;
-  if (o.hurst) {
-    if (!(*o.hurst >= 0 && std::isfinite(*o.hurst)))
-      throw Error(ErrorKind::kUsage, cat("--hurst must be a finite number >= 0, got ", shortest(*o.hurst)));
-    p.gain = std::pow(o.lacunarity, -*o.hurst);
-  } else if (o.gain) {
-    p.gain = *o.gain;
-  }
-  if (o.seed) {
-    p.seed = parseSeed(*o.seed);
-    p.referencePermutation = false;
-  }
-  p.warp = o.warp;
-  p.ridgeOffset = o.ridgeOffset;
-  p.ridgeGain = o.ridgeGain;
-  p.cellularMetric = *noise::parseDistance(o.distance);
-  p.cellularReturn = *noise::parseCellularReturn(o.cellular);
-  if (!o.period.empty()) {
-    const auto periods = parseIntegers(o.period, "--period", std::size_t(std::count(o.period.begin(), o.period.end(), ',') + 1));
-    if (periods.size() < 2 || periods.size() > 4)
-      throw Error(ErrorKind::kUsage, "--period: expected 2 to 4 comma-separated integers");
-    if (!(p.frequency > 0)) throw Error(ErrorKind::kUsage, "--period needs a positive --frequency");
-    for (std::size_t i = 0; i < periods.size(); ++i) {
-      if (periods[i] < 1)
-        throw Error(ErrorKind::kUsage, cat("--period: periods must be >= 1 lattice cells, got ", periods[i]));
-      p.tile[i] = double(periods[i]) / p.frequency;
-    }
-  }
-  try {
-    noise::validate(p);
-  } catch (const Error& e) {
-    throw Error(ErrorKind::kUsage, e.message());
-  }
-  return p;
-}
-
 const char* kNoiseFooter = R"(The image covers [origin, origin + extent] in input units; --frequency counts
 lattice cells across it. --tileable makes it repeat exactly (values and gradients
 match across the seam): each octave's frequency is rounded to whole cells per tile.
@@ -154,15 +48,6 @@ Examples:
   proc noise --type cellular --cellular f2-f1 --frequency 16 -o cells.png
   proc noise --type ridged --hurst 0.9 --ramp terrain --size 1024 -o ridges.png
   echo "3.14 42 7" | proc noise sample)";
-
-const char* kSampleFooter = R"(Reads one point per line from stdin: "x y", "x y z" or "x y z w" (2D, 3D or 4D
-noise), and prints "value dx dy [dz [dw]]" (analytic gradient) in shortest
-round-trip form. With no options: Perlin's reference permutation, improved
-Perlin noise, one octave, frequency 1 — Perlin's reference implementation.
-
-Examples:
-  echo "3.14 42 7" | proc noise sample
-  printf "0.5 0.5\n1.5 2.5\n" | proc noise sample --type fbm --octaves 4)";
 
 io::PixelType pixelType(const std::string& path, int bits) {
   if (io::imageFormatFromPath(path) == io::ImageFormat::kExr) return io::PixelType::kFloat;
@@ -317,49 +202,6 @@ int runNoise(NoiseOptions& o) {
     }
   });
   report.finish(total.seconds());
-  return 0;
-}
-
-int runSample(SampleOptions& o) {
-  applyCommonOptions(o.common);
-  noise::FractalParams base = toParams(o.fractal);
-  std::map<int, std::unique_ptr<noise::Fractal>> byDimension;
-  std::string line, out;
-  int lineNumber = 0;
-  while (std::getline(std::cin, line)) {
-    ++lineNumber;
-    if (line.find_first_not_of(" \t\r") == std::string::npos) continue;
-    std::istringstream in(line);
-    std::vector<double> p;
-    std::string token;
-    while (in >> token) {
-      char* end = nullptr;
-      const double v = std::strtod(token.c_str(), &end);
-      if (*end != '\0' || token.empty())
-        throw Error(ErrorKind::kInput, FileLoc{"<stdin>", lineNumber, 0},
-                    cat("'", token, "' is not a number (expected x y, x y z or x y z w)"));
-      p.push_back(v);
-    }
-    if (p.size() < 2 || p.size() > 4)
-      throw Error(ErrorKind::kInput, FileLoc{"<stdin>", lineNumber, 0},
-                  cat("expected 2, 3 or 4 coordinates, got ", p.size()));
-    const int d = int(p.size());
-    auto& f = byDimension[d];
-    if (!f) {
-      noise::FractalParams params = base;
-      params.dimensions = d;
-      try {
-        f = std::make_unique<noise::Fractal>(params);
-      } catch (const Error& e) {
-        throw Error(ErrorKind::kInput, FileLoc{"<stdin>", lineNumber, 0}, e.message());
-      }
-    }
-    p.resize(4, 0.0);
-    const noise::Sample s = f->sample(p[0], p[1], p[2], p[3]);
-    out = shortest(s.value);
-    for (int i = 0; i < d; ++i) out += " " + shortest(s.gradient[i]);
-    std::cout << out << "\n";
-  }
   return 0;
 }
 

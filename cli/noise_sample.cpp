@@ -1,0 +1,65 @@
+// proc noise sample: evaluates noise at points read from stdin.
+#include <iostream>
+#include <map>
+#include <memory>
+#include <sstream>
+
+#include "noise_options.hpp"
+#include "proc/core/error.hpp"
+#include "proc/core/format.hpp"
+
+namespace proc::cli {
+
+const char* const kSampleFooter = R"(Reads one point per line from stdin: "x y", "x y z" or "x y z w" (2D, 3D or 4D
+noise), and prints "value dx dy [dz [dw]]" (analytic gradient) in shortest
+round-trip form. With no options: Perlin's reference permutation, improved
+Perlin noise, one octave, frequency 1 — Perlin's reference implementation.
+
+Examples:
+  echo "3.14 42 7" | proc noise sample
+  printf "0.5 0.5\n1.5 2.5\n" | proc noise sample --type fbm --octaves 4)";
+
+int runSample(SampleOptions& o) {
+  applyCommonOptions(o.common);
+  noise::FractalParams base = toParams(o.fractal);
+  std::map<int, std::unique_ptr<noise::Fractal>> byDimension;
+  std::string line, out;
+  int lineNumber = 0;
+  while (std::getline(std::cin, line)) {
+    ++lineNumber;
+    if (line.find_first_not_of(" \t\r") == std::string::npos) continue;
+    std::istringstream in(line);
+    std::vector<double> p;
+    std::string token;
+    while (in >> token) {
+      char* end = nullptr;
+      const double v = std::strtod(token.c_str(), &end);
+      if (*end != '\0' || token.empty())
+        throw Error(ErrorKind::kInput, FileLoc{"<stdin>", lineNumber, 0},
+                    cat("'", token, "' is not a number (expected x y, x y z or x y z w)"));
+      p.push_back(v);
+    }
+    if (p.size() < 2 || p.size() > 4)
+      throw Error(ErrorKind::kInput, FileLoc{"<stdin>", lineNumber, 0},
+                  cat("expected 2, 3 or 4 coordinates, got ", p.size()));
+    const int d = int(p.size());
+    auto& f = byDimension[d];
+    if (!f) {
+      noise::FractalParams params = base;
+      params.dimensions = d;
+      try {
+        f = std::make_unique<noise::Fractal>(params);
+      } catch (const Error& e) {
+        throw Error(ErrorKind::kInput, FileLoc{"<stdin>", lineNumber, 0}, e.message());
+      }
+    }
+    p.resize(4, 0.0);
+    const noise::Sample s = f->sample(p[0], p[1], p[2], p[3]);
+    out = shortest(s.value);
+    for (int i = 0; i < d; ++i) out += " " + shortest(s.gradient[i]);
+    std::cout << out << "\n";
+  }
+  return 0;
+}
+
+}  // namespace proc::cli

@@ -3,15 +3,14 @@
 // evaluates points from stdin.
 #include <algorithm>
 #include <cmath>
-#include <iostream>
-#include <map>
-#include <sstream>
 
-#include "common.hpp"
+#include "noise_options.hpp"
 #include "proc/core/error.hpp"
 #include "proc/core/memory.hpp"
 #include "proc/core/parallel.hpp"
+#include "proc/io/height_map.hpp"
 #include "proc/io/image.hpp"
+#include "proc/io/srgb.hpp"
 #include "proc/maps/height_maps.hpp"
 #include "proc/noise/grid_fill.hpp"
 #include "proc/noise/texture.hpp"
@@ -21,25 +20,8 @@ namespace proc::cli {
 
 namespace {
 
-struct FractalOptions {
-  FractalOptions(std::string t, int o, double f) : type(std::move(t)), octaves(o), frequency(f) {}
-  std::string type;
-  int dimensions = 3;
-  int octaves;
-  double frequency;
-  double lacunarity = 2.0;
-  std::optional<double> gain;
-  std::optional<double> hurst;
-  std::optional<std::string> seed;
-  double warp = 0;
-  double ridgeOffset = 1.0, ridgeGain = 2.0;
-  std::string distance = "euclidean";
-  std::string cellular = "f1";
-  std::string period;
-};
-
 struct NoiseOptions {
-  FractalOptions fractal{"fbm", 8, 4.0};
+  NoiseFractalOptions fractal{"fbm", 8, 4.0};
   std::string size = "1024";
   bool tileable = false;
   std::string origin = "0,0";
@@ -54,92 +36,6 @@ struct NoiseOptions {
   CommonOptions common;
 };
 
-struct SampleOptions {
-  FractalOptions fractal{"perlin", 1, 1.0};
-  CommonOptions common;
-};
-
-const char* kGainHelp =
-    "Amplitude ratio between octaves (0…1). Or give --hurst H: gain = lacunarity^-H; "
-    "gain 0.5 at lacunarity 2 is H = 1, very smooth; H = 0 keeps all octaves at full strength";
-
-void addFractalOptions(CLI::App& cmd, FractalOptions& o) {
-  const auto* g = "Noise";
-  cmd.add_option("--type", o.type, "perlin, fbm, turbulence, billow, ridged, cellular")
-      ->capture_default_str()
-      ->check(CLI::IsMember({"perlin", "fbm", "turbulence", "billow", "ridged", "cellular"}))
-      ->group(g);
-  cmd.add_option("--dimensions", o.dimensions, "Noise dimension: 2, 3 or 4 (images are z/w slices)")
-      ->capture_default_str()
-      ->group(g);
-  cmd.add_option("--octaves", o.octaves, "Octaves (1…64)")->capture_default_str()->group(g);
-  cmd.add_option("--frequency", o.frequency, "Lattice cells per unit at octave 0 (images: per texture width)")
-      ->capture_default_str()
-      ->group(g);
-  cmd.add_option("--lacunarity", o.lacunarity, "Frequency ratio between octaves (>= 1)")->capture_default_str()->group(g);
-  auto* gain = cmd.add_option("--gain", o.gain, kGainHelp)->group(g);
-  cmd.add_option("--hurst", o.hurst, "Hurst exponent H >= 0 instead of --gain (gain = lacunarity^-H)")
-      ->excludes(gain)
-      ->group(g);
-  cmd.add_option("--seed", o.seed, "Seed: a shuffled permutation (default: Perlin's reference permutation)")->group(g);
-  cmd.add_option("--warp", o.warp, "Domain-warp amplitude in input units (0 = none)")->capture_default_str()->group(g);
-  cmd.add_option("--ridge-offset", o.ridgeOffset, "Ridged multifractal offset")->capture_default_str()->group(g);
-  cmd.add_option("--ridge-gain", o.ridgeGain, "Ridged multifractal gain")->capture_default_str()->group(g);
-  cmd.add_option("--distance", o.distance, "Cellular metric: euclidean, manhattan, chebyshev")
-      ->capture_default_str()
-      ->check(CLI::IsMember({"euclidean", "manhattan", "chebyshev"}))
-      ->group(g);
-  cmd.add_option("--period", o.period,
-                 "PX,PY[,PZ[,PW]]: integer lattice periods of octave 0 (tileable noise in input space)")
-      ->group(g);
-  cmd.add_option("--cellular", o.cellular, "Cellular value: f1, f2, f2-f1")
-      ->capture_default_str()
-      ->check(CLI::IsMember({"f1", "f2", "f2-f1"}))
-      ->group(g);
-}
-
-noise::FractalParams toParams(const FractalOptions& o) {
-  noise::FractalParams p;
-  p.type = *noise::parseFractalType(o.type);
-  p.dimensions = o.dimensions;
-  p.octaves = o.octaves;
-  p.frequency = o.frequency;
-  p.lacunarity = o.lacunarity;
-  if (o.hurst) {
-    if (!(*o.hurst >= 0 && std::isfinite(*o.hurst)))
-      throw Error(ErrorKind::kUsage, cat("--hurst must be a finite number >= 0, got ", shortest(*o.hurst)));
-    p.gain = std::pow(o.lacunarity, -*o.hurst);
-  } else if (o.gain) {
-    p.gain = *o.gain;
-  }
-  if (o.seed) {
-    p.seed = parseSeed(*o.seed);
-    p.referencePermutation = false;
-  }
-  p.warp = o.warp;
-  p.ridgeOffset = o.ridgeOffset;
-  p.ridgeGain = o.ridgeGain;
-  p.cellularMetric = *noise::parseDistance(o.distance);
-  p.cellularReturn = *noise::parseCellularReturn(o.cellular);
-  if (!o.period.empty()) {
-    const auto periods = parseIntegers(o.period, "--period", std::size_t(std::count(o.period.begin(), o.period.end(), ',') + 1));
-    if (periods.size() < 2 || periods.size() > 4)
-      throw Error(ErrorKind::kUsage, "--period: expected 2 to 4 comma-separated integers");
-    if (!(p.frequency > 0)) throw Error(ErrorKind::kUsage, "--period needs a positive --frequency");
-    for (std::size_t i = 0; i < periods.size(); ++i) {
-      if (periods[i] < 1)
-        throw Error(ErrorKind::kUsage, cat("--period: periods must be >= 1 lattice cells, got ", periods[i]));
-      p.tile[i] = double(periods[i]) / p.frequency;
-    }
-  }
-  try {
-    noise::validate(p);
-  } catch (const Error& e) {
-    throw Error(ErrorKind::kUsage, e.message());
-  }
-  return p;
-}
-
 const char* kNoiseFooter = R"(The image covers [origin, origin + extent] in input units; --frequency counts
 lattice cells across it. --tileable makes it repeat exactly (values and gradients
 match across the seam): each octave's frequency is rounded to whole cells per tile.
@@ -152,15 +48,6 @@ Examples:
   proc noise --type cellular --cellular f2-f1 --frequency 16 -o cells.png
   proc noise --type ridged --hurst 0.9 --ramp terrain --size 1024 -o ridges.png
   echo "3.14 42 7" | proc noise sample)";
-
-const char* kSampleFooter = R"(Reads one point per line from stdin: "x y", "x y z" or "x y z w" (2D, 3D or 4D
-noise), and prints "value dx dy [dz [dw]]" (analytic gradient) in shortest
-round-trip form. With no options: Perlin's reference permutation, improved
-Perlin noise, one octave, frequency 1 — Perlin's reference implementation.
-
-Examples:
-  echo "3.14 42 7" | proc noise sample
-  printf "0.5 0.5\n1.5 2.5\n" | proc noise sample --type fbm --octaves 4)";
 
 io::PixelType pixelType(const std::string& path, int bits) {
   if (io::imageFormatFromPath(path) == io::ImageFormat::kExr) return io::PixelType::kFloat;
@@ -186,10 +73,7 @@ int runNoise(NoiseOptions& o) {
   }
   std::optional<noise::Ramp> ramp;
   if (!o.ramp.empty()) {
-    ramp = o.ramp.find(':') != std::string::npos ? noise::Ramp::parse(o.ramp) : noise::Ramp::named(o.ramp);
-    if (!ramp)
-      throw Error(ErrorKind::kUsage, cat("--ramp: unknown ramp '", o.ramp, "' (named: ", noise::Ramp::names(),
-                                         "; or stops like 0:#000000,1:#ffffff)"));
+    ramp = noise::Ramp::fromText(o.ramp);
   } else if (preset) {
     ramp = noise::presetRamp(*preset);
   }
@@ -266,7 +150,6 @@ int runNoise(NoiseOptions& o) {
     }
     stats.setMetric("range_min", lo);
     stats.setMetric("range_max", hi);
-    auto normalised = [&](float v) { return hi > lo ? float((double(v) - lo) / (hi - lo)) : 0.5f; };
 
     if (!o.out.empty()) {
       StageTimer timer(&stats, "write image");
@@ -275,53 +158,32 @@ int runNoise(NoiseOptions& o) {
       image.height = height;
       const bool exr = io::imageFormatFromPath(o.out) == io::ImageFormat::kExr;
       image.channels = ramp ? 3 : 1;
-      image.pixels.resize(std::size_t(samples) * std::size_t(image.channels));
-      for (std::int64_t i = 0; i < width * height; ++i) {
-        const float t = std::clamp(normalised(field.data()[i]), 0.0f, 1.0f);
-        if (ramp) {
-          const vec3 c = ramp->at(t);
-          for (int k = 0; k < 3; ++k)
-            image.pixels[std::size_t(i) * 3 + std::size_t(k)] = exr ? c[k] : noise::linearToSrgb(c[k]);
-        } else {
-          image.pixels[std::size_t(i)] = t;
-        }
-      }
+      image.pixels = noise::colourValues(field, lo, hi, ramp ? &*ramp : nullptr);
+      if (ramp && !exr) io::encodeSrgb(image, io::SrgbPrecision::kFloat);
       image.metadata = meta;
       image.metadata.emplace_back("proc:kind", ramp ? "colour" : "value");
       image.metadata.emplace_back("proc:range", cat(shortest(lo), ",", shortest(hi)));
-      if (ramp && !exr) image.colorSpace = "sRGB";
       io::writeImage(o.out, image, pixelType(o.out, o.bits), progress.get());
       report.addOutput(ramp ? "colour" : "value", o.out, ramp && !exr ? "sRGB" : "linear", width, height);
     }
     if (!o.height.empty()) {
       StageTimer timer(&stats, "write height");
-      io::Image image;
-      image.width = width, image.height = height, image.channels = 1;
       const bool floating = io::imageFormatFromPath(o.height) == io::ImageFormat::kExr;
-      image.pixels.resize(std::size_t(samples));
-      for (std::int64_t i = 0; i < width * height; ++i)
-        image.pixels[std::size_t(i)] = floating ? field.data()[i] : std::clamp(normalised(field.data()[i]), 0.0f, 1.0f);
-      image.metadata = meta;
-      image.metadata.emplace_back("proc:kind", "height");
-      if (!floating) {
-        image.metadata.emplace_back("proc:height_min", shortest(lo));
-        image.metadata.emplace_back("proc:height_max", shortest(hi));
-      }
-      io::writeImage(o.height, image, floating ? io::PixelType::kFloat : io::PixelType::kUInt16, progress.get());
+      io::Metadata m = meta;
+      m.emplace_back("proc:kind", "height");
+      io::HeightMapWriteOptions hw;
+      hw.range = std::pair(lo, hi);
+      io::writeHeightMap(o.height, field, std::move(m), hw, progress.get());
       report.addOutput("height", o.height, floating ? "float" : cat("16-bit, ", o.range, " mapped to [0,1]"), width, height);
     }
     if (!o.bump.empty()) {
       StageTimer timer(&stats, "write bump");
-      io::Image image;
-      image.width = width, image.height = height, image.channels = 1;
-      image.pixels.resize(std::size_t(samples));
-      for (std::int64_t i = 0; i < width * height; ++i)
-        image.pixels[std::size_t(i)] = std::clamp(normalised(field.data()[i]), 0.0f, 1.0f);
-      image.metadata = meta;
-      image.metadata.emplace_back("proc:kind", "bump");
-      image.metadata.emplace_back("proc:height_min", shortest(lo));
-      image.metadata.emplace_back("proc:height_max", shortest(hi));
-      io::writeImage(o.bump, image, pixelType(o.bump, 16), progress.get());
+      io::Metadata m = meta;
+      m.emplace_back("proc:kind", "bump");
+      io::HeightMapWriteOptions hw;
+      hw.range = std::pair(lo, hi);
+      hw.normaliseFloat = true;
+      io::writeHeightMap(o.bump, field, std::move(m), hw, progress.get());
       report.addOutput("bump", o.bump, "16-bit", width, height);
     }
     if (!o.normal.empty()) {
@@ -340,49 +202,6 @@ int runNoise(NoiseOptions& o) {
     }
   });
   report.finish(total.seconds());
-  return 0;
-}
-
-int runSample(SampleOptions& o) {
-  applyCommonOptions(o.common);
-  noise::FractalParams base = toParams(o.fractal);
-  std::map<int, std::unique_ptr<noise::Fractal>> byDimension;
-  std::string line, out;
-  int lineNumber = 0;
-  while (std::getline(std::cin, line)) {
-    ++lineNumber;
-    if (line.find_first_not_of(" \t\r") == std::string::npos) continue;
-    std::istringstream in(line);
-    std::vector<double> p;
-    std::string token;
-    while (in >> token) {
-      char* end = nullptr;
-      const double v = std::strtod(token.c_str(), &end);
-      if (*end != '\0' || token.empty())
-        throw Error(ErrorKind::kInput, FileLoc{"<stdin>", lineNumber, 0},
-                    cat("'", token, "' is not a number (expected x y, x y z or x y z w)"));
-      p.push_back(v);
-    }
-    if (p.size() < 2 || p.size() > 4)
-      throw Error(ErrorKind::kInput, FileLoc{"<stdin>", lineNumber, 0},
-                  cat("expected 2, 3 or 4 coordinates, got ", p.size()));
-    const int d = int(p.size());
-    auto& f = byDimension[d];
-    if (!f) {
-      noise::FractalParams params = base;
-      params.dimensions = d;
-      try {
-        f = std::make_unique<noise::Fractal>(params);
-      } catch (const Error& e) {
-        throw Error(ErrorKind::kInput, FileLoc{"<stdin>", lineNumber, 0}, e.message());
-      }
-    }
-    p.resize(4, 0.0);
-    const noise::Sample s = f->sample(p[0], p[1], p[2], p[3]);
-    out = shortest(s.value);
-    for (int i = 0; i < d; ++i) out += " " + shortest(s.gradient[i]);
-    std::cout << out << "\n";
-  }
   return 0;
 }
 

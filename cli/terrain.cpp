@@ -4,13 +4,13 @@
 #include <cmath>
 #include <optional>
 
-#include "common.hpp"
+#include "terrain_options.hpp"
 #include "proc/core/error.hpp"
 #include "proc/core/memory.hpp"
 #include "proc/core/parallel.hpp"
+#include "proc/io/height_map.hpp"
 #include "proc/io/image.hpp"
 #include "proc/io/mesh_io.hpp"
-#include "proc/io/raw.hpp"
 #include "proc/maps/height_maps.hpp"
 #include "proc/mesh/decimate.hpp"
 #include "proc/mesh/heightfield_mesh.hpp"
@@ -24,133 +24,18 @@ namespace {
 
 constexpr std::int64_t kMaxSide = (std::int64_t{1} << 30) + 1;
 
-struct TerrainOptions {
-  std::string size = "1025";
-  double roughness = 0.8;
-  double amplitude = 100.0;
-  double cellSize = 1.0;
-  std::string seed = "0";
-  std::string method = "diamond-square";
-  std::string corners;
-  bool wrap = false;
-  std::string window;
-  std::string height, normal, bump, slope, curvature, mesh;
-  std::string convention = "opengl";
-  std::optional<double> decimate;
-  std::string heightRange;
-  double heightScale = 1.0;
-  int bits = 16;
-  bool rawFlip = false;
-  bool analyze = false;
-  CommonOptions common;
-};
-
-const char* kFooter = R"(Roughness: --roughness is the Hurst exponent H in [0, 1], and HIGHER H IS SMOOTHER:
-  H = 1 rolling hills, H = 0.5 Brownian relief, H near 0 rough and noisy.
-  Displacements follow the fBm law sigma(d) = amplitude * (d / L)^H.
-
-The world: samples are addressed by integer world coordinates. --size sets the
-coarse lattice (the covering 2^n + 1; other sizes are generated on it and cropped);
---window X0,Y0,W,H cuts any part of that unbounded world, bit-identical to the same
-crop of a larger run. Output formats follow the extension: .png (16-bit), .exr
-(float), .tif, .r16/.raw (16-bit little-endian + JSON sidecar); meshes .obj .ply
-.stl .off .glb. Integer height maps are normalised to the height range (stored in
-the metadata as proc:height_min / proc:height_max); EXR keeps world heights.
-
-Examples:
-  proc terrain --size 1025 --roughness 0.8 --seed 7 --height out/h.png --normal out/n.png
-  proc terrain --size 1025 --seed 7 --mesh out/t.obj --decimate 0.5
-  proc terrain --size 1024 --wrap --method square-square -o tile.exr
-  proc terrain --size 4097 --window 1000000,0,512,512 -o far.png --json)";
-
-void addOptions(CLI::App& cmd, TerrainOptions& o) {
-  const auto* g = "Terrain";
-  cmd.add_option("--size", o.size, "Lattice size N or WxH (any size; 2^n+1 avoids cropping)")
-      ->capture_default_str()->group(g);
-  cmd.add_option("--roughness,--hurst", o.roughness, "Hurst exponent H in [0,1]; HIGHER IS SMOOTHER")
-      ->capture_default_str()->group(g);
-  cmd.add_option("--amplitude", o.amplitude, "Std. deviation of the coarse lattice heights (world units)")
-      ->capture_default_str()->group(g);
-  cmd.add_option("--cell-size", o.cellSize, "Distance between samples (world units, metres)")
-      ->capture_default_str()->group(g);
-  cmd.add_option("--seed", o.seed, "Unsigned 64-bit seed")->capture_default_str()->group(g);
-  cmd.add_option("--method", o.method,
-                 "diamond-square (classic; creases along early subdivision lines) or "
-                 "square-square (Miller 1986, crease-free)")
-      ->capture_default_str()
-      ->check(CLI::IsMember({"diamond-square", "ds", "square-square", "ss"}))
-      ->group(g);
-  cmd.add_option("--corners", o.corners, "A,B,C,D: heights at world (0,0), (L,0), (0,L), (L,L) (diamond-square)")
-      ->group(g);
-  cmd.add_flag("--wrap", o.wrap, "Periodic world: the terrain tiles (size 2^n or 2^n+1)")->group(g);
-  cmd.add_option("--window", o.window, "X0,Y0,W,H: produce only this window of the world")->group(g);
-
-  const auto* out = "Outputs";
-  cmd.add_option("-o,--height", o.height, "Height map")->group(out);
-  cmd.add_option("--normal", o.normal, "Tangent-space normal map, encoded (n+1)/2, linear")->group(out);
-  cmd.add_option("--normal-convention", o.convention, "opengl (green up, Y+) or directx (Y-)")
-      ->capture_default_str()
-      ->check(CLI::IsMember({"opengl", "directx"}))
-      ->group(out);
-  cmd.add_option("--bump", o.bump, "Bump map: height normalised to [0,1]")->group(out);
-  cmd.add_option("--slope", o.slope, "Slope map in degrees (EXR/TIFF float: degrees; PNG: degrees/90)")
-      ->group(out);
-  cmd.add_option("--curvature", o.curvature, "Mean curvature map in 1/world units (EXR/TIFF float)")
-      ->group(out);
-  cmd.add_option("--mesh", o.mesh, "Triangle mesh (Y up, metres)")->group(out);
-  cmd.add_option("--decimate", o.decimate,
-                 "Decimate the mesh to this vertical tolerance (world units); boundary kept")
-      ->group(out);
-  cmd.add_option("--height-range", o.heightRange,
-                 "LO,HI: fixed range for integer height/bump maps (default: the terrain's min,max)")
-      ->group(out);
-  cmd.add_option("--height-scale", o.heightScale, "Vertical scale applied to maps and mesh")
-      ->capture_default_str()->group(out);
-  cmd.add_option("--bits", o.bits, "Bits per channel of PNG/TIFF outputs: 8, 16, or 32 (float, TIFF only)")
-      ->capture_default_str()
-      ->check(CLI::IsMember({8, 16, 32}))
-      ->group(out);
-  cmd.add_flag("--raw-flip", o.rawFlip, "Write RAW rows bottom-up (Unity's orientation)")->group(out);
-  cmd.add_flag("--analyze", o.analyze,
-               "Measure the result: Hurst exponent (structure function, spectrum), crease score")
-      ->group(out);
-  addCommonOptions(cmd, o.common);
-}
-
 io::PixelType integerType(int bits) {
   return bits == 8 ? io::PixelType::kUInt8 : bits == 32 ? io::PixelType::kFloat : io::PixelType::kUInt16;
 }
 
-// Writes a one-channel grid; integer formats get it normalised over [lo, hi].
-std::string writeScalarMap(const std::string& path, const Grid<float>& grid, io::Metadata metadata,
-                           int bits, bool rawFlip, std::optional<std::pair<float, float>> range,
-                           ProgressSink* progress) {
-  const auto format = *io::imageFormatFromPath(path);
-  io::Image image;
-  image.width = grid.width();
-  image.height = grid.height();
-  image.channels = 1;
-  const bool floating = format == io::ImageFormat::kExr || (format == io::ImageFormat::kTiff && bits == 32);
-  std::string detail;
-  if (floating || !range) {
-    image.pixels.assign(grid.data(), grid.data() + grid.size());
-    detail = floating ? cat("float ", io::imageFormatName(format)) : "";
-  } else {
-    const Grid<float> n = maps::normalizeHeight(grid, range->first, range->second);
-    image.pixels.assign(n.data(), n.data() + n.size());
-    metadata.emplace_back("proc:height_min", shortest(range->first));
-    metadata.emplace_back("proc:height_max", shortest(range->second));
-  }
-  image.metadata = std::move(metadata);
-  if (format == io::ImageFormat::kRaw16) {
-    io::RawOptions raw;
-    raw.flipVertical = rawFlip;
-    io::writeRaw16(path, image, raw);
-    return "16-bit RAW";
-  }
-  const io::PixelType type = floating ? io::PixelType::kFloat : integerType(bits);
-  io::writeImage(path, image, type, progress);
-  return detail.empty() ? cat(bits, "-bit ", io::imageFormatName(format)) : detail;
+io::HeightMapWriteOptions mapOptions(const TerrainOptions& o, std::optional<std::pair<float, float>> range,
+                                     bool normaliseFloat = false) {
+  io::HeightMapWriteOptions w;
+  w.bits = o.bits;
+  w.rawFlip = o.rawFlip;
+  if (range) w.range = std::pair<double, double>(range->first, range->second);
+  w.normaliseFloat = normaliseFloat;
+  return w;
 }
 
 int run(TerrainOptions& o) {
@@ -283,18 +168,16 @@ int run(TerrainOptions& o) {
       StageTimer t(&stats, "write height");
       auto m = meta;
       m.emplace_back("proc:kind", "height");
-      report.addOutput("height", o.height, writeScalarMap(o.height, height, m, o.bits, o.rawFlip, range, progress.get()),
+      report.addOutput("height", o.height, io::writeHeightMap(o.height, height, m, mapOptions(o, range), progress.get()),
                        height.width(), height.height());
     }
     if (!o.bump.empty()) {
       StageTimer t(&stats, "write bump");
       auto m = meta;
       m.emplace_back("proc:kind", "bump");
-      const Grid<float> bump = maps::normalizeHeight(height, range.first, range.second);
-      m.emplace_back("proc:height_min", shortest(range.first));
-      m.emplace_back("proc:height_max", shortest(range.second));
-      report.addOutput("bump", o.bump, writeScalarMap(o.bump, bump, m, o.bits, o.rawFlip, std::nullopt, progress.get()),
-                       bump.width(), bump.height());
+      report.addOutput("bump", o.bump,
+                       io::writeHeightMap(o.bump, height, m, mapOptions(o, range, true), progress.get()),
+                       height.width(), height.height());
     }
     if (!o.normal.empty()) {
       StageTimer t(&stats, "normal map");
@@ -327,9 +210,9 @@ int run(TerrainOptions& o) {
       const bool floating = slopeFormat == io::ImageFormat::kExr || (slopeFormat == io::ImageFormat::kTiff && o.bits == 32);
       m.emplace_back("proc:unit", floating ? "degrees" : "degrees/90");
       report.addOutput("slope", o.slope,
-                       writeScalarMap(o.slope, slope, m, o.bits, o.rawFlip,
-                                      floating ? std::nullopt : std::optional(std::pair(0.0f, 90.0f)),
-                                      progress.get()),
+                       io::writeHeightMap(o.slope, slope, m,
+                                          mapOptions(o, floating ? std::nullopt : std::optional(std::pair(0.0f, 90.0f))),
+                                          progress.get()),
                        slope.width(), slope.height());
     }
     if (!o.curvature.empty()) {
@@ -341,9 +224,9 @@ int run(TerrainOptions& o) {
       m.emplace_back("proc:kind", "curvature");
       m.emplace_back("proc:unit", "1/world units");
       report.addOutput("curvature", o.curvature,
-                       writeScalarMap(o.curvature, curvature, m, o.bits, o.rawFlip,
-                                      std::pair(-std::max(bound, 1e-30f), std::max(bound, 1e-30f)),
-                                      progress.get()),
+                       io::writeHeightMap(o.curvature, curvature, m,
+                                          mapOptions(o, std::pair(-std::max(bound, 1e-30f), std::max(bound, 1e-30f))),
+                                          progress.get()),
                        curvature.width(), curvature.height());
     }
     if (!o.mesh.empty()) {
@@ -390,8 +273,8 @@ int run(TerrainOptions& o) {
 Verb registerTerrain(CLI::App& app) {
   auto options = std::make_shared<TerrainOptions>();
   CLI::App* cmd = app.add_subcommand("terrain", "Fractal terrain: height, normal, bump maps and meshes");
-  addOptions(*cmd, *options);
-  cmd->footer(kFooter);
+  addTerrainOptions(*cmd, *options);
+  cmd->footer(kTerrainFooter);
   return {cmd, [options] { return run(*options); }};
 }
 

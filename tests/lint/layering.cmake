@@ -6,6 +6,7 @@
 #    PROC_MODULE_USES_m (the table in libproc/CMakeLists.txt, from DESIGN.md);
 #  - a private #include "…" that is not a file of the same module folder;
 #  - a folder under libproc/src or libproc/include/proc that is no module;
+#  - TBB or Embree included by cli/ (the CLI parses, calls and reports).
 # The build enforces the public arrows too (per-module include scopes); this
 # check also covers private headers and gives one message per violation.
 cmake_minimum_required(VERSION 3.25)
@@ -39,6 +40,10 @@ function(scan_file file module allowed)
                        "${module}'s own folder\n")
         endif()
       endif()
+    endif()
+    if(module STREQUAL "cli" AND line MATCHES "^[ \t]*#[ \t]*include[ \t]*<(tbb|embree[0-9]*)/")
+      string(APPEND problems "${file}:${n}: cli/ includes ${CMAKE_MATCH_1}: parallel loops and rays "
+                   "belong in the library\n")
     endif()
   endforeach()
   set(problems "${problems}" PARENT_SCOPE)

@@ -11,7 +11,7 @@
 #include "proc/core/color.hpp"
 #include "proc/core/error.hpp"
 #include "proc/core/format.hpp"
-#include "proc/io/image.hpp"
+#include "proc/io/height_map.hpp"
 #include "proc/io/mesh_io.hpp"
 #include "proc/lsystem/derivation.hpp"
 #include "proc/lsystem/grammar.hpp"
@@ -122,19 +122,9 @@ void buildScene(const SceneDesc& s, render::Scene& out, Stats* stats, ProgressSi
       switch (o.type) {
         case ObjectType::kMesh: addMesh(io::readMesh(o.path)); break;
         case ObjectType::kHeightmap: {
-          io::Image img = io::readImage(o.path);
-          Grid<float> g(img.width, img.height, o.cell);
           // Integer height maps written by `proc terrain` carry their world
-          // range; map the stored 0 … 1 back onto it.
-          double lo = 0.0, range = 1.0;
-          const std::string hmin = img.get("proc:height_min"), hmax = img.get("proc:height_max");
-          const bool integer = img.storedType == io::PixelType::kUInt8 || img.storedType == io::PixelType::kUInt16;
-          if (integer && !hmin.empty() && !hmax.empty()) {
-            lo = std::stod(hmin);
-            range = std::stod(hmax) - lo;
-          }
-          for (std::int64_t i = 0; i < g.size(); ++i)
-            g.data()[i] = float(lo + range * double(img.pixels[std::size_t(i) * std::size_t(img.channels)]));
+          // range: io maps the stored 0 … 1 back onto it.
+          Grid<float> g = io::readHeightMap(o.path, o.cell).heights;
           addGrid(std::move(g), o.heightScale);
           break;
         }

@@ -6,6 +6,7 @@
 
 #include "proc/core/error.hpp"
 #include "proc/core/format.hpp"
+#include "proc/io/height_map.hpp"
 #include "proc/io/image.hpp"
 #include "proc/io/mesh_io.hpp"
 
@@ -28,9 +29,7 @@ SceneDesc sceneForFile(const std::string& path) {
   } else if (io::imageFormatFromPath(path)) {
     o.type = ObjectType::kHeightmap;
     o.as = "grid";
-    const io::Image img = io::readImage(path);
-    const std::string cell = img.get("proc:cell_size");
-    if (!cell.empty()) o.cell = std::stod(cell);
+    if (const auto cell = io::readHeightMap(path).cellSize) o.cell = *cell;
   } else {
     throwInput(path, ": cannot preview this file: expected a mesh (", io::meshExtensions(), "), a height map (",
                io::imageExtensions(), ") or a grammar (.lsys)");

@@ -12,7 +12,7 @@
 #include "proc/core/stats.hpp"
 #include "proc/mesh/decimate.hpp"
 #include "proc/mesh/heightfield_mesh.hpp"
-#include "proc/terrain/fractal_terrain.hpp"
+#include "proc/terrain/diamond_square.hpp"
 
 int main(int argc, char** argv) {
   const std::int64_t size = argc > 1 ? std::atoll(argv[1]) : 1025;

@@ -7,7 +7,7 @@
 
 #include <tbb/task_arena.h>
 
-#include "proc/fractal/escape.hpp"
+#include "proc/fractal/escape_time.hpp"
 
 namespace {
 
@@ -45,7 +45,11 @@ BENCHMARK_CAPTURE(run, scalar_1thread, false, 1, false, false)->Unit(benchmark::
 BENCHMARK_CAPTURE(run, simd_1thread, true, 1, false, false)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK_CAPTURE(run, scalar_2threads, false, 2, false, false)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK_CAPTURE(run, simd_2threads, true, 2, false, false)->Unit(benchmark::kMillisecond)->UseRealTime();
-BENCHMARK_CAPTURE(run, simd_checks_2threads, true, 2, true, false)->Unit(benchmark::kMillisecond)->UseRealTime();
-BENCHMARK_CAPTURE(run, guess_checks_2threads, true, 2, true, true)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK_CAPTURE(run, simd_checks_2threads, true, 2, true, false)
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
+BENCHMARK_CAPTURE(run, guess_checks_2threads, true, 2, true, true)
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
 
 BENCHMARK_MAIN();

@@ -10,7 +10,7 @@
 #include <chrono>
 #include <cstdio>
 
-#include "proc/fractal/escape.hpp"
+#include "proc/fractal/escape_time.hpp"
 
 using namespace proc::fractal;
 
@@ -36,27 +36,35 @@ Run count(std::int64_t side, int iterations) {
 }  // namespace
 
 int main() {
-  std::printf("## Area by pixel counting (reference 1.50659)\n\n| pixels | iterations | area | error | time (s) |\n|---:|---:|---:|---:|---:|\n");
+  std::printf(
+      "## Area by pixel counting (reference 1.50659)\n\n| pixels | iterations | area | error | time (s) "
+      "|\n|---:|---:|---:|---:|---:|\n");
   for (std::int64_t side : {512, 1024, 2048, 4096})
     for (int it : {1000, 10000, 100000}) {
       if (side == 4096 && it == 100000) continue;
       const Run r = count(side, it);
       const double area = double(r.inside) * 9.0 / double(side * side);
-      std::printf("| %lld² | %d | %.5f | %+.5f | %.2f |\n", (long long)side, it, area, area - 1.50659, r.seconds);
+      std::printf("| %lld² | %d | %.5f | %+.5f | %.2f |\n", (long long)side, it, area, area - 1.50659,
+                  r.seconds);
     }
-  std::printf("\n## Iteration cap against misclassified pixels (1024², against a cap of 1,000,000)\n\n"
-              "| cap | misclassified (inside at the cap, outside later) | share of pixels | time (s) |\n|---:|---:|---:|---:|\n");
+  std::printf(
+      "\n## Iteration cap against misclassified pixels (1024², against a cap of 1,000,000)\n\n"
+      "| cap | misclassified (inside at the cap, outside later) | share of pixels | time (s) "
+      "|\n|---:|---:|---:|---:|\n");
   const Run truth = count(1024, 1000000);
   for (int it : {100, 300, 1000, 3000, 10000, 100000}) {
     const Run r = count(1024, it);
     std::int64_t wrong = 0;
-    for (std::int64_t i = 0; i < r.image.count.size(); ++i) wrong += (r.image.count.data()[i] < 0) != (truth.image.count.data()[i] < 0);
-    std::printf("| %d | %lld | %.4f%% | %.3f |\n", it, (long long)wrong, 100.0 * double(wrong) / double(1024 * 1024), r.seconds);
+    for (std::int64_t i = 0; i < r.image.count.size(); ++i)
+      wrong += (r.image.count.data()[i] < 0) != (truth.image.count.data()[i] < 0);
+    std::printf("| %d | %lld | %.4f%% | %.3f |\n", it, (long long)wrong,
+                100.0 * double(wrong) / double(1024 * 1024), r.seconds);
   }
   std::printf("| 1000000 | (reference) | | %.3f |\n", truth.seconds);
 
-  std::printf("\n## Solid guessing against the exact render (1920x1080, 1000 iterations)\n\n"
-              "| view | exact (SIMD) s | guessing s | guessed | pixels that differ |\n|---|---:|---:|---:|---:|\n");
+  std::printf(
+      "\n## Solid guessing against the exact render (1920x1080, 1000 iterations)\n\n"
+      "| view | exact (SIMD) s | guessing s | guessed | pixels that differ |\n|---|---:|---:|---:|---:|\n");
   struct Case {
     const char* name;
     double cx, cy, r;
@@ -77,8 +85,9 @@ int main() {
     const double tg = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     std::int64_t differ = 0;
     for (std::int64_t i = 0; i < g.count.size(); ++i) differ += g.count.data()[i] != exact.count.data()[i];
-    std::printf("| %s | %.3f | %.3f | %lld (%.1f%%) | %lld (%.3f%%) |\n", c.name, te, tg, (long long)g.guessed,
-                100.0 * double(g.guessed) / (1920.0 * 1080), (long long)differ, 100.0 * double(differ) / (1920.0 * 1080));
+    std::printf("| %s | %.3f | %.3f | %lld (%.1f%%) | %lld (%.3f%%) |\n", c.name, te, tg,
+                (long long)g.guessed, 100.0 * double(g.guessed) / (1920.0 * 1080), (long long)differ,
+                100.0 * double(differ) / (1920.0 * 1080));
   }
   return 0;
 }

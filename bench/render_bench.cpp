@@ -27,7 +27,7 @@
 
 #include "proc/mesh/heightfield_mesh.hpp"
 #include "proc/render/renderer.hpp"
-#include "proc/terrain/fractal_terrain.hpp"
+#include "proc/terrain/diamond_square.hpp"
 
 namespace {
 
@@ -115,8 +115,10 @@ Bare* bareScene(bool grid) {
   rtcSetSceneBuildQuality(b->scene, RTC_BUILD_QUALITY_MEDIUM);
   rtcSetSceneFlags(b->scene, RTC_SCENE_FLAG_ROBUST);
   // Centred like the renderer's geometry, so both cast the same rays.
-  const dvec3 centre(512, 0.5 * (double(*std::min_element(g.data(), g.data() + g.size())) +
-                                  double(*std::max_element(g.data(), g.data() + g.size()))), 512);
+  const dvec3 centre(512,
+                     0.5 * (double(*std::min_element(g.data(), g.data() + g.size())) +
+                            double(*std::max_element(g.data(), g.data() + g.size()))),
+                     512);
   b->pos.resize(std::size_t(W * H) + 1);
   for (std::int64_t y = 0; y < H; ++y)
     for (std::int64_t x = 0; x < W; ++x)
@@ -124,8 +126,8 @@ Bare* bareScene(bool grid) {
   RTCGeometry geom;
   if (grid) {
     geom = rtcNewGeometry(b->device, RTC_GEOMETRY_TYPE_GRID);
-    rtcSetSharedGeometryBuffer(geom, RTC_BUFFER_TYPE_VERTEX, 0, RTC_FORMAT_FLOAT3, b->pos.data(), 0, sizeof(vec3),
-                               std::size_t(W * H));
+    rtcSetSharedGeometryBuffer(geom, RTC_BUFFER_TYPE_VERTEX, 0, RTC_FORMAT_FLOAT3, b->pos.data(), 0,
+                               sizeof(vec3), std::size_t(W * H));
     auto* grids = static_cast<RTCGrid*>(
         rtcSetNewGeometryBuffer(geom, RTC_BUFFER_TYPE_GRID, 0, RTC_FORMAT_GRID, sizeof(RTCGrid), 1));
     grids[0] = {0u, std::uint32_t(W), static_cast<unsigned short>(W), static_cast<unsigned short>(H)};
@@ -137,8 +139,8 @@ Bare* bareScene(bool grid) {
       }
     b->idx.insert(b->idx.end(), {0, 0, 0});
     geom = rtcNewGeometry(b->device, RTC_GEOMETRY_TYPE_TRIANGLE);
-    rtcSetSharedGeometryBuffer(geom, RTC_BUFFER_TYPE_VERTEX, 0, RTC_FORMAT_FLOAT3, b->pos.data(), 0, sizeof(vec3),
-                               std::size_t(W * H));
+    rtcSetSharedGeometryBuffer(geom, RTC_BUFFER_TYPE_VERTEX, 0, RTC_FORMAT_FLOAT3, b->pos.data(), 0,
+                               sizeof(vec3), std::size_t(W * H));
     rtcSetSharedGeometryBuffer(geom, RTC_BUFFER_TYPE_INDEX, 0, RTC_FORMAT_UINT3, b->idx.data(), 0, 12,
                                b->idx.size() / 3 - 1);
   }
@@ -154,7 +156,8 @@ void bareLoop(benchmark::State& state, bool grid) {
   Bare*& b = scenes[grid ? 1 : 0];
   if (!b) b = bareScene(grid);
   const render::Camera c = camera();
-  const dvec3 w = glm::normalize(c.position - c.lookAt), u = glm::normalize(glm::cross(c.up, w)), v = glm::cross(w, u);
+  const dvec3 w = glm::normalize(c.position - c.lookAt), u = glm::normalize(glm::cross(c.up, w)),
+              v = glm::cross(w, u);
   // Same centring as bareScene (x, z = 512; y = mid height).
   const Grid<float>& g = terrainGrid();
   const double midY = 0.5 * (double(*std::min_element(g.data(), g.data() + g.size())) +
@@ -171,7 +174,8 @@ void bareLoop(benchmark::State& state, bool grid) {
       std::int64_t n = 0;
       for (int y = r.begin(); y < r.end(); ++y)
         for (int x = 0; x < kW; ++x) {
-          const float px = (2.0f * (float(x) + 0.5f) / kW - 1.0f) * halfW, py = (1.0f - 2.0f * (float(y) + 0.5f) / kH) * halfH;
+          const float px = (2.0f * (float(x) + 0.5f) / kW - 1.0f) * halfW,
+                      py = (1.0f - 2.0f * (float(y) + 0.5f) / kH) * halfH;
           const vec3 d = glm::normalize(px * vec3(u) + py * vec3(v) - vec3(w));
           RTCRayHit rh;
           rh.ray.org_x = org.x, rh.ray.org_y = org.y, rh.ray.org_z = org.z;

@@ -14,7 +14,7 @@
 #include <tbb/parallel_for.h>
 #include <tbb/task_arena.h>
 
-#include "proc/terrain/fractal_terrain.hpp"
+#include "proc/terrain/diamond_square.hpp"
 
 namespace {
 
@@ -33,7 +33,7 @@ void terrain(benchmark::State& state, proc::terrain::Method method) {
   p.latticeLog2 = proc::terrain::coveringLatticeLog2(size, false);
   p.seed = 7;
   Grid<float> out(size, size, 0.0f, 1.0);  // touched once, reused
-  proc::terrain::Workspace workspace;       // level buffers, reused likewise
+  proc::terrain::Workspace workspace;      // level buffers, reused likewise
   for (auto _ : state) {
     arena.execute([&] { proc::terrain::generateInto(p, {0, 0, size, size}, out.view(), &workspace); });
     benchmark::DoNotOptimize(out.data());

@@ -10,7 +10,7 @@
 #include "proc/core/format.hpp"
 #include "proc/core/parallel.hpp"
 #include "proc/fractal/colouring.hpp"
-#include "proc/fractal/escape.hpp"
+#include "proc/fractal/escape_time.hpp"
 #include "proc/io/image.hpp"
 #include "proc/noise/texture.hpp"
 #include "verbs.hpp"
@@ -28,19 +28,22 @@ std::pair<std::string, std::string> splitComplex(const std::string& text, const 
 
 int run(FractalOptions& o) {
   if (o.kind == "ifs") return runIfs(o);
-  if (o.kind == "plasma" || o.kind == "clouds" || o.kind == "coastline" || o.kind == "flame" || o.kind == "dla")
+  if (o.kind == "plasma" || o.kind == "clouds" || o.kind == "coastline" || o.kind == "flame" ||
+      o.kind == "dla")
     return runStochastic(o);
   if (isGeometricKind(o.kind)) return runGeometric(o);
   Timer total;
   applyCommonOptions(o.common);
   const auto formula = fractal::parseFormula(o.kind);
   if (!formula)
-    throw Error(ErrorKind::kUsage, cat("unknown fractal '", o.kind,
-                                       "' (mandelbrot, julia, multibrot, burning-ship, newton, koch, snowflake, dragon, "
-                                       "levy, sierpinski, carpet, cantor, menger, sierpinski-tetrahedron)"));
+    throw Error(ErrorKind::kUsage,
+                cat("unknown fractal '", o.kind,
+                    "' (mandelbrot, julia, multibrot, burning-ship, newton, koch, snowflake, dragon, "
+                    "levy, sierpinski, carpet, cantor, menger, sierpinski-tetrahedron)"));
   const auto wh = parseSize(o.size, "--size", 1, 65536);
-    const std::int64_t w = wh.first, h = wh.second;
-  if (o.spp < 1 || o.spp > 16) throw Error(ErrorKind::kUsage, cat("--spp ", o.spp, ": use 1 … 16 (n×n samples per pixel)"));
+  const std::int64_t w = wh.first, h = wh.second;
+  if (o.spp < 1 || o.spp > 16)
+    throw Error(ErrorKind::kUsage, cat("--spp ", o.spp, ": use 1 … 16 (n×n samples per pixel)"));
   if (!fractal::parseColouring(o.colouring))
     throw Error(ErrorKind::kUsage, cat("--colouring ", o.colouring, ": use smooth, histogram or distance"));
   fractal::EscapeParams p;
@@ -55,17 +58,20 @@ int run(FractalOptions& o) {
   }
   p.power = o.power;
   if (p.formula == fractal::Formula::kNewton) {
-    p.polynomial = parseNumbers(o.poly, "--poly", std::size_t(std::count(o.poly.begin(), o.poly.end(), ',') + 1));
+    p.polynomial =
+        parseNumbers(o.poly, "--poly", std::size_t(std::count(o.poly.begin(), o.poly.end(), ',') + 1));
   }
   const noise::Ramp ramp = noise::Ramp::fromText(o.ramp);
   std::vector<OutputPlan> plan;
   if (!o.out.empty()) plan.push_back({"image", o.out});
   if (!o.iterationsOut.empty()) {
     if (io::imageFormatFromPath(o.iterationsOut) != io::ImageFormat::kExr)
-      throw Error(ErrorKind::kUsage, cat(o.iterationsOut, ": --iterations-out writes float counts: use .exr"));
+      throw Error(ErrorKind::kUsage,
+                  cat(o.iterationsOut, ": --iterations-out writes float counts: use .exr"));
     plan.push_back({"iterations", o.iterationsOut});
   }
-  if (plan.empty()) throw Error(ErrorKind::kUsage, "nothing to write: give -o IMAGE and/or --iterations-out FILE.exr");
+  if (plan.empty())
+    throw Error(ErrorKind::kUsage, "nothing to write: give -o IMAGE and/or --iterations-out FILE.exr");
   checkOutputs(plan);
   const auto [re, im] = splitComplex(o.center, "--center");
   fractal::ViewText text{re, im, o.radius};
@@ -83,7 +89,8 @@ int run(FractalOptions& o) {
   fractal::EscapeImage counts, samples;
   withThreads(o.common.threads, [&] {
     // The raw counts: one sample at each pixel centre.
-    if (!o.iterationsOut.empty() || o.spp == 1) counts = fractal::renderEscape(view, p, &stats, progress.get());
+    if (!o.iterationsOut.empty() || o.spp == 1)
+      counts = fractal::renderEscape(view, p, &stats, progress.get());
     if (!o.out.empty() && o.spp > 1) {
       fractal::View fine = view;
       fine.width = w * o.spp, fine.height = h * o.spp;
@@ -104,8 +111,9 @@ int run(FractalOptions& o) {
     img.width = w, img.height = h, img.channels = 3, img.colorSpace = "sRGB";
     img.metadata = meta;
     const int n = o.spp;
-    withThreads(o.common.threads,
-                [&] { img.bytes = fractal::colourEscape(src, n, ramp, *fractal::parseColouring(o.colouring), o.iterations); });
+    withThreads(o.common.threads, [&] {
+      img.bytes = fractal::colourEscape(src, n, ramp, *fractal::parseColouring(o.colouring), o.iterations);
+    });
     t.stop();
     StageTimer tw(&stats, "write image");
     io::writeImage(o.out, img, io::PixelType::kUInt8);
@@ -134,11 +142,13 @@ int run(FractalOptions& o) {
 
 Verb registerFractal(CLI::App& app) {
   auto o = std::make_shared<FractalOptions>();
-  CLI::App* cmd = app.add_subcommand("fractal", "Escape-time fractals: Mandelbrot, Julia, Multibrot, Burning Ship, Newton");
-  cmd->add_option("kind", o->kind,
-                  "Escape time: mandelbrot, julia, multibrot, burning-ship, newton. Drawn: koch, snowflake, dragon, "
-                  "levy, sierpinski, carpet, cantor. Solid: menger, sierpinski-tetrahedron. ifs, flame (with --file). "
-                  "Stochastic: plasma, clouds, coastline, dla")
+  CLI::App* cmd = app.add_subcommand(
+      "fractal", "Escape-time fractals: Mandelbrot, Julia, Multibrot, Burning Ship, Newton");
+  cmd->add_option(
+         "kind", o->kind,
+         "Escape time: mandelbrot, julia, multibrot, burning-ship, newton. Drawn: koch, snowflake, dragon, "
+         "levy, sierpinski, carpet, cantor. Solid: menger, sierpinski-tetrahedron. ifs, flame (with --file). "
+         "Stochastic: plasma, clouds, coastline, dla")
       ->required();
   cmd->add_option("--level", o->level, "Construction level of a geometric fractal")->capture_default_str();
   cmd->add_option("--svg", o->svg, "Drawing of a geometric fractal (SVG)");
@@ -147,36 +157,46 @@ Verb registerFractal(CLI::App& app) {
   cmd->add_option("--points", o->points, "ifs: chaos-game points")->capture_default_str();
   cmd->add_option("--burn-in", o->burnIn, "ifs: orbit points dropped before plotting")->capture_default_str();
   cmd->add_option("--depth", o->depth, "ifs: deterministic iteration of a seed point to this depth instead");
-  cmd->add_option("--seed", o->seed, "Seed of the random fractals (ifs, flame, plasma, clouds, coastline, dla)")
+  cmd->add_option("--seed", o->seed,
+                  "Seed of the random fractals (ifs, flame, plasma, clouds, coastline, dla)")
       ->capture_default_str();
-  cmd->add_option("--hurst", o->hurst, "plasma, coastline: the Hurst exponent H (higher is smoother)")->capture_default_str();
-  cmd->add_option("--center", o->center, "RE,IM: the view's centre, decimals of any length")->capture_default_str();
-  cmd->add_option("--radius", o->radius, "Half the view's height in the complex plane (any exponent)")->capture_default_str();
+  cmd->add_option("--hurst", o->hurst, "plasma, coastline: the Hurst exponent H (higher is smoother)")
+      ->capture_default_str();
+  cmd->add_option("--center", o->center, "RE,IM: the view's centre, decimals of any length")
+      ->capture_default_str();
+  cmd->add_option("--radius", o->radius, "Half the view's height in the complex plane (any exponent)")
+      ->capture_default_str();
   cmd->add_option("--iterations", o->iterations, "Maximum iterations")->capture_default_str();
   cmd->add_option("--size", o->size, "Image size WxH")->capture_default_str();
   cmd->add_option("-o,--out", o->out, "Colour image (PNG sRGB 8-bit)");
-  cmd->add_option("--iterations-out", o->iterationsOut,
-                  "Raw escape count of every pixel centre as a float EXR (first n with |z_n| > 2, z_0 = 0; -1 inside)");
+  cmd->add_option(
+      "--iterations-out", o->iterationsOut,
+      "Raw escape count of every pixel centre as a float EXR (first n with |z_n| > 2, z_0 = 0; -1 inside)");
   cmd->add_option("--julia", o->julia, "RE,IM: the Julia set's constant c")->capture_default_str();
   cmd->add_option("--power", o->power, "Multibrot exponent d in z^d + c")->capture_default_str();
-  cmd->add_option("--poly", o->poly, "Newton: polynomial coefficients, highest power first")->capture_default_str();
-  cmd->add_option("--ramp", o->ramp, "Colour ramp: a name or stops 0:#000000,1:#ffffff")->capture_default_str();
+  cmd->add_option("--poly", o->poly, "Newton: polynomial coefficients, highest power first")
+      ->capture_default_str();
+  cmd->add_option("--ramp", o->ramp, "Colour ramp: a name or stops 0:#000000,1:#ffffff")
+      ->capture_default_str();
   cmd->add_option("--colouring,--coloring", o->colouring, "smooth (continuous count), histogram or distance")
       ->capture_default_str();
   cmd->add_option("--spp", o->spp, "n: n×n samples per pixel for the colour image")->capture_default_str();
   cmd->add_flag("--no-interior-check", o->noInterior, "No cardioid/bulb test or periodicity checking");
-  cmd->add_flag("--guess", o->guess, "Solid guessing (Mariani–Silver): skip the inside of one-count rectangles");
+  cmd->add_flag("--guess", o->guess,
+                "Solid guessing (Mariani–Silver): skip the inside of one-count rectangles");
   addCommonOptions(*cmd, o->common);
   cmd->footer(
       "Pixel (i, j) of a WxH image is centred at c = centre + ((i + 0.5 - W/2)*2R/H, (H/2 - j - 0.5)*2R/H).\n"
       "Views finer than double resolves (pixel spacing below ~6e-14 of |c|) are refused.\n\n"
       "Examples:\n"
       "  proc fractal mandelbrot --center -0.5,0 --radius 1.25 --iterations 1000 --size 1920x1080 -o m.png\n"
-      "  proc fractal mandelbrot --center -0.743643887037151,0.13182590420533 --radius 1e-8 --iterations 20000 -o deep.png\n"
+      "  proc fractal mandelbrot --center -0.743643887037151,0.13182590420533 --radius 1e-8 --iterations "
+      "20000 -o deep.png\n"
       "  proc fractal julia --julia -0.8,0.156 --radius 1.2 -o j.png --iterations-out j.exr\n"
       "  proc fractal newton --poly 1,0,0,-1 --radius 1.5 -o newton.png\n"
       "  proc fractal menger --level 3 --mesh m.glb\n"
-      "  proc fractal ifs --file grammars/ifs/fern.ifs --points 5000000 -o fern.png --ramp 0:#000000,1:#7fff60\n"
+      "  proc fractal ifs --file grammars/ifs/fern.ifs --points 5000000 -o fern.png --ramp "
+      "0:#000000,1:#7fff60\n"
       "  proc fractal snowflake --level 5 --svg snowflake.svg -o snowflake.png");
   return {cmd, [o] { return run(*o); }};
 }

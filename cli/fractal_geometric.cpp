@@ -86,15 +86,8 @@ int runGeometric(FractalOptions& o) {
   const fractal::Drawing drawing = *fractal::drawGeometric(o.kind, o.level);
   if (!o.svg.empty()) {
     StageTimer t(&stats, "write svg");
-    std::vector<io::SvgPath> paths;
-    for (const fractal::DrawnPath& d : drawing.paths) {
-      io::SvgPath p;
-      p.points = d.points;
-      p.filled = d.filled;
-      paths.push_back(std::move(p));
-    }
-    io::writeSvg(o.svg, paths, {}, meta);
-    report.addOutput("svg", o.svg, cat(paths.size(), " paths"));
+    io::writeSvg(o.svg, drawing.paths, {}, meta);
+    report.addOutput("svg", o.svg, cat(drawing.paths.size(), " paths"));
   }
   if (!o.out.empty()) {
     const auto wh = parseSize(o.size, "--size", 1, 16384);

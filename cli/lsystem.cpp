@@ -6,9 +6,9 @@
 #include "common.hpp"
 #include "proc/core/error.hpp"
 #include "proc/core/parallel.hpp"
-#include "proc/lsystem/derivation.hpp"
 #include "proc/io/mesh_io.hpp"
 #include "proc/io/svg.hpp"
+#include "proc/lsystem/derivation.hpp"
 #include "proc/lsystem/lint.hpp"
 #include "proc/lsystem/plant.hpp"
 #include "proc/lsystem/turtle.hpp"
@@ -61,35 +61,6 @@ std::vector<std::string> splitList(const std::string& text) {
 
 nlohmann::ordered_json vec(const dvec3& v) { return {v.x, v.y, v.z}; }
 
-// The turtle's 2D drawing (XY plane): strands as polylines, polygons filled.
-std::vector<io::SvgPath> drawing(const lsystem::TurtleResult& t, const lsystem::TurtleSettings& settings) {
-  std::vector<io::SvgPath> paths;
-  const mesh::CurveSet& c = t.skeleton;
-  for (std::size_t s = 0; s < c.segmentCount(); ++s) {
-    const std::uint32_t a = c.segmentStart[s];
-    const double width = 2.0 * double(c.radii[a]);
-    const vec3 colour = lsystem::paletteColor(settings, c.materialIds.empty() ? 0 : int(c.materialIds[s]));
-    const bool continues = s > 0 && a == c.segmentStart[s - 1] + 1 && !paths.empty() &&
-                           paths.back().width == width && paths.back().color == colour;
-    if (!continues) {
-      io::SvgPath p;
-      p.width = width;
-      p.color = colour;
-      p.points.emplace_back(c.points[a].x, c.points[a].y);
-      paths.push_back(std::move(p));
-    }
-    paths.back().points.emplace_back(c.points[a + 1].x, c.points[a + 1].y);
-  }
-  for (const lsystem::TurtlePolygon& poly : t.polygons) {
-    io::SvgPath p;
-    p.filled = true;
-    p.color = lsystem::paletteColor(settings, poly.color);
-    for (const dvec3& v : poly.vertices) p.points.emplace_back(v.x, v.y);
-    paths.push_back(std::move(p));
-  }
-  return paths;
-}
-
 int runDerive(LsystemOptions& o) {
   Timer total;
   applyCommonOptions(o.common);
@@ -97,14 +68,19 @@ int runDerive(LsystemOptions& o) {
   lsystem::PlantMeshOptions parts;
   parts.tubes = parts.polygons = parts.surfaces = false;
   for (const std::string& part : splitList(o.parts)) {
-    if (part == "tubes") parts.tubes = true;
-    else if (part == "polygons") parts.polygons = true;
-    else if (part == "surfaces") parts.surfaces = true;
-    else throw Error(ErrorKind::kUsage, cat("--parts: unknown part '", part, "' (tubes, polygons, surfaces)"));
+    if (part == "tubes")
+      parts.tubes = true;
+    else if (part == "polygons")
+      parts.polygons = true;
+    else if (part == "surfaces")
+      parts.surfaces = true;
+    else
+      throw Error(ErrorKind::kUsage, cat("--parts: unknown part '", part, "' (tubes, polygons, surfaces)"));
   }
   if (o.sides && (*o.sides < 3 || *o.sides > 256)) throw Error(ErrorKind::kUsage, "--sides must be 3 … 256");
   if (o.emit != "none" && o.common.json && o.common.jsonFile.empty())
-    throw Error(ErrorKind::kUsage, "--emit writes the string to stdout: give the statistics a file with --json=FILE");
+    throw Error(ErrorKind::kUsage,
+                "--emit writes the string to stdout: give the statistics a file with --json=FILE");
   Report report("lsystem", o.common);
   const lsystem::Grammar g = lsystem::loadGrammar(o.file);
   lsystem::DeriveOptions d;
@@ -130,7 +106,8 @@ int runDerive(LsystemOptions& o) {
   p["max_modules"] = o.maxModules;
   report.results()["modules_per_step"] = result.modulesPerStep;
   const double seconds = report.stats().time("derive");
-  if (seconds > 0) report.stats().setMetric("modules_per_second", double(result.string.size()) / seconds, "1/s");
+  if (seconds > 0)
+    report.stats().setMetric("modules_per_second", double(result.string.size()) / seconds, "1/s");
   if (o.emit == "string") {
     lsystem::writeString(std::cout, g, result.string);
     std::cout << "\n" << std::flush;
@@ -145,12 +122,14 @@ int runDerive(LsystemOptions& o) {
   if (!o.mesh.empty() || !o.svg.empty()) {
     const lsystem::TurtleSettings settings = lsystem::TurtleSettings::from(g);
     std::vector<std::string> warnings;
-    lsystem::TurtleResult turtle = lsystem::drawDerivation(g, result.string, settings, d.seed.value_or(g.seed),
-                                                           o.maxModules, &warnings, &report.stats());
+    lsystem::TurtleResult turtle = lsystem::drawDerivation(
+        g, result.string, settings, d.seed.value_or(g.seed), o.maxModules, &warnings, &report.stats());
     for (const std::string& w : warnings)
       std::cerr << (w.rfind(o.file, 0) == 0 ? "" : o.file + ": ") << w << "\n";
     const double turtleSeconds = report.stats().time("turtle");
-    if (turtleSeconds > 0) report.stats().setMetric("turtle_modules_per_second", double(result.string.size()) / turtleSeconds, "1/s");
+    if (turtleSeconds > 0)
+      report.stats().setMetric("turtle_modules_per_second", double(result.string.size()) / turtleSeconds,
+                               "1/s");
     auto& r = report.results()["turtle"];
     r["segments"] = turtle.segments;
     r["polygons"] = turtle.polygons.size();
@@ -167,19 +146,22 @@ int runDerive(LsystemOptions& o) {
     meta.emplace_back("proc:iterations", std::to_string(iterations));
     meta.emplace_back("proc:seed", std::to_string(d.seed.value_or(g.seed)));
     if (!o.svg.empty()) {
-      if (turtle.boundsMax.z - turtle.boundsMin.z > 1e-9 * std::max(1.0, turtle.boundsMax.y - turtle.boundsMin.y))
+      if (turtle.boundsMax.z - turtle.boundsMin.z >
+          1e-9 * std::max(1.0, turtle.boundsMax.y - turtle.boundsMin.y))
         report.note(cat(o.svg, ": the drawing is 3D; the SVG shows its projection onto the XY plane"));
       StageTimer t(&report.stats(), "write svg");
-      io::writeSvg(o.svg, drawing(turtle, settings), {}, meta);
+      io::writeSvg(o.svg, lsystem::turtleDrawing(turtle, settings), {}, meta);
       t.stop();
-      report.addOutput("svg", o.svg, cat(turtle.segments, " segments, ", turtle.polygons.size(), " polygons"));
+      report.addOutput("svg", o.svg,
+                       cat(turtle.segments, " segments, ", turtle.polygons.size(), " polygons"));
     }
     if (!o.mesh.empty()) {
       parts.sides = o.sides.value_or(settings.sides);
       lsystem::PlantMesh plant = lsystem::plantMesh(turtle, settings, parts, &report.stats());
       if (plant.unknownSurfaces)
         std::cerr << o.file << ": " << plant.unknownSurfaces << " '~' instance(s) name no built-in surface ("
-                  << lsystem::builtinSurfaceNames() << "; declare multi-letter names with 'module:'): skipped\n";
+                  << lsystem::builtinSurfaceNames()
+                  << "; declare multi-letter names with 'module:'): skipped\n";
       r["triangles"] = plant.mesh.triangleCount();
       r["tube_triangles"] = plant.tubeTriangles;
       r["polygon_triangles"] = plant.polygonTriangles;
@@ -193,8 +175,9 @@ int runDerive(LsystemOptions& o) {
       StageTimer t(&report.stats(), "write mesh");
       io::writeMesh(o.mesh, m, meta, progress2.get());
       t.stop();
-      report.addOutput("mesh", o.mesh, cat(m.vertexCount(), " vertices, ", m.triangleCount(), " triangles, ",
-                                           m.materials.size(), " materials"));
+      report.addOutput("mesh", o.mesh,
+                       cat(m.vertexCount(), " vertices, ", m.triangleCount(), " triangles, ",
+                           m.materials.size(), " materials"));
     }
   }
   report.finish(total.seconds());
@@ -219,13 +202,17 @@ Verb registerLsystem(CLI::App& app) {
   cmd->add_option("file", o.file, "Grammar file (.lsys)")->required();
   cmd->add_option("-n,--iterations", o.iterations, "Derivation steps (overrides 'iterations:')");
   cmd->add_option("--seed", o.seed, "Seed for stochastic rules and rand()/nrand() (overrides 'seed:')");
-  cmd->add_option("--emit", o.emit, "Write the derived string to stdout: string, interpreted (after interpret: rules), none")
+  cmd->add_option("--emit", o.emit,
+                  "Write the derived string to stdout: string, interpreted (after interpret: rules), none")
       ->capture_default_str()
       ->check(CLI::IsMember({"string", "interpreted", "none"}));
-  cmd->add_option("--trace", o.trace, "Print the axiom and the first N steps on stderr")->capture_default_str();
-  cmd->add_option("--max-modules", o.maxModules, "Refuse a step that would produce more modules (checked before allocating)")
+  cmd->add_option("--trace", o.trace, "Print the axiom and the first N steps on stderr")
       ->capture_default_str();
-  cmd->add_option("--mesh", o.mesh, "Write the plant mesh: .obj (+ .mtl), .ply (vertex colours), .stl, .off, .glb (materials)");
+  cmd->add_option("--max-modules", o.maxModules,
+                  "Refuse a step that would produce more modules (checked before allocating)")
+      ->capture_default_str();
+  cmd->add_option("--mesh", o.mesh,
+                  "Write the plant mesh: .obj (+ .mtl), .ply (vertex colours), .stl, .off, .glb (materials)");
   cmd->add_option("--svg", o.svg, "Write the 2D drawing (the XY plane) as SVG");
   cmd->add_option("--sides", o.sides, "Sides of the branch tubes, 3 … 256 (default: 'sides:' or 8)");
   cmd->add_option("--parts", o.parts, "What the mesh contains: tubes, polygons, surfaces (comma-separated)")
@@ -233,7 +220,8 @@ Verb registerLsystem(CLI::App& app) {
   addCommonOptions(*cmd, o.common);
   cmd->footer(kFooter);
   // `proc lsystem check FILE` (a subcommand, so `check` is not read as a file name).
-  CLI::App* check = cmd->add_subcommand("check", "Lint a grammar: rules that never apply, weights, contexts, unused symbols");
+  CLI::App* check = cmd->add_subcommand(
+      "check", "Lint a grammar: rules that never apply, weights, contexts, unused symbols");
   check->add_option("file", checkOptions->file, "Grammar file")->required();
   check->add_flag("--strict", checkOptions->strict, "Exit 1 when there are warnings");
   cmd->require_subcommand(0, 1);

@@ -8,7 +8,7 @@
 #include <CLI/CLI.hpp>
 
 #include "common.hpp"
-#include "proc/noise/fractal.hpp"
+#include "proc/noise/fractal_sum.hpp"
 
 namespace proc::cli {
 

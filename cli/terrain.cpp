@@ -4,7 +4,6 @@
 #include <cmath>
 #include <optional>
 
-#include "terrain_options.hpp"
 #include "proc/core/error.hpp"
 #include "proc/core/memory.hpp"
 #include "proc/core/parallel.hpp"
@@ -15,7 +14,8 @@
 #include "proc/mesh/decimate.hpp"
 #include "proc/mesh/heightfield_mesh.hpp"
 #include "proc/terrain/analysis.hpp"
-#include "proc/terrain/fractal_terrain.hpp"
+#include "proc/terrain/diamond_square.hpp"
+#include "terrain_options.hpp"
 #include "verbs.hpp"
 
 namespace proc::cli {
@@ -59,8 +59,8 @@ int run(TerrainOptions& o) {
   const std::int64_t lattice = std::int64_t{1} << p.latticeLog2;
   if (o.wrap && (sizeW != sizeH || (sizeW != lattice && sizeW != lattice + 1)))
     throw Error(ErrorKind::kUsage,
-                cat("--wrap: the size must be square, 2^n or 2^n+1 (the period is 2^n); got ", sizeW,
-                    "x", sizeH, ", try ", lattice, " or ", lattice + 1));
+                cat("--wrap: the size must be square, 2^n or 2^n+1 (the period is 2^n); got ", sizeW, "x",
+                    sizeH, ", try ", lattice, " or ", lattice + 1));
   if (!o.corners.empty()) {
     const auto c = parseNumbers(o.corners, "--corners", 4);
     p.corners = std::array<double, 4>{c[0], c[1], c[2], c[3]};
@@ -88,11 +88,12 @@ int run(TerrainOptions& o) {
     if (!(r[1] > r[0])) throw Error(ErrorKind::kUsage, "--height-range: HI must be greater than LO");
     fixedRange = std::pair<float, float>(float(r[0]), float(r[1]));
   }
-  const std::vector<OutputPlan> outputs = {{"height", o.height}, {"normal", o.normal},
-                                           {"bump", o.bump},     {"slope", o.slope},
+  const std::vector<OutputPlan> outputs = {{"height", o.height},       {"normal", o.normal},
+                                           {"bump", o.bump},           {"slope", o.slope},
                                            {"curvature", o.curvature}, {"mesh", o.mesh}};
   checkOutputs(outputs);
-  const bool anyOutput = std::any_of(outputs.begin(), outputs.end(), [](const OutputPlan& x) { return !x.path.empty(); });
+  const bool anyOutput =
+      std::any_of(outputs.begin(), outputs.end(), [](const OutputPlan& x) { return !x.path.empty(); });
   if (!anyOutput && !o.analyze && !o.common.json)
     report.note("no output requested (use -o/--height, --normal, --bump, --slope, --curvature or --mesh)");
 
@@ -107,7 +108,8 @@ int run(TerrainOptions& o) {
     mesh::HeightfieldMeshOptions mo;
     mo.heightScale = o.heightScale;
     std::uint64_t meshStage = mesh::heightfieldMeshBytes(window.width, window.height, mo);
-    if (o.decimate) meshStage = addSat(meshStage, mesh::decimationBytes(samples));
+    if (o.decimate)
+      meshStage = addSat(meshStage, mesh::decimationBytes(samples));
     else if (io::meshFormatFromPath(o.mesh) == io::MeshFormat::kGlb) {
       const std::uint64_t tris = 2 * std::uint64_t(window.width - 1) * std::uint64_t(window.height - 1);
       io::checkGlbSize(samples, tris, true, true, false);
@@ -155,10 +157,7 @@ int run(TerrainOptions& o) {
     stats.setMetric("height_max", hi, "world units");
     const std::pair<float, float> range = fixedRange.value_or(std::pair<float, float>(lo, hi));
     if (fixedRange) {
-      std::int64_t clipped = 0;
-      for (std::int64_t i = 0; i < height.size(); ++i)
-        clipped += height.data()[i] < range.first || height.data()[i] > range.second;
-      stats.setCount("height_clipped", clipped);
+      stats.setCount("height_clipped", maps::countOutside(height, range.first, range.second));
     }
     maps::DerivativeOptions deriv;
     deriv.heightScale = o.heightScale;
@@ -168,7 +167,8 @@ int run(TerrainOptions& o) {
       StageTimer t(&stats, "write height");
       auto m = meta;
       m.emplace_back("proc:kind", "height");
-      report.addOutput("height", o.height, io::writeHeightMap(o.height, height, m, mapOptions(o, range), progress.get()),
+      report.addOutput("height", o.height,
+                       io::writeHeightMap(o.height, height, m, mapOptions(o, range), progress.get()),
                        height.width(), height.height());
     }
     if (!o.bump.empty()) {
@@ -183,7 +183,8 @@ int run(TerrainOptions& o) {
       StageTimer t(&stats, "normal map");
       maps::NormalMapOptions no;
       static_cast<maps::DerivativeOptions&>(no) = deriv;
-      no.convention = o.convention == "directx" ? maps::NormalConvention::kDirectX : maps::NormalConvention::kOpenGL;
+      no.convention =
+          o.convention == "directx" ? maps::NormalConvention::kDirectX : maps::NormalConvention::kOpenGL;
       io::Image image;
       image.width = height.width();
       image.height = height.height();
@@ -194,11 +195,14 @@ int run(TerrainOptions& o) {
       image.metadata.emplace_back("proc:normal_convention", std::string(maps::conventionName(no.convention)));
       image.metadata.emplace_back("proc:normal_encoding", "(n+1)/2 linear");
       const auto format = *io::imageFormatFromPath(o.normal);
-      if (format == io::ImageFormat::kRaw16) throw Error(ErrorKind::kUsage, "--normal: RAW holds one channel; use .png, .exr or .tif");
-      const io::PixelType type = format == io::ImageFormat::kExr ? io::PixelType::kFloat : integerType(o.bits);
+      if (format == io::ImageFormat::kRaw16)
+        throw Error(ErrorKind::kUsage, "--normal: RAW holds one channel; use .png, .exr or .tif");
+      const io::PixelType type =
+          format == io::ImageFormat::kExr ? io::PixelType::kFloat : integerType(o.bits);
       io::writeImage(o.normal, image, type, progress.get());
-      report.addOutput("normal", o.normal, cat(maps::conventionName(no.convention), ", ",
-                                                format == io::ImageFormat::kExr ? "float" : cat(o.bits, "-bit")),
+      report.addOutput("normal", o.normal,
+                       cat(maps::conventionName(no.convention), ", ",
+                           format == io::ImageFormat::kExr ? "float" : cat(o.bits, "-bit")),
                        image.width, image.height);
     }
     if (!o.slope.empty()) {
@@ -207,13 +211,15 @@ int run(TerrainOptions& o) {
       auto m = meta;
       m.emplace_back("proc:kind", "slope");
       const auto slopeFormat = *io::imageFormatFromPath(o.slope);
-      const bool floating = slopeFormat == io::ImageFormat::kExr || (slopeFormat == io::ImageFormat::kTiff && o.bits == 32);
+      const bool floating =
+          slopeFormat == io::ImageFormat::kExr || (slopeFormat == io::ImageFormat::kTiff && o.bits == 32);
       m.emplace_back("proc:unit", floating ? "degrees" : "degrees/90");
-      report.addOutput("slope", o.slope,
-                       io::writeHeightMap(o.slope, slope, m,
-                                          mapOptions(o, floating ? std::nullopt : std::optional(std::pair(0.0f, 90.0f))),
-                                          progress.get()),
-                       slope.width(), slope.height());
+      report.addOutput(
+          "slope", o.slope,
+          io::writeHeightMap(o.slope, slope, m,
+                             mapOptions(o, floating ? std::nullopt : std::optional(std::pair(0.0f, 90.0f))),
+                             progress.get()),
+          slope.width(), slope.height());
     }
     if (!o.curvature.empty()) {
       StageTimer t(&stats, "curvature map");
@@ -223,11 +229,12 @@ int run(TerrainOptions& o) {
       auto m = meta;
       m.emplace_back("proc:kind", "curvature");
       m.emplace_back("proc:unit", "1/world units");
-      report.addOutput("curvature", o.curvature,
-                       io::writeHeightMap(o.curvature, curvature, m,
-                                          mapOptions(o, std::pair(-std::max(bound, 1e-30f), std::max(bound, 1e-30f))),
-                                          progress.get()),
-                       curvature.width(), curvature.height());
+      report.addOutput(
+          "curvature", o.curvature,
+          io::writeHeightMap(o.curvature, curvature, m,
+                             mapOptions(o, std::pair(-std::max(bound, 1e-30f), std::max(bound, 1e-30f))),
+                             progress.get()),
+          curvature.width(), curvature.height());
     }
     if (!o.mesh.empty()) {
       mesh::HeightfieldMeshOptions mo;
@@ -247,7 +254,8 @@ int run(TerrainOptions& o) {
       io::Metadata m = meta;
       if (o.decimate) m.emplace_back("proc:decimate", shortest(*o.decimate));
       io::writeMesh(o.mesh, tri, m, progress.get());
-      report.addOutput("mesh", o.mesh, cat(tri.vertexCount(), " vertices, ", tri.triangleCount(), " triangles"));
+      report.addOutput("mesh", o.mesh,
+                       cat(tri.vertexCount(), " vertices, ", tri.triangleCount(), " triangles"));
     }
     if (o.analyze) {
       StageTimer t(&stats, "analyze");

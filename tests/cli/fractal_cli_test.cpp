@@ -6,7 +6,7 @@
 #include <nlohmann/json.hpp>
 
 #include "../test_util.hpp"
-#include "proc/fractal/escape.hpp"
+#include "proc/fractal/escape_time.hpp"
 #include "proc/io/image.hpp"
 #include "proc/io/mesh_io.hpp"
 
@@ -15,8 +15,9 @@ namespace {
 
 TEST(FractalCli, IterationsOutHoldsTheCountOfEveryPixelCentre) {
   TempDir dir;
-  const RunResult r = runProc("fractal mandelbrot --center -0.74,0.1 --radius 0.05 --iterations 3000 --size 48x32 -o " +
-                              (dir / "m.png") + " --iterations-out " + (dir / "m.exr") + " --json -q");
+  const RunResult r =
+      runProc("fractal mandelbrot --center -0.74,0.1 --radius 0.05 --iterations 3000 --size 48x32 -o " +
+              (dir / "m.png") + " --iterations-out " + (dir / "m.exr") + " --json -q");
   ASSERT_EQ(r.exitCode, 0) << r.err;
   const io::Image counts = io::readImage(dir / "m.exr");
   ASSERT_EQ(counts.width, 48);
@@ -40,7 +41,8 @@ TEST(FractalCli, TooDeepAViewIsRefusedWithNoOutput) {
   EXPECT_NE(r.err.find("a zoom of 1e1000"), std::string::npos) << r.err;
   EXPECT_FALSE(std::filesystem::exists(dir / "d.png"));
   EXPECT_EQ(runProc("fractal mandelbrot --center x,0 -o " + (dir / "d.png")).exitCode, 2);
-  EXPECT_EQ(runProc("fractal mandelbrot --iterations-out " + (dir / "d.png")).exitCode, 2);  // counts need EXR
+  EXPECT_EQ(runProc("fractal mandelbrot --iterations-out " + (dir / "d.png")).exitCode,
+            2);  // counts need EXR
   EXPECT_EQ(runProc("fractal mandelbrat -o " + (dir / "d.png")).exitCode, 2);
 }
 
@@ -50,7 +52,10 @@ TEST(FractalCli, MengerMeshReadsBackWithTheExactCounts) {
   const mesh::TriMesh m = io::readMesh(dir / "m.ply");
   EXPECT_EQ(m.triangleCount(), std::size_t(2 * (2 * 400 + 4 * 64)));
   EXPECT_EQ(m.vertexCount(), 896u);
-  ASSERT_EQ(runProc("fractal snowflake --level 4 --svg " + (dir / "s.svg") + " -o " + (dir / "s.png") + " --size 64x64 -q").exitCode, 0);
+  ASSERT_EQ(runProc("fractal snowflake --level 4 --svg " + (dir / "s.svg") + " -o " + (dir / "s.png") +
+                    " --size 64x64 -q")
+                .exitCode,
+            0);
   EXPECT_TRUE(std::filesystem::exists(dir / "s.svg"));
   EXPECT_EQ(io::readImage(dir / "s.png").width, 64);
 }

@@ -5,17 +5,17 @@
 #include <set>
 #include <string>
 
-#include "proc/fractal/escape.hpp"
+#include "proc/fractal/escape_time.hpp"
 #include "proc/fractal/stochastic.hpp"
 #include "proc/io/image.hpp"
 #include "proc/maps/height_maps.hpp"
 #include "proc/noise/cellular.hpp"
-#include "proc/noise/fractal.hpp"
+#include "proc/noise/fractal_sum.hpp"
 #include "proc/noise/texture.hpp"
 #include "proc/render/renderer.hpp"
 #include "proc/render/texture.hpp"
 #include "proc/scene/scene.hpp"
-#include "proc/terrain/fractal_terrain.hpp"
+#include "proc/terrain/diamond_square.hpp"
 
 namespace proc {
 namespace {
@@ -66,10 +66,13 @@ TEST(EnumNames, EveryModuleTableRoundTrips) {
   using namespace render;
   roundTrip({Shading::kFlat, Shading::kGouraud, Shading::kPhong}, parseShading, shadingName);
   roundTrip({Highlight::kPhong, Highlight::kBlinn}, parseHighlight, highlightName);
-  roundTrip({LightType::kDirectional, LightType::kPoint, LightType::kSpot, LightType::kSphere, LightType::kRect},
-            parseLightType, lightTypeName);
-  roundTrip({Mapping::kUv, Mapping::kPlanar, Mapping::kSpherical, Mapping::kCylindrical}, parseMapping, mappingName);
-  roundTrip({BuildQuality::kLow, BuildQuality::kMedium, BuildQuality::kHigh}, parseBuildQuality, buildQualityName);
+  roundTrip(
+      {LightType::kDirectional, LightType::kPoint, LightType::kSpot, LightType::kSphere, LightType::kRect},
+      parseLightType, lightTypeName);
+  roundTrip({Mapping::kUv, Mapping::kPlanar, Mapping::kSpherical, Mapping::kCylindrical}, parseMapping,
+            mappingName);
+  roundTrip({BuildQuality::kLow, BuildQuality::kMedium, BuildQuality::kHigh}, parseBuildQuality,
+            buildQualityName);
   roundTrip({Filter::kNearest, Filter::kBilinear, Filter::kBicubic, Filter::kTrilinear, Filter::kAnisotropic},
             parseFilter, filterName);
   roundTrip({noise::FractalType::kPerlin, noise::FractalType::kFbm, noise::FractalType::kTurbulence,

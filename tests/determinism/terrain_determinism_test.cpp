@@ -4,7 +4,7 @@
 
 #include "proc/core/parallel.hpp"
 #include "proc/core/simd.hpp"
-#include "proc/terrain/fractal_terrain.hpp"
+#include "proc/terrain/diamond_square.hpp"
 
 namespace proc::terrain {
 namespace {
@@ -28,12 +28,14 @@ bool sameBytes(const Grid<float>& a, const Grid<float>& b) {
 class Determinism : public ::testing::TestWithParam<Method> {};
 
 TEST_P(Determinism, SameSeedSameBytes) {
-  EXPECT_TRUE(sameBytes(run(GetParam(), 7, {0, 0, 1025, 1025}, 2), run(GetParam(), 7, {0, 0, 1025, 1025}, 2)));
+  EXPECT_TRUE(
+      sameBytes(run(GetParam(), 7, {0, 0, 1025, 1025}, 2), run(GetParam(), 7, {0, 0, 1025, 1025}, 2)));
   EXPECT_FALSE(sameBytes(run(GetParam(), 7, {0, 0, 257, 257}, 2), run(GetParam(), 8, {0, 0, 257, 257}, 2)));
 }
 
 TEST_P(Determinism, OneAndTwoThreadsIdentical) {
-  EXPECT_TRUE(sameBytes(run(GetParam(), 3, {0, 0, 1025, 1025}, 1), run(GetParam(), 3, {0, 0, 1025, 1025}, 2)));
+  EXPECT_TRUE(
+      sameBytes(run(GetParam(), 3, {0, 0, 1025, 1025}, 1), run(GetParam(), 3, {0, 0, 1025, 1025}, 2)));
 }
 
 TEST_P(Determinism, WindowEqualsCropOfLargerRun) {
@@ -52,7 +54,8 @@ TEST_P(Determinism, WindowEqualsCropOfLargerRun) {
 // The SIMD kernels use the scalar path's float operations in the same order
 // without FMA: the bits must match exactly.
 TEST_P(Determinism, SimdMatchesScalarBitForBit) {
-  for (const Window w : {Window{0, 0, 1025, 1025}, Window{-37, 11, 301, 77}, Window{(1ll << 32) - 100, 5, 300, 40}}) {
+  for (const Window w :
+       {Window{0, 0, 1025, 1025}, Window{-37, 11, 301, 77}, Window{(1ll << 32) - 100, 5, 300, 40}}) {
     setSimdMode(SimdMode::kScalar);
     const Grid<float> scalar = run(GetParam(), 5, w, 2);
     setSimdMode(SimdMode::kAuto);
@@ -62,8 +65,7 @@ TEST_P(Determinism, SimdMatchesScalarBitForBit) {
 }
 
 INSTANTIATE_TEST_SUITE_P(Terrain, Determinism,
-                         ::testing::Values(Method::kDiamondSquare, Method::kSquareSquare),
-                         [](const auto& p) {
+                         ::testing::Values(Method::kDiamondSquare, Method::kSquareSquare), [](const auto& p) {
                            return p.param == Method::kDiamondSquare ? "DiamondSquare" : "SquareSquare";
                          });
 

@@ -40,13 +40,15 @@ TEST(Stochastic, DiffusionLimitedAggregateHasDimensionNearOnePointSevenOne) {
   // 1.71 (box counting on a cluster this small reads ~1.45: biased low).
   EXPECT_NEAR(massRadiusDimension(g, {256, 256}, 6, 64), 1.71, 0.1);
   // Deterministic per seed.
-  const Grid<std::uint8_t> again = diffusionLimitedAggregation(2000, 256, 3), other = diffusionLimitedAggregation(2000, 256, 3);
+  const Grid<std::uint8_t> again = diffusionLimitedAggregation(2000, 256, 3),
+                           other = diffusionLimitedAggregation(2000, 256, 3);
   EXPECT_TRUE(std::equal(again.data(), again.data() + again.size(), other.data()));
 }
 
 TEST(Stochastic, FlamesParseRenderAndStayFinite) {
   const Flame f = parseFlame(
-      "map 0.5 0 0 0.5 0 0 0.5\nvar sinusoidal 1\ncolor 0.2\nmap 0.5 0.3 -0.3 0.5 0.4 0.1 0.5\nvar spherical 0.6\nvar swirl 0.4\n",
+      "map 0.5 0 0 0.5 0 0 0.5\nvar sinusoidal 1\ncolor 0.2\nmap 0.5 0.3 -0.3 0.5 0.4 0.1 0.5\nvar spherical "
+      "0.6\nvar swirl 0.4\n",
       "f.ifs");
   ASSERT_EQ(f.maps.size(), 2u);
   EXPECT_EQ(f.maps[1].variations.size(), 2u);
@@ -72,7 +74,7 @@ TEST(Stochastic, FlamesParseRenderAndStayFinite) {
 #include <algorithm>
 
 #include "proc/noise/texture.hpp"
-#include "proc/terrain/fractal_terrain.hpp"
+#include "proc/terrain/diamond_square.hpp"
 
 namespace proc::fractal {
 namespace {

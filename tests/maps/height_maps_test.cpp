@@ -121,3 +121,22 @@ TEST(Maps, NormalizeHeight) {
 
 }  // namespace
 }  // namespace proc::maps
+
+namespace proc::maps {
+namespace {
+
+TEST(HeightRange, RangeAndSamplesOutsideIt) {
+  Grid<float> g(300, 301, 1.0);  // more than one parallel chunk
+  std::int64_t outside = 0;
+  for (std::int64_t i = 0; i < g.size(); ++i) {
+    g.data()[i] = float(i % 97) - 40.0f;  // −40 … 56
+    outside += g.data()[i] < -10.0f || g.data()[i] > 20.0f;
+  }
+  EXPECT_EQ(heightRange(g), (std::pair<float, float>(-40.0f, 56.0f)));
+  EXPECT_EQ(countOutside(g, -10.0f, 20.0f), outside);
+  EXPECT_EQ(countOutside(g, -40.0f, 56.0f), 0);  // the range itself clips nothing
+  EXPECT_EQ(countOutside(g, 100.0f, 200.0f), g.size());
+}
+
+}  // namespace
+}  // namespace proc::maps

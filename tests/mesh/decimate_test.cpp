@@ -2,9 +2,9 @@
 
 #include <gtest/gtest.h>
 
-#include <cmath>
 #include <algorithm>
 #include <array>
+#include <cmath>
 #include <map>
 #include <vector>
 
@@ -12,7 +12,7 @@
 
 #include "proc/core/error.hpp"
 #include "proc/mesh/heightfield_mesh.hpp"
-#include "proc/terrain/fractal_terrain.hpp"
+#include "proc/terrain/diamond_square.hpp"
 
 namespace proc::mesh {
 namespace {
@@ -55,15 +55,13 @@ TEST(Decimate, KeepsItsVerticalBoundOnTerrain) {
     EXPECT_EQ(stats.count("triangles_after"), std::int64_t(d.triangleCount()));
     // The boundary is locked: every border sample is still a vertex.
     std::int64_t border = 0;
-    for (const vec3& v : d.positions)
-      border += v.x == 0.0f || v.z == 0.0f || v.x == 128.0f || v.z == 128.0f;
+    for (const vec3& v : d.positions) border += v.x == 0.0f || v.z == 0.0f || v.x == 128.0f || v.z == 128.0f;
     EXPECT_EQ(border, 4 * 128);
   }
   // The measurement is independent: the undecimated mesh has zero error.
   EXPECT_EQ(measureVerticalError(h, 1.0, full).max, 0.0);
   EXPECT_THROW(decimateHeightfield(full, 1.0, -1.0), Error);
 }
-
 
 // ---- an independent measurement: plan-view point location + barycentrics ------
 

@@ -4,7 +4,7 @@
 #include <cmath>
 
 #include "proc/terrain/analysis.hpp"
-#include "proc/terrain/fractal_terrain.hpp"
+#include "proc/terrain/diamond_square.hpp"
 
 namespace proc::terrain {
 namespace {

@@ -8,15 +8,17 @@
 #include <tbb/parallel_for.h>
 
 #include "proc/core/color.hpp"
+#include "proc/core/enum_names.hpp"
 
 namespace proc::fractal {
 
-std::optional<Colouring> parseColouring(std::string_view name) {
-  if (name == "smooth") return Colouring::kSmooth;
-  if (name == "histogram") return Colouring::kHistogram;
-  if (name == "distance") return Colouring::kDistance;
-  return std::nullopt;
-}
+namespace {
+constexpr auto kColouringNames = enumNames<Colouring>({{Colouring::kSmooth, "smooth"},
+                                                       {Colouring::kHistogram, "histogram"},
+                                                       {Colouring::kDistance, "distance"}});
+}  // namespace
+
+std::optional<Colouring> parseColouring(std::string_view name) { return kColouringNames.parse(name); }
 
 std::vector<float> iterationCdf(const Grid<float>& count, int maxIterations) {
   std::vector<double> hist(std::size_t(maxIterations) + 1, 0.0);

@@ -12,7 +12,7 @@
 #include "proc/core/format.hpp"
 #include "proc/core/memory.hpp"
 #include "proc/core/rng.hpp"
-#include "proc/terrain/fractal_terrain.hpp"
+#include "proc/terrain/diamond_square.hpp"
 
 namespace proc::fractal {
 
@@ -33,14 +33,24 @@ std::vector<dvec2> coastline(int level, double hurst, double sigma, std::uint64_
     const double s = sigma * keep * std::pow(2.0, -double(k) * hurst);
     for (std::int64_t i = 0; i + step <= n; i += step) {
       const std::size_t m = std::size_t(i + half);
-      p[m].y = 0.5 * (p[std::size_t(i)].y + p[std::size_t(i + step)].y) + s * rng::gaussian(seed, i, k, 0xC0A5ull);
+      p[m].y =
+          0.5 * (p[std::size_t(i)].y + p[std::size_t(i + step)].y) + s * rng::gaussian(seed, i, k, 0xC0A5ull);
     }
   }
   return p;
 }
 
 namespace {
-constexpr auto kVariationNames = enumNames<Variation>({{Variation::kLinear, "linear"}, {Variation::kSinusoidal, "sinusoidal"}, {Variation::kSpherical, "spherical"}, {Variation::kSwirl, "swirl"}, {Variation::kHorseshoe, "horseshoe"}, {Variation::kPolar, "polar"}, {Variation::kHandkerchief, "handkerchief"}, {Variation::kHeart, "heart"}, {Variation::kDisc, "disc"}, {Variation::kSpiral, "spiral"}});
+constexpr auto kVariationNames = enumNames<Variation>({{Variation::kLinear, "linear"},
+                                                       {Variation::kSinusoidal, "sinusoidal"},
+                                                       {Variation::kSpherical, "spherical"},
+                                                       {Variation::kSwirl, "swirl"},
+                                                       {Variation::kHorseshoe, "horseshoe"},
+                                                       {Variation::kPolar, "polar"},
+                                                       {Variation::kHandkerchief, "handkerchief"},
+                                                       {Variation::kHeart, "heart"},
+                                                       {Variation::kDisc, "disc"},
+                                                       {Variation::kSpiral, "spiral"}});
 }  // namespace
 
 std::optional<Variation> parseVariation(std::string_view name) { return kVariationNames.parse(name); }
@@ -87,23 +97,28 @@ Flame parseFlame(std::string_view text, const std::string& file) {
   const Ifs ifs = parseIfs(ifsText, file);
   Flame f;
   for (const AffineMap& m : ifs.maps) f.maps.push_back({m, {}, 0.0});
-  for (std::size_t i = 0; i < f.maps.size(); ++i) f.maps[i].color = f.maps.size() > 1 ? double(i) / double(f.maps.size() - 1) : 0.0;
+  for (std::size_t i = 0; i < f.maps.size(); ++i)
+    f.maps[i].color = f.maps.size() > 1 ? double(i) / double(f.maps.size() - 1) : 0.0;
   for (const auto& [idx, e] : extras) {
     auto number = [&, &e = e](const std::string& s) {
       char* stop = nullptr;
       const double v = std::strtod(s.c_str(), &stop);
-      if (s.empty() || *stop != '\0' || !std::isfinite(v)) throwInput(file, ":", e.line, ":", e.col, ": '", s, "' is not a finite number");
+      if (s.empty() || *stop != '\0' || !std::isfinite(v))
+        throwInput(file, ":", e.line, ":", e.col, ": '", s, "' is not a finite number");
       return v;
     };
     if (e.word == "color") {
       if (e.args.size() != 1) throwInput(file, ":", e.line, ":", e.col, ": 'color' takes one value in 0 … 1");
       const double c = number(e.args[0]);
-      if (c < 0 || c > 1) throwInput(file, ":", e.line, ":", e.col, ": color ", e.args[0], " must be in 0 … 1");
+      if (c < 0 || c > 1)
+        throwInput(file, ":", e.line, ":", e.col, ": color ", e.args[0], " must be in 0 … 1");
       f.maps[std::size_t(idx)].color = c;
     } else {
       if (e.args.size() != 2) throwInput(file, ":", e.line, ":", e.col, ": 'var' takes a name and a weight");
       const auto v = parseVariation(e.args[0]);
-      if (!v) throwInput(file, ":", e.line, ":", e.col, ": unknown variation '", e.args[0], "' (", variationNames(), ")");
+      if (!v)
+        throwInput(file, ":", e.line, ":", e.col, ": unknown variation '", e.args[0], "' (", variationNames(),
+                   ")");
       f.maps[std::size_t(idx)].variations.push_back({*v, number(e.args[1])});
     }
   }
@@ -124,16 +139,26 @@ dvec2 vary(Variation v, dvec2 p) {
   const double x = p.x, y = p.y, r2 = std::max(x * x + y * y, 1e-300), r = std::sqrt(r2);
   const double theta = std::atan2(x, y);
   switch (v) {
-    case Variation::kLinear: return p;
-    case Variation::kSinusoidal: return {std::sin(x), std::sin(y)};
-    case Variation::kSpherical: return p / r2;
-    case Variation::kSwirl: return {x * std::sin(r2) - y * std::cos(r2), x * std::cos(r2) + y * std::sin(r2)};
-    case Variation::kHorseshoe: return dvec2((x - y) * (x + y), 2 * x * y) / r;
-    case Variation::kPolar: return {theta / kPi, r - 1};
-    case Variation::kHandkerchief: return r * dvec2(std::sin(theta + r), std::cos(theta - r));
-    case Variation::kHeart: return r * dvec2(std::sin(theta * r), -std::cos(theta * r));
-    case Variation::kDisc: return theta / kPi * dvec2(std::sin(kPi * r), std::cos(kPi * r));
-    case Variation::kSpiral: return dvec2(std::cos(theta) + std::sin(r), std::sin(theta) - std::cos(r)) / r;
+    case Variation::kLinear:
+      return p;
+    case Variation::kSinusoidal:
+      return {std::sin(x), std::sin(y)};
+    case Variation::kSpherical:
+      return p / r2;
+    case Variation::kSwirl:
+      return {x * std::sin(r2) - y * std::cos(r2), x * std::cos(r2) + y * std::sin(r2)};
+    case Variation::kHorseshoe:
+      return dvec2((x - y) * (x + y), 2 * x * y) / r;
+    case Variation::kPolar:
+      return {theta / kPi, r - 1};
+    case Variation::kHandkerchief:
+      return r * dvec2(std::sin(theta + r), std::cos(theta - r));
+    case Variation::kHeart:
+      return r * dvec2(std::sin(theta * r), -std::cos(theta * r));
+    case Variation::kDisc:
+      return theta / kPi * dvec2(std::sin(kPi * r), std::cos(kPi * r));
+    case Variation::kSpiral:
+      return dvec2(std::cos(theta) + std::sin(r), std::sin(theta) - std::cos(r)) / r;
   }
   return p;
 }
@@ -151,20 +176,25 @@ dvec2 applyFlame(const FlameMap& m, dvec2 p) {
 FlameImage renderFlame(const Flame& flame, std::int64_t points, std::int64_t width, std::int64_t height,
                        std::uint64_t seed, const std::vector<vec3>& palette, double gamma, Stats* stats) {
   if (flame.maps.empty() || palette.empty()) throwInput("a flame needs maps and a palette");
-  if (points < 1 || width < 1 || height < 1 || width > 16384 || height > 16384) throwInput("flame size out of range");
+  if (points < 1 || width < 1 || height < 1 || width > 16384 || height > 16384)
+    throwInput("flame size out of range");
   checkMemory(std::uint64_t(width) * std::uint64_t(height) * 28, "the flame image");
   StageTimer timer(stats, "flame");
   std::vector<std::uint64_t> thresholds;
   double acc = 0;
-  for (const FlameMap& m : flame.maps) thresholds.push_back(std::uint64_t(std::min(acc += m.affine.p, 1.0) * 18446744073709551615.0));
+  for (const FlameMap& m : flame.maps)
+    thresholds.push_back(std::uint64_t(std::min(acc += m.affine.p, 1.0) * 18446744073709551615.0));
   thresholds.back() = ~0ull;
-  auto pick = [&](std::uint64_t h) { return std::size_t(std::lower_bound(thresholds.begin(), thresholds.end(), h) - thresholds.begin()); };
+  auto pick = [&](std::uint64_t h) {
+    return std::size_t(std::lower_bound(thresholds.begin(), thresholds.end(), h) - thresholds.begin());
+  };
   // Bounds from a probe of the orbit: the 0.5% … 99.5% quantiles per axis.
   std::vector<double> xs, ys;
   dvec2 p(0.1, 0.1);
   for (std::int64_t k = 0; k < 20000; ++k) {
     p = applyFlame(flame.maps[pick(rng::hash(seed, k, 1, 0xF1Aull))], p);
-    if (!std::isfinite(p.x) || !std::isfinite(p.y)) p = dvec2(rng::uniform(seed, k, 2, 1) - 0.5, rng::uniform(seed, k, 3, 1) - 0.5);
+    if (!std::isfinite(p.x) || !std::isfinite(p.y))
+      p = dvec2(rng::uniform(seed, k, 2, 1) - 0.5, rng::uniform(seed, k, 3, 1) - 0.5);
     if (k >= 20) xs.push_back(p.x), ys.push_back(p.y);
   }
   std::sort(xs.begin(), xs.end());
@@ -188,7 +218,8 @@ FlameImage renderFlame(const Flame& flame, std::int64_t points, std::int64_t wid
       continue;
     }
     if (k < 20) continue;
-    const double x = double(width) / 2 + (p.x - mid.x) * scale, y = double(height) / 2 - (p.y - mid.y) * scale;
+    const double x = double(width) / 2 + (p.x - mid.x) * scale,
+                 y = double(height) / 2 - (p.y - mid.y) * scale;
     if (x < 0 || y < 0 || x >= double(width) || y >= double(height)) continue;
     const std::size_t i = std::size_t(std::int64_t(y) * width + std::int64_t(x));
     hist[i] += 1;
@@ -210,10 +241,11 @@ FlameImage renderFlame(const Flame& flame, std::int64_t points, std::int64_t wid
   return out;
 }
 
-Grid<std::uint8_t> diffusionLimitedAggregation(std::int64_t particles, std::int64_t size, std::uint64_t seed, Stats* stats,
-                                               ProgressSink* progress) {
+Grid<std::uint8_t> diffusionLimitedAggregation(std::int64_t particles, std::int64_t size, std::uint64_t seed,
+                                               Stats* stats, ProgressSink* progress) {
   if (size < 16 || size > 16384) throwInput("DLA size ", size, " must be in 16 … 16384");
-  if (particles < 1 || particles > size * size / 4) throwInput("DLA particles ", particles, " must be in 1 … size²/4");
+  if (particles < 1 || particles > size * size / 4)
+    throwInput("DLA particles ", particles, " must be in 1 … size²/4");
   StageTimer timer(stats, "dla");
   Grid<std::uint8_t> g(size, size, std::uint8_t(0), 1.0);
   const std::int64_t c = size / 2;
@@ -292,7 +324,8 @@ std::vector<float> plasma(std::int64_t width, std::int64_t height, double hurst,
   return colourScalar(g, *lo, *hi, ramp);
 }
 
-std::vector<float> clouds(std::int64_t width, std::int64_t height, std::uint64_t seed, const noise::Ramp& ramp) {
+std::vector<float> clouds(std::int64_t width, std::int64_t height, std::uint64_t seed,
+                          const noise::Ramp& ramp) {
   const noise::Texture tex(noise::Preset::kClouds, noise::presetFractal(noise::Preset::kClouds, seed));
   Grid<float> g(width, height, 1.0);
   for (std::int64_t y = 0; y < height; ++y)

@@ -22,8 +22,9 @@ constexpr double kPi = 3.141592653589793;
 // across (edge, midrib, edge) between single-vertex base and tip. Half-width
 // w(t) = width·sin(π t^0.8); the edges rise by `fold`·w along `normal` (a V
 // fold at the midrib) and the blade droops by `droop`·t² against `normal`.
-void addBlade(mesh::TriMesh& m, const dvec3& origin, const dvec3& along, const dvec3& across, const dvec3& normal,
-              double length, double width, double fold, double droop, std::uint32_t material) {
+void addBlade(mesh::TriMesh& m, const dvec3& origin, const dvec3& along, const dvec3& across,
+              const dvec3& normal, double length, double width, double fold, double droop,
+              std::uint32_t material) {
   constexpr int kStations = 8;
   const auto base = std::uint32_t(m.positions.size());
   auto push = [&](const dvec3& p, const dvec3& n, vec2 uv) {
@@ -33,7 +34,8 @@ void addBlade(mesh::TriMesh& m, const dvec3& origin, const dvec3& along, const d
   };
   auto at = [&](double t, double x) {  // x ∈ [−1, 1] across
     const double w = width * std::pow(std::sin(kPi * std::pow(t, 0.8)), 0.9);
-    return origin + along * (length * t) + across * (x * w) + normal * (fold * w * std::fabs(x) - droop * length * t * t);
+    return origin + along * (length * t) + across * (x * w) +
+           normal * (fold * w * std::fabs(x) - droop * length * t * t);
   };
   push(at(0, 0), normal, {0.5f, 0.0f});
   for (int i = 1; i < kStations; ++i) {
@@ -92,8 +94,10 @@ mesh::TriMesh makeFlower() {
     m.uvs.emplace_back(float(0.5 + 0.5 * std::cos(a)), float(0.5 + 0.5 * std::sin(a)));
   }
   for (int k = 0; k < kRim; ++k) {
-    // Counter-clockwise seen from +y: apex, next, this (the rim runs from +x towards +z, clockwise from above).
-    m.indices.insert(m.indices.end(), {base, base + 1 + std::uint32_t((k + 1) % kRim), base + 1 + std::uint32_t(k)});
+    // Counter-clockwise seen from +y: apex, next, this (the rim runs from +x towards +z, clockwise from
+    // above).
+    m.indices.insert(m.indices.end(),
+                     {base, base + 1 + std::uint32_t((k + 1) % kRim), base + 1 + std::uint32_t(k)});
     m.materialIds.push_back(1);
   }
   return m;
@@ -106,15 +110,20 @@ vec3 hsv(double h, double s, double v) {
   const double i = std::floor(h * 6), f = h * 6 - i;
   const double p = v * (1 - s), q = v * (1 - f * s), t = v * (1 - (1 - f) * s);
   switch (int(i) % 6) {
-    case 0: return vec3(float(v), float(t), float(p));
-    case 1: return vec3(float(q), float(v), float(p));
-    case 2: return vec3(float(p), float(v), float(t));
-    case 3: return vec3(float(p), float(q), float(v));
-    case 4: return vec3(float(t), float(p), float(v));
-    default: return vec3(float(v), float(p), float(q));
+    case 0:
+      return vec3(float(v), float(t), float(p));
+    case 1:
+      return vec3(float(q), float(v), float(p));
+    case 2:
+      return vec3(float(p), float(v), float(t));
+    case 3:
+      return vec3(float(p), float(q), float(v));
+    case 4:
+      return vec3(float(t), float(p), float(v));
+    default:
+      return vec3(float(v), float(p), float(q));
   }
 }
-
 
 }  // namespace
 
@@ -146,9 +155,8 @@ vec3 paletteColor(const TurtleSettings& settings, int index) {
   return hsv(std::fmod(0.618033988749895 * index, 1.0), 0.65, 0.85);
 }
 
-
-PlantMesh plantMesh(const TurtleResult& turtle, const TurtleSettings& settings, const PlantMeshOptions& options,
-                    Stats* stats) {
+PlantMesh plantMesh(const TurtleResult& turtle, const TurtleSettings& settings,
+                    const PlantMeshOptions& options, Stats* stats) {
   StageTimer timer(stats, "plant mesh");
   PlantMesh out;
   mesh::TriMesh& m = out.mesh;
@@ -179,8 +187,9 @@ PlantMesh plantMesh(const TurtleResult& turtle, const TurtleSettings& settings, 
   }
   m.origin = dvec3(0);
   auto reserveMore = [&](std::size_t vertices, std::size_t triangles) {
-    checkMemory(mesh::meshBytes(m.vertexCount() + vertices, m.triangleCount() + triangles, true, true, true, true),
-                "the plant mesh");
+    checkMemory(
+        mesh::meshBytes(m.vertexCount() + vertices, m.triangleCount() + triangles, true, true, true, true),
+        "the plant mesh");
   };
   if (options.polygons && !turtle.polygons.empty()) {
     std::size_t vertices = 0;
@@ -191,7 +200,8 @@ PlantMesh plantMesh(const TurtleResult& turtle, const TurtleSettings& settings, 
       if (tris.empty()) continue;
       dvec3 n(0);
       for (std::size_t t = 0; t < tris.size(); t += 3)
-        n += glm::cross(poly.vertices[tris[t + 1]] - poly.vertices[tris[t]], poly.vertices[tris[t + 2]] - poly.vertices[tris[t]]);
+        n += glm::cross(poly.vertices[tris[t + 1]] - poly.vertices[tris[t]],
+                        poly.vertices[tris[t + 2]] - poly.vertices[tris[t]]);
       const vec3 normal(glm::normalize(n));
       const auto base = std::uint32_t(m.positions.size());
       for (const dvec3& v : poly.vertices) {
@@ -201,8 +211,10 @@ PlantMesh plantMesh(const TurtleResult& turtle, const TurtleSettings& settings, 
       }
       const std::uint32_t mat = materialOf(poly.color);
       for (std::size_t t = 0; t < tris.size(); t += 3) {
-        const dvec3 a = poly.vertices[tris[t]], b = poly.vertices[tris[t + 1]], c = poly.vertices[tris[t + 2]];
-        if (!(glm::length(glm::cross(vec3(b) - vec3(a), vec3(c) - vec3(a))) > 0)) continue;  // degenerate in float
+        const dvec3 a = poly.vertices[tris[t]], b = poly.vertices[tris[t + 1]],
+                    c = poly.vertices[tris[t + 2]];
+        if (!(glm::length(glm::cross(vec3(b) - vec3(a), vec3(c) - vec3(a))) > 0))
+          continue;  // degenerate in float
         m.indices.insert(m.indices.end(), {base + tris[t], base + tris[t + 1], base + tris[t + 2]});
         m.materialIds.push_back(mat);
         ++out.polygonTriangles;
@@ -212,7 +224,8 @@ PlantMesh plantMesh(const TurtleResult& turtle, const TurtleSettings& settings, 
   if (options.surfaces && !turtle.instances.empty()) {
     std::size_t vertices = 0, triangles = 0;
     for (const TurtleInstance& inst : turtle.instances)
-      if (const mesh::TriMesh* s = builtinSurface(inst.surface)) vertices += s->vertexCount(), triangles += s->triangleCount();
+      if (const mesh::TriMesh* s = builtinSurface(inst.surface))
+        vertices += s->vertexCount(), triangles += s->triangleCount();
     reserveMore(vertices, triangles);
     for (const TurtleInstance& inst : turtle.instances) {
       const mesh::TriMesh* s = builtinSurface(inst.surface);
@@ -267,8 +280,8 @@ PlantMesh plantMesh(const TurtleResult& turtle, const TurtleSettings& settings, 
 TurtleResult drawDerivation(const Grammar& g, const ModuleString& derived, const TurtleSettings& settings,
                             std::uint64_t seed, std::uint64_t maxModules, std::vector<std::string>* warnings,
                             Stats* stats) {
-  const bool interpretation = std::any_of(g.rules.begin(), g.rules.end(),
-                                          [](const Rule& r) { return r.section == Section::kInterpretation; });
+  const bool interpretation = std::any_of(
+      g.rules.begin(), g.rules.end(), [](const Rule& r) { return r.section == Section::kInterpretation; });
   TurtleResult turtle;
   if (interpretation) {
     StageTimer t(stats, "interpret");
@@ -280,6 +293,34 @@ TurtleResult drawDerivation(const Grammar& g, const ModuleString& derived, const
   }
   if (warnings) warnings->insert(warnings->end(), turtle.warnings.begin(), turtle.warnings.end());
   return turtle;
+}
+
+std::vector<mesh::Path2D> turtleDrawing(const TurtleResult& t, const TurtleSettings& settings) {
+  std::vector<mesh::Path2D> paths;
+  const mesh::CurveSet& c = t.skeleton;
+  for (std::size_t s = 0; s < c.segmentCount(); ++s) {
+    const std::uint32_t a = c.segmentStart[s];
+    const double width = 2.0 * double(c.radii[a]);
+    const vec3 colour = paletteColor(settings, c.materialIds.empty() ? 0 : int(c.materialIds[s]));
+    const bool continues = s > 0 && a == c.segmentStart[s - 1] + 1 && !paths.empty() &&
+                           paths.back().width == width && paths.back().color == colour;
+    if (!continues) {
+      mesh::Path2D p;
+      p.width = width;
+      p.color = colour;
+      p.points.emplace_back(c.points[a].x, c.points[a].y);
+      paths.push_back(std::move(p));
+    }
+    paths.back().points.emplace_back(c.points[a + 1].x, c.points[a + 1].y);
+  }
+  for (const TurtlePolygon& poly : t.polygons) {
+    mesh::Path2D p;
+    p.filled = true;
+    p.color = paletteColor(settings, poly.color);
+    for (const dvec3& v : poly.vertices) p.points.emplace_back(v.x, v.y);
+    paths.push_back(std::move(p));
+  }
+  return paths;
 }
 
 }  // namespace proc::lsystem

@@ -18,9 +18,7 @@ namespace {
 
 using std::int64_t;
 
-Stencil stencil(int64_t i, int64_t n, Border border) {
-  return centralStencil(i, n, border == Border::kWrap);
-}
+Stencil stencil(int64_t i, int64_t n, Border border) { return centralStencil(i, n, border == Border::kWrap); }
 
 HeightGradient gradient(const Grid<float>& h, int64_t x, int64_t y, const DerivativeOptions& o) {
   return centralGradient(h, x, y, o.heightScale, o.border == Border::kWrap);
@@ -28,10 +26,9 @@ HeightGradient gradient(const Grid<float>& h, int64_t x, int64_t y, const Deriva
 
 template <class F>
 void forRows(int64_t height, F&& f) {
-  tbb::parallel_for(tbb::blocked_range<int64_t>(0, height, 16),
-                    [&](const tbb::blocked_range<int64_t>& r) {
-                      for (int64_t y = r.begin(); y < r.end(); ++y) f(y);
-                    });
+  tbb::parallel_for(tbb::blocked_range<int64_t>(0, height, 16), [&](const tbb::blocked_range<int64_t>& r) {
+    for (int64_t y = r.begin(); y < r.end(); ++y) f(y);
+  });
 }
 
 // Three-point stencil for second differences: centred at i, or at the nearest
@@ -51,7 +48,8 @@ Triple centred(int64_t i, int64_t n, Border border) {
 }  // namespace
 
 namespace {
-constexpr auto kConventionNames = enumNames<NormalConvention>({{NormalConvention::kOpenGL, "opengl"}, {NormalConvention::kDirectX, "directx"}});
+constexpr auto kConventionNames = enumNames<NormalConvention>(
+    {{NormalConvention::kOpenGL, "opengl"}, {NormalConvention::kDirectX, "directx"}});
 }  // namespace
 
 std::string_view conventionName(NormalConvention value) { return kConventionNames.name(value); }
@@ -73,7 +71,8 @@ Grid<vec3> normalMap(const Grid<float>& h, const NormalMapOptions& o) {
   return out;
 }
 
-Grid<vec3> normalMapFromGradient(const Grid<vec2>& gradient, double heightScale, NormalConvention convention) {
+Grid<vec3> normalMapFromGradient(const Grid<vec2>& gradient, double heightScale,
+                                 NormalConvention convention) {
   Grid<vec3> out(gradient.width(), gradient.height(), gradient.cellSpacing());
   out.setOrigin(gradient.origin());
   const double ySign = convention == NormalConvention::kOpenGL ? 1.0 : -1.0;
@@ -98,6 +97,17 @@ std::vector<float> encodeNormals(const Grid<vec3>& normals) {
     rgb[3 * i + 2] = 0.5f * (n[i].z + 1.0f);
   });
   return rgb;
+}
+
+std::int64_t countOutside(const Grid<float>& h, float lo, float hi) {
+  return tbb::parallel_reduce(
+      tbb::blocked_range<int64_t>(0, h.size(), 1 << 16), std::int64_t{0},
+      [&](const tbb::blocked_range<int64_t>& r, std::int64_t n) {
+        const float* d = h.data();
+        for (int64_t i = r.begin(); i < r.end(); ++i) n += d[i] < lo || d[i] > hi;
+        return n;
+      },
+      [](std::int64_t a, std::int64_t b) { return a + b; });
 }
 
 std::pair<float, float> heightRange(const Grid<float>& h) {
@@ -158,11 +168,9 @@ Grid<float> curvatureMap(const Grid<float>& h, const DerivativeOptions& o) {
       const Triple tx = centred(x, h.width(), o.border);
       const Triple ty = centred(y, h.height(), o.border);
       const double hxx =
-          tx.ok ? (double(h(tx.p, y)) - 2.0 * double(h(tx.c, y)) + double(h(tx.m, y))) * k / (s * s)
-                : 0.0;
+          tx.ok ? (double(h(tx.p, y)) - 2.0 * double(h(tx.c, y)) + double(h(tx.m, y))) * k / (s * s) : 0.0;
       const double hyy =
-          ty.ok ? (double(h(x, ty.p)) - 2.0 * double(h(x, ty.c)) + double(h(x, ty.m))) * k / (s * s)
-                : 0.0;
+          ty.ok ? (double(h(x, ty.p)) - 2.0 * double(h(x, ty.c)) + double(h(x, ty.m))) * k / (s * s) : 0.0;
       const double hxy = sx.span > 0 && sy.span > 0
                              ? (double(h(sx.plus, sy.plus)) - double(h(sx.plus, sy.minus)) -
                                 double(h(sx.minus, sy.plus)) + double(h(sx.minus, sy.minus))) *

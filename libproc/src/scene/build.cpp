@@ -17,7 +17,7 @@
 #include "proc/lsystem/grammar.hpp"
 #include "proc/lsystem/plant.hpp"
 #include "proc/mesh/heightfield_mesh.hpp"
-#include "proc/terrain/fractal_terrain.hpp"
+#include "proc/terrain/diamond_square.hpp"
 #include "texture_cache.hpp"
 
 namespace proc::scene {
@@ -26,7 +26,8 @@ using detail::TextureCache;
 
 render::Camera resolveCamera(const SceneDesc& s, const render::Bounds& bounds) {
   if (!s.cameraAuto) return s.camera;
-  render::Camera c = render::frameBounds(bounds, double(s.settings.width) / double(s.settings.height), s.camera.fov);
+  render::Camera c =
+      render::frameBounds(bounds, double(s.settings.width) / double(s.settings.height), s.camera.fov);
   c.up = s.camera.up;
   c.orthographic = s.camera.orthographic;
   if (c.orthographic) c.height = bounds.empty ? 2.0 : glm::length(bounds.hi - bounds.lo) * 1.05;
@@ -95,7 +96,8 @@ void buildScene(const SceneDesc& s, render::Scene& out, Stats* stats, ProgressSi
     return std::nullopt;
   };
   for (const std::string& name : s.rendered) {
-    const ObjectDesc& o = *std::find_if(s.objects.begin(), s.objects.end(), [&](const ObjectDesc& d) { return d.name == name; });
+    const ObjectDesc& o = *std::find_if(s.objects.begin(), s.objects.end(),
+                                        [&](const ObjectDesc& d) { return d.name == name; });
     const render::dmat4 T = render::makeTransform(o.translate, o.rotate, o.scale);
     const std::optional<render::Material> mat = materialOf(o);
     auto addMesh = [&](mesh::TriMesh m) {
@@ -120,7 +122,9 @@ void buildScene(const SceneDesc& s, render::Scene& out, Stats* stats, ProgressSi
     };
     try {
       switch (o.type) {
-        case ObjectType::kMesh: addMesh(io::readMesh(o.path)); break;
+        case ObjectType::kMesh:
+          addMesh(io::readMesh(o.path));
+          break;
         case ObjectType::kHeightmap: {
           // Integer height maps written by `proc terrain` carry their world
           // range: io maps the stored 0 … 1 back onto it.
@@ -148,8 +152,8 @@ void buildScene(const SceneDesc& s, render::Scene& out, Stats* stats, ProgressSi
           const lsystem::Derivation der = lsystem::derive(g, d, stats, progress);
           const lsystem::TurtleSettings settings = lsystem::TurtleSettings::from(g);
           std::vector<std::string> warnings;
-          lsystem::TurtleResult turtle =
-              lsystem::drawDerivation(g, der.string, settings, d.seed.value_or(g.seed), d.maxModules, &warnings, stats);
+          lsystem::TurtleResult turtle = lsystem::drawDerivation(
+              g, der.string, settings, d.seed.value_or(g.seed), d.maxModules, &warnings, stats);
           if (o.as == "curves") {
             std::vector<render::Material> mats;
             if (mat) {
@@ -177,7 +181,9 @@ void buildScene(const SceneDesc& s, render::Scene& out, Stats* stats, ProgressSi
         case ObjectType::kSphere:
           out.addSpheres({glm::dvec4(o.center, o.radius)}, T, mat.value_or(render::Material{}));
           break;
-        case ObjectType::kPlane: addMesh(planeMesh(o.extent)); break;
+        case ObjectType::kPlane:
+          addMesh(planeMesh(o.extent));
+          break;
       }
     } catch (const Error& e) {
       throw Error(e.kind(), cat(o.where, ": object '", o.name, "': ", e.what()));

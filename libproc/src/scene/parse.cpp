@@ -19,7 +19,7 @@
 #include "proc/io/mesh_io.hpp"
 #include "proc/noise/texture.hpp"
 #include "proc/render/texture.hpp"
-#include "proc/terrain/fractal_terrain.hpp"
+#include "proc/terrain/diamond_square.hpp"
 #include "toml_ascii.hpp"
 
 namespace proc::scene {
@@ -28,10 +28,12 @@ using detail::AsciiText;
 using detail::toAscii;
 
 namespace {
-constexpr auto kObjectTypeNames =
-    enumNames<ObjectType>({{ObjectType::kMesh, "mesh"}, {ObjectType::kHeightmap, "heightmap"},
-                           {ObjectType::kTerrain, "terrain"}, {ObjectType::kLsystem, "lsystem"},
-                           {ObjectType::kSphere, "sphere"}, {ObjectType::kPlane, "plane"}});
+constexpr auto kObjectTypeNames = enumNames<ObjectType>({{ObjectType::kMesh, "mesh"},
+                                                         {ObjectType::kHeightmap, "heightmap"},
+                                                         {ObjectType::kTerrain, "terrain"},
+                                                         {ObjectType::kLsystem, "lsystem"},
+                                                         {ObjectType::kSphere, "sphere"},
+                                                         {ObjectType::kPlane, "plane"}});
 }  // namespace
 
 std::string_view objectTypeName(ObjectType t) { return kObjectTypeNames.name(t); }
@@ -59,7 +61,8 @@ class Parser {
     throwInput(where(s), ": ", a...);
   }
 
-  void keys(const toml::table& t, const std::vector<std::string_view>& allowed, std::string_view section) const {
+  void keys(const toml::table& t, const std::vector<std::string_view>& allowed,
+            std::string_view section) const {
     for (auto&& [k, v] : t) {
       (void)v;
       if (std::find(allowed.begin(), allowed.end(), k.str()) == allowed.end())
@@ -69,17 +72,22 @@ class Parser {
 
   double number(const toml::node& n, std::string_view key, double lo, double hi) const {
     double v;
-    if (auto i = n.as_integer()) v = double(i->get());
-    else if (auto f = n.as_floating_point()) v = f->get();
-    else fail(n.source(), "'", key, "' must be a number");
+    if (auto i = n.as_integer())
+      v = double(i->get());
+    else if (auto f = n.as_floating_point())
+      v = f->get();
+    else
+      fail(n.source(), "'", key, "' must be a number");
     if (!std::isfinite(v) || v < lo || v > hi)
-      fail(n.source(), "'", key, "' = ", shortest(v), " is out of range (", shortest(lo), " … ", shortest(hi), ")");
+      fail(n.source(), "'", key, "' = ", shortest(v), " is out of range (", shortest(lo), " … ", shortest(hi),
+           ")");
     return v;
   }
   std::int64_t integer(const toml::node& n, std::string_view key, std::int64_t lo, std::int64_t hi) const {
     auto i = n.as_integer();
     if (!i) fail(n.source(), "'", key, "' must be an integer");
-    if (i->get() < lo || i->get() > hi) fail(n.source(), "'", key, "' = ", i->get(), " is out of range (", lo, " … ", hi, ")");
+    if (i->get() < lo || i->get() > hi)
+      fail(n.source(), "'", key, "' = ", i->get(), " is out of range (", lo, " … ", hi, ")");
     return i->get();
   }
   bool boolean(const toml::node& n, std::string_view key) const {
@@ -112,7 +120,8 @@ class Parser {
     if (auto s = n.as_string()) {
       const std::string& t = s->get();
       std::uint64_t v = 0;
-      if (t.empty() || t.size() > 20 || !std::all_of(t.begin(), t.end(), [](char c) { return c >= '0' && c <= '9'; }))
+      if (t.empty() || t.size() > 20 ||
+          !std::all_of(t.begin(), t.end(), [](char c) { return c >= '0' && c <= '9'; }))
         fail(n.source(), "'", key, "' must be a decimal integer (a string above 2^63 − 1)");
       for (char c : t) {
         if (v > (std::numeric_limits<std::uint64_t>::max() - std::uint64_t(c - '0')) / 10)
@@ -146,8 +155,8 @@ class Parser {
 
 void parseRender(const Parser& P, const toml::table& t, SceneDesc& s) {
   P.keys(t,
-         {"size", "spp", "shading", "force_shading", "highlight", "shadows", "quality", "ambient", "background",
-          "terminator_fix", "packets", "max_depth", "min_weight", "textures"},
+         {"size", "spp", "shading", "force_shading", "highlight", "shadows", "quality", "ambient",
+          "background", "terminator_fix", "packets", "max_depth", "min_weight", "textures"},
          "[render]");
   render::Settings& st = s.settings;
   if (auto n = t.get("size")) {
@@ -156,11 +165,13 @@ void parseRender(const Parser& P, const toml::table& t, SceneDesc& s) {
       int w = 0, h = 0;
       char x = 0, extra = 0;
       std::istringstream in(v);
-      if (!(in >> w >> x >> h) || x != 'x' || (in >> extra)) P.fail(n->source(), "'size' must be \"WIDTHxHEIGHT\" or [W, H]");
+      if (!(in >> w >> x >> h) || x != 'x' || (in >> extra))
+        P.fail(n->source(), "'size' must be \"WIDTHxHEIGHT\" or [W, H]");
       st.width = w, st.height = h;
     } else {
       const auto v = P.vector<2>(*n, "size", 1, 65536);
-      if (v.x != std::floor(v.x) || v.y != std::floor(v.y)) P.fail(n->source(), "'size' must be whole pixels");
+      if (v.x != std::floor(v.x) || v.y != std::floor(v.y))
+        P.fail(n->source(), "'size' must be whole pixels");
       st.width = int(v.x), st.height = int(v.y);
     }
     if (st.width < 1 || st.height < 1 || st.width > 65536 || st.height > 65536)
@@ -205,7 +216,8 @@ TextureDesc parseTexture(const Parser& P, const toml::node& n, std::string_view 
   if (d.spec.empty()) P.fail(n.source(), "'", key, "' is empty");
   if (std::find(kPresets.begin(), kPresets.end(), d.spec) != kPresets.end()) return d;
   if (!io::imageFormatFromPath(d.spec))
-    P.fail(n.source(), "'", key, "' = \"", d.spec, "\" is neither a procedural texture (marble, wood, clouds, granite, checker)",
+    P.fail(n.source(), "'", key, "' = \"", d.spec,
+           "\" is neither a procedural texture (marble, wood, clouds, granite, checker)",
            didYouMean(d.spec, kPresets), " nor an image (", io::imageExtensions(), ")");
   d.path = (std::filesystem::path(d.spec).is_absolute() || s.dir.empty())
                ? d.spec
@@ -214,16 +226,22 @@ TextureDesc parseTexture(const Parser& P, const toml::node& n, std::string_view 
 }
 
 void parseEnvironment(const Parser& P, const toml::table& t, SceneDesc& s) {
-  P.keys(t, {"type", "file", "zenith", "horizon", "ground", "sun_direction", "sun_color", "sun_angle", "intensity", "rotate"},
+  P.keys(t,
+         {"type", "file", "zenith", "horizon", "ground", "sun_direction", "sun_color", "sun_angle",
+          "intensity", "rotate"},
          "[environment]");
   render::Environment& e = s.settings.environment;
   e.type = render::Environment::Type::kSky;
   if (auto n = t.get("type")) {
     const std::string v = P.string(*n, "type");
-    if (v == "background") e.type = render::Environment::Type::kBackground;
-    else if (v == "sky") e.type = render::Environment::Type::kSky;
-    else if (v == "image") e.type = render::Environment::Type::kImage;
-    else P.fail(n->source(), "environment 'type' must be \"background\", \"sky\" or \"image\"");
+    if (v == "background")
+      e.type = render::Environment::Type::kBackground;
+    else if (v == "sky")
+      e.type = render::Environment::Type::kSky;
+    else if (v == "image")
+      e.type = render::Environment::Type::kImage;
+    else
+      P.fail(n->source(), "environment 'type' must be \"background\", \"sky\" or \"image\"");
   }
   if (auto n = t.get("file")) {
     if (e.type != render::Environment::Type::kImage) P.fail(n->source(), "'file' needs type = \"image\"");
@@ -267,13 +285,15 @@ void parseCamera(const Parser& P, const toml::table& t, SceneDesc& s) {
 
 void parseLight(const Parser& P, const toml::table& t, SceneDesc& s) {
   P.keys(t,
-         {"type", "direction", "position", "ambient", "diffuse", "specular", "attenuation", "cutoff", "exponent",
-          "shadows", "radius", "edge_u", "edge_v", "samples"},
+         {"type", "direction", "position", "ambient", "diffuse", "specular", "attenuation", "cutoff",
+          "exponent", "shadows", "radius", "edge_u", "edge_v", "samples"},
          "[[light]]");
   render::Light l;
   if (auto n = t.get("type")) {
     auto ty = render::parseLightType(P.string(*n, "type"));
-    if (!ty) P.fail(n->source(), "light 'type' must be \"directional\", \"point\", \"spot\", \"sphere\" or \"rect\"");
+    if (!ty)
+      P.fail(n->source(),
+             "light 'type' must be \"directional\", \"point\", \"spot\", \"sphere\" or \"rect\"");
     l.type = *ty;
   }
   const double big = 1e300;
@@ -288,18 +308,21 @@ void parseLight(const Parser& P, const toml::table& t, SceneDesc& s) {
   if (auto n = t.get("specular")) l.specular = P.color(*n, "specular");
   if (auto n = t.get("attenuation")) {
     const dvec3 a = P.vector<3>(*n, "attenuation", 0, 1e30);
-    if (a.x + a.y + a.z <= 0) P.fail(n->source(), "'attenuation' [constant, linear, quadratic] must not be all zero");
+    if (a.x + a.y + a.z <= 0)
+      P.fail(n->source(), "'attenuation' [constant, linear, quadratic] must not be all zero");
     l.constant = a.x, l.linear = a.y, l.quadratic = a.z;
   }
   if (auto n = t.get("cutoff")) {
     l.cutoff = P.number(*n, "cutoff", 0, 180);
-    if (l.cutoff > 90 && l.cutoff != 180) P.fail(n->source(), "'cutoff' must be in 0 … 90 degrees, or 180 (no cone)");
+    if (l.cutoff > 90 && l.cutoff != 180)
+      P.fail(n->source(), "'cutoff' must be in 0 … 90 degrees, or 180 (no cone)");
   }
   if (auto n = t.get("exponent")) l.exponent = P.number(*n, "exponent", 0, 128);
   if (auto n = t.get("shadows")) l.shadows = P.boolean(*n, "shadows");
   const bool area = l.type == render::LightType::kSphere || l.type == render::LightType::kRect;
   for (const char* key : {"radius", "edge_u", "edge_v", "samples"})
-    if (auto n = t.get(key); n && !area) P.fail(n->source(), "'", key, "' is for area lights (type sphere or rect)");
+    if (auto n = t.get(key); n && !area)
+      P.fail(n->source(), "'", key, "' is for area lights (type sphere or rect)");
   if (auto n = t.get("radius")) {
     if (l.type != render::LightType::kSphere) P.fail(n->source(), "'radius' is for sphere lights");
     l.radius = P.number(*n, "radius", 1e-30, 1e30);
@@ -314,8 +337,8 @@ void parseLight(const Parser& P, const toml::table& t, SceneDesc& s) {
 void parseMaterial(const Parser& P, const std::string& name, const toml::table& t, SceneDesc& s) {
   P.keys(t,
          {"ambient", "diffuse", "specular", "emission", "shininess", "two_sided", "shading", "vertex_colors",
-          "reflective", "transmissive", "ior", "texture", "texture_filter", "texture_scale", "texture_seed", "mapping",
-          "bump", "bump_scale"},
+          "reflective", "transmissive", "ior", "texture", "texture_filter", "texture_scale", "texture_seed",
+          "mapping", "bump", "bump_scale"},
          cat("[material.", name, "]"));
   MaterialDesc md;
   md.name = name;
@@ -342,12 +365,15 @@ void parseMaterial(const Parser& P, const std::string& name, const toml::table& 
   if (auto n = t.get("bump")) md.bump = parseTexture(P, *n, "bump", s);
   if (auto n = t.get("texture_filter")) {
     auto f = render::parseFilter(P.string(*n, "texture_filter"));
-    if (!f) P.fail(n->source(), "'texture_filter' must be nearest, bilinear, bicubic, trilinear or anisotropic");
+    if (!f)
+      P.fail(n->source(), "'texture_filter' must be nearest, bilinear, bicubic, trilinear or anisotropic");
     m.filter = *f;
   }
   if (auto n = t.get("texture_scale")) {
-    if (n->is_array()) m.uvScale = vec2(P.vector<2>(*n, "texture_scale", -1e30, 1e30));
-    else m.uvScale = vec2(float(P.number(*n, "texture_scale", -1e30, 1e30)));
+    if (n->is_array())
+      m.uvScale = vec2(P.vector<2>(*n, "texture_scale", -1e30, 1e30));
+    else
+      m.uvScale = vec2(float(P.number(*n, "texture_scale", -1e30, 1e30)));
   }
   if (auto n = t.get("texture_seed")) md.textureSeed = P.seed(*n, "texture_seed");
   if (auto n = t.get("mapping")) {
@@ -369,21 +395,32 @@ void parseObject(const Parser& P, const std::string& name, const toml::table& t,
   const std::string type = P.string(*tn, "type");
   auto ty = parseObjectType(type);
   if (!ty) {
-    const std::vector<std::string_view> names = {"mesh", "heightmap", "terrain", "lsystem", "sphere", "plane"};
+    const std::vector<std::string_view> names = {"mesh",    "heightmap", "terrain",
+                                                 "lsystem", "sphere",    "plane"};
     P.fail(tn->source(), "unknown object type '", type, "'", didYouMean(type, names),
            " (mesh, heightmap, terrain, lsystem, sphere, plane)");
   }
   o.type = *ty;
   std::vector<std::string_view> allowed = {"type", "material", "translate", "rotate", "scale"};
   switch (o.type) {
-    case ObjectType::kMesh: allowed.insert(allowed.end(), {"file"}); break;
-    case ObjectType::kHeightmap: allowed.insert(allowed.end(), {"file", "height_scale", "cell", "as"}); break;
+    case ObjectType::kMesh:
+      allowed.insert(allowed.end(), {"file"});
+      break;
+    case ObjectType::kHeightmap:
+      allowed.insert(allowed.end(), {"file", "height_scale", "cell", "as"});
+      break;
     case ObjectType::kTerrain:
       allowed.insert(allowed.end(), {"size", "method", "hurst", "amplitude", "cell", "seed", "as"});
       break;
-    case ObjectType::kLsystem: allowed.insert(allowed.end(), {"file", "iterations", "seed", "sides", "as"}); break;
-    case ObjectType::kSphere: allowed.insert(allowed.end(), {"center", "radius"}); break;
-    case ObjectType::kPlane: allowed.insert(allowed.end(), {"size"}); break;
+    case ObjectType::kLsystem:
+      allowed.insert(allowed.end(), {"file", "iterations", "seed", "sides", "as"});
+      break;
+    case ObjectType::kSphere:
+      allowed.insert(allowed.end(), {"center", "radius"});
+      break;
+    case ObjectType::kPlane:
+      allowed.insert(allowed.end(), {"size"});
+      break;
   }
   P.keys(t, allowed, cat(section, " (type ", type, ")"));
   const double big = 1e300;
@@ -391,11 +428,14 @@ void parseObject(const Parser& P, const std::string& name, const toml::table& t,
   if (auto n = t.get("translate")) o.translate = P.vector<3>(*n, "translate", -big, big);
   if (auto n = t.get("rotate")) o.rotate = P.vector<3>(*n, "rotate", -1e6, 1e6);
   if (auto n = t.get("scale")) {
-    if (n->is_array()) o.scale = P.vector<3>(*n, "scale", -1e30, 1e30);
-    else o.scale = dvec3(P.number(*n, "scale", -1e30, 1e30));
+    if (n->is_array())
+      o.scale = P.vector<3>(*n, "scale", -1e30, 1e30);
+    else
+      o.scale = dvec3(P.number(*n, "scale", -1e30, 1e30));
     if (o.scale.x == 0 || o.scale.y == 0 || o.scale.z == 0) P.fail(n->source(), "'scale' must not be zero");
   }
-  const bool needsFile = o.type == ObjectType::kMesh || o.type == ObjectType::kHeightmap || o.type == ObjectType::kLsystem;
+  const bool needsFile =
+      o.type == ObjectType::kMesh || o.type == ObjectType::kHeightmap || o.type == ObjectType::kLsystem;
   if (needsFile) {
     const toml::node* fn = t.get("file");
     if (!fn) P.fail(t.source(), section, " (type ", type, ") needs a 'file'");
@@ -413,9 +453,11 @@ void parseObject(const Parser& P, const std::string& name, const toml::table& t,
   o.as = o.type == ObjectType::kLsystem ? "mesh" : "grid";
   if (auto n = t.get("as")) {
     o.as = P.string(*n, "as");
-    const bool ok = o.type == ObjectType::kLsystem ? (o.as == "mesh" || o.as == "curves") : (o.as == "grid" || o.as == "mesh");
+    const bool ok = o.type == ObjectType::kLsystem ? (o.as == "mesh" || o.as == "curves")
+                                                   : (o.as == "grid" || o.as == "mesh");
     if (!ok)
-      P.fail(n->source(), "'as' must be ", o.type == ObjectType::kLsystem ? "\"mesh\" or \"curves\"" : "\"grid\" or \"mesh\"");
+      P.fail(n->source(), "'as' must be ",
+             o.type == ObjectType::kLsystem ? "\"mesh\" or \"curves\"" : "\"grid\" or \"mesh\"");
   }
   if (auto n = t.get("height_scale")) o.heightScale = P.number(*n, "height_scale", -1e30, 1e30);
   if (auto n = t.get("cell")) o.cell = P.number(*n, "cell", 1e-30, 1e30);
@@ -423,13 +465,15 @@ void parseObject(const Parser& P, const std::string& name, const toml::table& t,
     if (auto n = t.get("size")) o.size = P.integer(*n, "size", 2, 32769);
     if (auto n = t.get("method")) {
       o.method = P.string(*n, "method");
-      if (!terrain::parseMethod(o.method)) P.fail(n->source(), "'method' must be \"diamond-square\" or \"square-square\"");
+      if (!terrain::parseMethod(o.method))
+        P.fail(n->source(), "'method' must be \"diamond-square\" or \"square-square\"");
       o.method = std::string(terrain::methodName(*terrain::parseMethod(o.method)));
     }
     if (auto n = t.get("hurst")) o.hurst = P.number(*n, "hurst", 0, 1);
     if (auto n = t.get("amplitude")) {
       o.amplitude = P.number(*n, "amplitude", 0, 1e30);
-      if (o.amplitude != 0 && o.amplitude < 1e-30) P.fail(n->source(), "'amplitude' must be 0 or in 1e-30 … 1e30");
+      if (o.amplitude != 0 && o.amplitude < 1e-30)
+        P.fail(n->source(), "'amplitude' must be 0 or in 1e-30 … 1e30");
     }
     if (auto n = t.get("seed")) o.seed = P.seed(*n, "seed");
   }
@@ -474,7 +518,8 @@ SceneDesc parseScene(std::string_view text, const std::string& path) {
     s.defaultLight = false;
   }
   if (auto n = root.get("material")) {
-    for (auto&& [k, v] : P.table(*n, "material")) parseMaterial(P, std::string(k.str()), P.table(v, k.str()), s);
+    for (auto&& [k, v] : P.table(*n, "material"))
+      parseMaterial(P, std::string(k.str()), P.table(v, k.str()), s);
   }
   if (auto n = root.get("object")) {
     for (auto&& [k, v] : P.table(*n, "object")) parseObject(P, std::string(k.str()), P.table(v, k.str()), s);
@@ -498,7 +543,8 @@ SceneDesc parseScene(std::string_view text, const std::string& path) {
     for (auto& e : *a) {
       const std::string name = P.string(e, "objects");
       if (std::find(names.begin(), names.end(), name) == names.end())
-        P.fail(e.source(), "'objects' names '", name, "', which no [object.", name, "] defines", didYouMean(name, names));
+        P.fail(e.source(), "'objects' names '", name, "', which no [object.", name, "] defines",
+               didYouMean(name, names));
       if (std::find(s.rendered.begin(), s.rendered.end(), name) != s.rendered.end())
         P.fail(e.source(), "'objects' names '", name, "' twice");
       s.rendered.push_back(name);
@@ -520,16 +566,19 @@ SceneDesc loadScene(const std::string& path) {
     if (std::find(s.rendered.begin(), s.rendered.end(), o.name) == s.rendered.end()) continue;
     std::error_code ec;
     if (!std::filesystem::is_regular_file(o.path, ec))
-      throwInput(o.fileWhere, ": file '", o.file, "' not found", o.path != o.file ? cat(" (looked for ", o.path, ")") : "");
+      throwInput(o.fileWhere, ": file '", o.file, "' not found",
+                 o.path != o.file ? cat(" (looked for ", o.path, ")") : "");
   }
   auto check = [](const TextureDesc& t) {
     std::error_code ec;
     if (!t.path.empty() && !std::filesystem::is_regular_file(t.path, ec))
-      throwInput(t.where, ": file '", t.spec, "' not found", t.path != t.spec ? cat(" (looked for ", t.path, ")") : "");
+      throwInput(t.where, ": file '", t.spec, "' not found",
+                 t.path != t.spec ? cat(" (looked for ", t.path, ")") : "");
   };
   for (const MaterialDesc& m : s.materials) {
     const bool used = std::any_of(s.objects.begin(), s.objects.end(), [&](const ObjectDesc& o) {
-      return o.material == m.name && std::find(s.rendered.begin(), s.rendered.end(), o.name) != s.rendered.end();
+      return o.material == m.name &&
+             std::find(s.rendered.begin(), s.rendered.end(), o.name) != s.rendered.end();
     });
     if (!used) continue;
     check(m.texture);

@@ -14,7 +14,7 @@
 
 #include "proc/core/grid.hpp"
 #include "proc/core/types.hpp"
-#include "proc/fractal/escape.hpp"
+#include "proc/fractal/escape_time.hpp"
 #include "proc/noise/texture.hpp"
 
 namespace proc::fractal {

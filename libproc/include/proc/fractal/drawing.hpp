@@ -9,13 +9,13 @@
 
 #include "proc/core/grid.hpp"
 #include "proc/core/types.hpp"
+#include "proc/mesh/path2d.hpp"
 
 namespace proc::fractal {
 
-struct DrawnPath {
-  std::vector<dvec2> points;
-  bool filled = false;  ///< a closed polygon (counter-clockwise), else an open polyline
-};
+/// A polyline, or a closed polygon (counter-clockwise) when filled; width 0
+/// (the hairline) and black.
+using DrawnPath = mesh::Path2D;
 
 struct Drawing {
   std::vector<DrawnPath> paths;

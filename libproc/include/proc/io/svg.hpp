@@ -7,21 +7,17 @@
 
 #include "proc/core/types.hpp"
 #include "proc/io/image.hpp"
+#include "proc/mesh/path2d.hpp"
 
 namespace proc::io {
 
-struct SvgPath {
-  std::vector<dvec2> points;
-  double width = 0;   ///< stroke width in drawing units; 0 = the hairline
-  vec3 color{0.0f};   ///< sRGB 0 … 1
-  bool filled = false;  ///< a closed, filled polygon without stroke
-};
+using SvgPath = mesh::Path2D;
 
 struct SvgOptions {
-  double hairline = 0;       ///< stroke width for width-0 paths; 0 = 1/800 of the larger extent
-  double margin = 0.02;      ///< relative to the larger extent
-  double pixels = 1024;      ///< nominal width/height of the larger side
-  vec3 background{1.0f};     ///< sRGB; drawn as a full rectangle
+  double hairline = 0;    ///< stroke width for width-0 paths; 0 = 1/800 of the larger extent
+  double margin = 0.02;   ///< relative to the larger extent
+  double pixels = 1024;   ///< nominal width/height of the larger side
+  vec3 background{1.0f};  ///< sRGB; drawn as a full rectangle
 };
 
 /// Writes `paths` atomically; metadata goes into a <metadata> element as

@@ -20,6 +20,7 @@
 
 #include "proc/core/stats.hpp"
 #include "proc/lsystem/turtle.hpp"
+#include "proc/mesh/path2d.hpp"
 #include "proc/mesh/polygon.hpp"
 #include "proc/mesh/tri_mesh.hpp"
 
@@ -55,8 +56,8 @@ struct PlantMesh {
 /// Stats: time "plant mesh" (and "branch mesh"), counts "triangles",
 /// "tube_triangles", "polygon_triangles", "surface_triangles", results
 /// "cylinder_error". Throws Error(kLimit) past the memory limit.
-PlantMesh plantMesh(const TurtleResult& turtle, const TurtleSettings& settings, const PlantMeshOptions& options,
-                    Stats* stats = nullptr);
+PlantMesh plantMesh(const TurtleResult& turtle, const TurtleSettings& settings,
+                    const PlantMeshOptions& options, Stats* stats = nullptr);
 
 /// Draws a derived string: applies the grammar's interpretation rules (if it
 /// has any; stage "interpret") and runs the turtle over the result. Warnings
@@ -64,5 +65,11 @@ PlantMesh plantMesh(const TurtleResult& turtle, const TurtleSettings& settings, 
 TurtleResult drawDerivation(const Grammar& g, const ModuleString& derived, const TurtleSettings& settings,
                             std::uint64_t seed, std::uint64_t maxModules, std::vector<std::string>* warnings,
                             Stats* stats = nullptr);
+
+/// The turtle's drawing projected on the XY plane (what `--svg` writes):
+/// each run of consecutive skeleton segments with one width and colour as
+/// one polyline (width 2 × the segment's start radius, palette colour), then
+/// every `{ . }` polygon filled in its colour. Linear in segments + vertices.
+std::vector<mesh::Path2D> turtleDrawing(const TurtleResult& turtle, const TurtleSettings& settings);
 
 }  // namespace proc::lsystem

@@ -50,6 +50,9 @@ Grid<float> normalizeHeight(const Grid<float>& height, float lo, float hi);
 
 /// Smallest and largest height (NaN-free input assumed).
 std::pair<float, float> heightRange(const Grid<float>& height);
+/// Number of samples below lo or above hi (the ones an integer height map
+/// written over [lo, hi] clips). One parallel pass.
+std::int64_t countOutside(const Grid<float>& height, float lo, float hi);
 
 /// Slope angle in degrees, 0 (flat) … 90 (vertical).
 Grid<float> slopeMap(const Grid<float>& height, const DerivativeOptions& options = {});

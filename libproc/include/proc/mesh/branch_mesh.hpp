@@ -12,7 +12,9 @@
 // plane bisecting the two segments and is stretched by 1/cos(θ/2) across the
 // bend (a mitre), so that it lies on both cylinders; the stretch is capped at
 // 2 (θ = 120°). Ring frames are carried along by the double-reflection
-// rotation-minimising frame (Wang et al. 2008), so tubes do not twist. A
+// rotation-minimising frame (also spelled rotation-minimizing frame,
+// RMF: Wang, Jüttler, Zheng & Liu, "Computation of Rotation Minimizing
+// Frames", ACM TOG 2008), so tubes do not twist. A
 // radius per point tapers the tube linearly between rings. UVs: u runs
 // around (0 … 1, the seam duplicated), v along the arc length in units of
 // the tube's first circumference. Triangles face outwards, counter-clockwise.
@@ -47,6 +49,7 @@ TriMesh branchMesh(const CurveSet& skeleton, const BranchMeshOptions& options = 
 /// tapering radii) of each triangle's segment, relative to the radius there:
 /// measured at every triangle's edge midpoints and centroid, against the
 /// segment's axis line. For straight tubes it is 1 − cos(π / sides).
-double cylinderError(const CurveSet& skeleton, const TriMesh& tubes, const std::vector<std::uint32_t>& triangleSegment);
+double cylinderError(const CurveSet& skeleton, const TriMesh& tubes,
+                     const std::vector<std::uint32_t>& triangleSegment);
 
 }  // namespace proc::mesh

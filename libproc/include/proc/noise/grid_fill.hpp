@@ -15,7 +15,7 @@
 #include "proc/core/grid.hpp"
 #include "proc/core/progress.hpp"
 #include "proc/core/stats.hpp"
-#include "proc/noise/fractal.hpp"
+#include "proc/noise/fractal_sum.hpp"
 #include "proc/noise/texture.hpp"
 
 namespace proc::noise {
@@ -42,7 +42,7 @@ void fillWithGradient(const Fractal& fractal, const Sampling& sampling, GridView
 
 /// A procedural texture's pattern t ∈ [0, 1] (and its gradient if
 /// `gradient` is not null), on the double path.
-void fillTexture(const Texture& texture, const Sampling& sampling, GridView<float> values, Grid<vec2>* gradient,
-                 Stats* stats = nullptr, ProgressSink* progress = nullptr);
+void fillTexture(const Texture& texture, const Sampling& sampling, GridView<float> values,
+                 Grid<vec2>* gradient, Stats* stats = nullptr, ProgressSink* progress = nullptr);
 
 }  // namespace proc::noise

@@ -17,7 +17,7 @@
 
 #include "proc/core/grid.hpp"
 #include "proc/core/types.hpp"
-#include "proc/noise/fractal.hpp"
+#include "proc/noise/fractal_sum.hpp"
 
 namespace proc::noise {
 

@@ -1,5 +1,10 @@
 // Escape-time fractals: Mandelbrot, Julia, Multibrot (z^d + c), Burning
-// Ship, and Newton basins of a polynomial, in double.
+// Ship, and Newton basins of a polynomial, in double. (The escape-time
+// algorithm is also called the dwell or iteration-count method; Peitgen &
+// Richter, "The Beauty of Fractals", 1986. Solid guessing is Mariani's
+// rectangle method, "Mariani–Silver", Fractint's "guessing"; interior
+// checks are the main cardioid / period-2 bulb test and Brent's cycle
+// detection, "periodicity checking".)
 //
 // Counts follow one convention everywhere: z_0 = 0 (Mandelbrot family) or
 // the pixel (Julia), z_{n+1} = f(z_n); the count is the first n with
@@ -38,9 +43,12 @@ struct EscapeParams {
   /// Cardioid / period-2 bulb test and periodicity checking (Brent): pixels
   /// proved inside stop early. Off: every pixel runs to maxIterations.
   bool interiorChecks = true;
-  bool smooth = true;    ///< continuous count (escape radius 2^8 after the count)
-  bool distance = false; ///< exterior distance estimate (scalar path)
-  bool guess = false;    ///< Mariani–Silver solid guessing
+  bool smooth = true;     ///< continuous count (escape radius 2^8 after the count)
+  bool distance = false;  ///< exterior distance estimate (scalar path)
+  /// Mariani–Silver solid guessing: a rectangle whose border escapes with
+  /// one count is filled with it (a guess: thin filaments inside it are
+  /// lost; stats count "guessed" pixels).
+  bool guess = false;
 };
 
 struct View {
@@ -67,12 +75,12 @@ struct EscapeImage {
   Grid<float> count;     ///< first n with |z_n| > 2, −1 inside (Newton: iterations to converge, −1 never)
   Grid<float> smooth;    ///< continuous count ν (−1 inside); empty unless params.smooth
   Grid<float> distance;  ///< exterior distance in pixels (−1 inside); empty unless params.distance
-  Grid<std::uint8_t> root;  ///< Newton: index of the root converged to, 255 none
-  std::vector<dvec2> roots; ///< Newton: the polynomial's roots found
-  std::int64_t iterations = 0;       ///< total iterations computed
-  std::int64_t interiorByTest = 0;   ///< pixels in the cardioid or the period-2 bulb
-  std::int64_t interiorByPeriod = 0; ///< pixels proved periodic
-  std::int64_t guessed = 0;          ///< pixels filled by solid guessing
+  Grid<std::uint8_t> root;            ///< Newton: index of the root converged to, 255 none
+  std::vector<dvec2> roots;           ///< Newton: the polynomial's roots found
+  std::int64_t iterations = 0;        ///< total iterations computed
+  std::int64_t interiorByTest = 0;    ///< pixels in the cardioid or the period-2 bulb
+  std::int64_t interiorByPeriod = 0;  ///< pixels proved periodic
+  std::int64_t guessed = 0;           ///< pixels filled by solid guessing
 };
 
 /// Renders the view in parallel (TBB), SIMD (Highway) where the formula has

@@ -1,10 +1,10 @@
 // SIMD rows of the Mandelbrot and Julia iterations (Highway, runtime
 // dispatch). Bit-identical to the scalar loop: the same operations in the
 // same order, no fused multiply-add.
-#include "escape_rows.hpp"
+#include "escape_time_rows.hpp"
 
 #undef HWY_TARGET_INCLUDE
-#define HWY_TARGET_INCLUDE "escape_rows.cpp"
+#define HWY_TARGET_INCLUDE "escape_time_rows.cpp"
 #include <hwy/foreach_target.h>  // IWYU pragma: keep
 #include <hwy/highway.h>
 
@@ -26,8 +26,9 @@ void EscapeRowImpl(const EscapeRow& row, RowOutput& out) {
     // Pixel centres of this chunk (lanes past the row's end repeat the last pixel).
     const auto ix = hn::Min(hn::Add(hn::Set(d, double(x0)), laneIndex), hn::Set(d, double(row.width - 1)));
     // c = centre + (i + 0.5 − W/2)·step, in that order.
-    const auto px = hn::Add(hn::Set(d, row.cx),
-                            hn::Mul(hn::Sub(hn::Add(ix, hn::Set(d, 0.5)), hn::Set(d, row.halfW)), hn::Set(d, row.step)));
+    const auto px =
+        hn::Add(hn::Set(d, row.cx),
+                hn::Mul(hn::Sub(hn::Add(ix, hn::Set(d, 0.5)), hn::Set(d, row.halfW)), hn::Set(d, row.step)));
     const auto py = hn::Set(d, row.y);
     auto cx = row.julia ? hn::Set(d, row.jx) : px;
     auto cy = row.julia ? hn::Set(d, row.jy) : py;

@@ -1,4 +1,4 @@
-#include "proc/terrain/fractal_terrain.hpp"
+#include "proc/terrain/diamond_square.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -71,9 +71,7 @@ Plan makePlan(const TerrainParams& p, const Window& w) {
 uint64_t periodMask(const TerrainParams& p, int level) {
   return p.wrap ? (uint64_t{1} << level) - 1 : ~uint64_t{0};
 }
-int64_t wrapIndex(int64_t i, uint64_t mask) {
-  return static_cast<int64_t>(static_cast<uint64_t>(i) & mask);
-}
+int64_t wrapIndex(int64_t i, uint64_t mask) { return static_cast<int64_t>(static_cast<uint64_t>(i) & mask); }
 
 // Hash stream state for the samples x0, x0 + 2, … of one row at one level.
 // A periodic world masks indices (period ≤ 2^30); an unbounded one splits a
@@ -117,9 +115,8 @@ void fillCoarse(const TerrainParams& p, const Level& level) {
     const RowHasher hasher = rowHasher(p, key, mask, j);
     for (int64_t i = level.x.lo; i <= level.x.hi; ++i) {
       float v = 0.0f;
-      hasher.forSegments(i, 1, sigma, [&](int64_t, int64_t, const detail::RowNoise& n) {
-        v = detail::displacement(n, 0);
-      });
+      hasher.forSegments(
+          i, 1, sigma, [&](int64_t, int64_t, const detail::RowNoise& n) { v = detail::displacement(n, 0); });
       if (p.corners && (i == 0 || i == 1) && (j == 0 || j == 1)) v = float((*p.corners)[j * 2 + i]);
       out[i - level.x.lo] = v;
     }
@@ -187,10 +184,11 @@ struct DsLevelKernel {
     const Level& P = *parent;
     const float* up = P.rowPtr(floorHalf(j - 1)) + (floorHalf(l.diamondStart - 1) - P.x.lo);
     const float* down = P.rowPtr(floorHalf(j + 1)) + (floorHalf(l.diamondStart - 1) - P.x.lo);
-    rowHasher(*params, key, mask, j).forSegments(
-        l.diamondStart, l.diamondCount, sigmaDiamond, [&](int64_t t0, int64_t t1, const detail::RowNoise& n) {
-          detail::midpointRow(up + t0, down + t0, down + t0, 1, t1 - t0, n, d + t0);
-        });
+    rowHasher(*params, key, mask, j)
+        .forSegments(l.diamondStart, l.diamondCount, sigmaDiamond,
+                     [&](int64_t t0, int64_t t1, const detail::RowNoise& n) {
+                       detail::midpointRow(up + t0, down + t0, down + t0, 1, t1 - t0, n, d + t0);
+                     });
   }
 
   void oddRow(const RowLayout& l, int64_t j, const float* d, float* squares, float* out) const {
@@ -199,10 +197,11 @@ struct DsLevelKernel {
     const float* up = P.rowPtr(floorHalf(j - 1)) + a;
     const float* down = P.rowPtr(floorHalf(j + 1)) + a;
     const float* left = d + ((l.evenStart - 1 - l.diamondStart) >> 1);
-    rowHasher(*params, key, mask, j).forSegments(
-        l.evenStart, l.evenCount, sigmaSquare, [&](int64_t t0, int64_t t1, const detail::RowNoise& n) {
-          detail::midpointRow(left + t0, up + t0, down + t0, 0, t1 - t0, n, squares + t0);
-        });
+    rowHasher(*params, key, mask, j)
+        .forSegments(l.evenStart, l.evenCount, sigmaSquare,
+                     [&](int64_t t0, int64_t t1, const detail::RowNoise& n) {
+                       detail::midpointRow(left + t0, up + t0, down + t0, 0, t1 - t0, n, squares + t0);
+                     });
     writeInterleaved(l, squares, d + ((l.oddStart - l.diamondStart) >> 1), out);
   }
 
@@ -212,10 +211,11 @@ struct DsLevelKernel {
     const float* same = P.rowPtr(floorHalf(j));
     const float* left = same + (floorHalf(l.oddStart - 1) - P.x.lo);
     const int64_t dOff = (l.oddStart - l.diamondStart) >> 1;
-    rowHasher(*params, key, mask, j).forSegments(
-        l.oddStart, l.oddCount, sigmaSquare, [&](int64_t t0, int64_t t1, const detail::RowNoise& n) {
-          detail::midpointRow(left + t0, dUp + dOff + t0, dDown + dOff + t0, 0, t1 - t0, n, squares + t0);
-        });
+    rowHasher(*params, key, mask, j)
+        .forSegments(
+            l.oddStart, l.oddCount, sigmaSquare, [&](int64_t t0, int64_t t1, const detail::RowNoise& n) {
+              detail::midpointRow(left + t0, dUp + dOff + t0, dDown + dOff + t0, 0, t1 - t0, n, squares + t0);
+            });
     writeInterleaved(l, same + (floorHalf(l.evenStart) - P.x.lo), squares, out);
   }
 
@@ -266,12 +266,16 @@ struct SsLevelKernel {
       const float* p1 = P.rowPtr(floorHalf(j) + 1);
       const RowHasher hasher = rowHasher(*params, key, mask, j);
       const int64_t ae = floorHalf(l.evenStart) - P.x.lo, ao = floorHalf(l.oddStart) - P.x.lo;
-      hasher.forSegments(l.evenStart, l.evenCount, sigma, [&](int64_t t0, int64_t t1, const detail::RowNoise& n) {
-        detail::weightedRow(p0 + ae + t0, p1 + ae + t0, wy0, wy1, 0.75f, 0.25f, t1 - t0, n, even.data() + t0);
-      });
-      hasher.forSegments(l.oddStart, l.oddCount, sigma, [&](int64_t t0, int64_t t1, const detail::RowNoise& n) {
-        detail::weightedRow(p0 + ao + t0, p1 + ao + t0, wy0, wy1, 0.25f, 0.75f, t1 - t0, n, odd.data() + t0);
-      });
+      hasher.forSegments(l.evenStart, l.evenCount, sigma,
+                         [&](int64_t t0, int64_t t1, const detail::RowNoise& n) {
+                           detail::weightedRow(p0 + ae + t0, p1 + ae + t0, wy0, wy1, 0.75f, 0.25f, t1 - t0, n,
+                                               even.data() + t0);
+                         });
+      hasher.forSegments(l.oddStart, l.oddCount, sigma,
+                         [&](int64_t t0, int64_t t1, const detail::RowNoise& n) {
+                           detail::weightedRow(p0 + ao + t0, p1 + ao + t0, wy0, wy1, 0.25f, 0.75f, t1 - t0, n,
+                                               odd.data() + t0);
+                         });
       writeInterleaved(l, even.data(), odd.data(), child->rowPtr(j));
     }
   }
@@ -289,7 +293,10 @@ void runLevel(const Kernel& kernel, const Level& child, Progress& progress) {
 }  // namespace
 
 namespace {
-constexpr auto kMethodNames = enumNames<Method>({{Method::kDiamondSquare, "diamond-square"}, {Method::kSquareSquare, "square-square"}, {Method::kDiamondSquare, "ds"}, {Method::kSquareSquare, "ss"}});
+constexpr auto kMethodNames = enumNames<Method>({{Method::kDiamondSquare, "diamond-square"},
+                                                 {Method::kSquareSquare, "square-square"},
+                                                 {Method::kDiamondSquare, "ds"},
+                                                 {Method::kSquareSquare, "ss"}});
 }  // namespace
 
 std::optional<Method> parseMethod(std::string_view name) { return kMethodNames.parse(name); }
@@ -319,11 +326,10 @@ void validate(const TerrainParams& p, const Window& w) {
     for (double c : *p.corners)
       if (!(std::fabs(c) <= kMaxAmplitude)) throwInput("corner value ", shortest(c), " is out of range");
   }
-  if (w.width < 1 || w.height < 1)
-    throwInput("terrain size ", w.width, "x", w.height, " is empty");
+  if (w.width < 1 || w.height < 1) throwInput("terrain size ", w.width, "x", w.height, " is empty");
   constexpr int64_t kMaxCoordinate = int64_t{1} << 60;
-  if (std::llabs(w.x0) > kMaxCoordinate || std::llabs(w.y0) > kMaxCoordinate ||
-      w.width > kMaxCoordinate || w.height > kMaxCoordinate)
+  if (std::llabs(w.x0) > kMaxCoordinate || std::llabs(w.y0) > kMaxCoordinate || w.width > kMaxCoordinate ||
+      w.height > kMaxCoordinate)
     throwInput("window coordinates beyond 2^60 are not supported");
 }
 
@@ -339,8 +345,7 @@ std::uint64_t estimateMemory(const TerrainParams& p, const Window& w) {
   return peak;
 }
 
-Grid<float> generate(const TerrainParams& p, const Window& w, Stats* stats,
-                     ProgressSink* progressSink) {
+Grid<float> generate(const TerrainParams& p, const Window& w, Stats* stats, ProgressSink* progressSink) {
   validate(p, w);
   checkMemory(estimateMemory(p, w), cat("a ", w.width, "x", w.height, " terrain"));
   Grid<float> out(w.width, w.height, p.cellSpacing);
@@ -363,7 +368,8 @@ void generateInto(const TerrainParams& p, const Window& w, GridView<float> out, 
   PROC_CHECK(out.width() == w.width && out.height() == w.height);
   const uint64_t outBytes = uint64_t(w.width) * uint64_t(w.height) * sizeof(float);
   const uint64_t levelBytes = estimateMemory(p, w);
-  checkMemory(levelBytes > outBytes ? levelBytes - outBytes : 0, cat("a ", w.width, "x", w.height, " terrain"));
+  checkMemory(levelBytes > outBytes ? levelBytes - outBytes : 0,
+              cat("a ", w.width, "x", w.height, " terrain"));
   StageTimer timer(stats, "terrain");
 
   const int n = p.latticeLog2;
@@ -393,13 +399,17 @@ void generateInto(const TerrainParams& p, const Window& w, GridView<float> out, 
     const uint64_t key = rng::levelKey(p.seed, uint64_t(k));
     const uint64_t mask = periodMask(p, k);
     if (p.method == Method::kDiamondSquare) {
-      DsLevelKernel kernel{&p, &parent, &child, key, mask,
+      DsLevelKernel kernel{&p,
+                           &parent,
+                           &child,
+                           key,
+                           mask,
                            float(p.amplitude * std::exp2(-(k - 0.5) * p.hurst) * rng::kSaupeScale),
                            float(p.amplitude * std::exp2(-k * p.hurst) * rng::kSaupeScale)};
       runLevel(kernel, child, progress);
     } else {
-      SsLevelKernel kernel{&p, &parent, &child, key, mask,
-                           float(p.amplitude * std::exp2(-k * p.hurst) * rng::kSaupeScale)};
+      SsLevelKernel kernel{&p,  &parent, &child,
+                           key, mask,    float(p.amplitude * std::exp2(-k * p.hurst) * rng::kSaupeScale)};
       runLevel(kernel, child, progress);
     }
     parent = child;

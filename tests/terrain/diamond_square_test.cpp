@@ -1,4 +1,4 @@
-#include "proc/terrain/fractal_terrain.hpp"
+#include "proc/terrain/diamond_square.hpp"
 
 #include <gtest/gtest.h>
 
@@ -124,8 +124,8 @@ TEST(TerrainExtremes, FlatTerrain) {
 
 TEST(TerrainExtremes, SeedsZeroAndMaxDiffer) {
   const Grid<float> a = generate(params(Method::kDiamondSquare, 0.8, 0), {0, 0, 65, 65});
-  const Grid<float> b =
-      generate(params(Method::kDiamondSquare, 0.8, std::numeric_limits<std::uint64_t>::max()), {0, 0, 65, 65});
+  const Grid<float> b = generate(
+      params(Method::kDiamondSquare, 0.8, std::numeric_limits<std::uint64_t>::max()), {0, 0, 65, 65});
   EXPECT_TRUE(allFinite(a));
   EXPECT_TRUE(allFinite(b));
   int same = 0;

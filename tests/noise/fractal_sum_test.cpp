@@ -1,4 +1,4 @@
-#include "proc/noise/fractal.hpp"
+#include "proc/noise/fractal_sum.hpp"
 
 #include <gtest/gtest.h>
 
@@ -38,7 +38,8 @@ TEST(Fractal, OneOctaveIsTheBaseNoise) {
 // The stated bound holds on 10^6 random samples of every type (10^7 in the
 // slow suite) and is reached to within a factor of 2 (not vacuous).
 TEST(Fractal, BoundsAreNeverExceeded) {
-  for (FractalType t : {FractalType::kFbm, FractalType::kTurbulence, FractalType::kBillow, FractalType::kRidged})
+  for (FractalType t :
+       {FractalType::kFbm, FractalType::kTurbulence, FractalType::kBillow, FractalType::kRidged})
     for (int dims : {2, 3, 4}) {
       const Fractal f(params(t, 5, dims));
       double lo = 1e300, hi = -1e300;
@@ -56,7 +57,8 @@ TEST(Fractal, BoundsAreNeverExceeded) {
 // Analytic gradients against central differences, every type, plus warp.
 TEST(Fractal, GradientsMatchCentralDifferences) {
   const double h = 1e-6;
-  for (FractalType t : {FractalType::kFbm, FractalType::kTurbulence, FractalType::kBillow, FractalType::kRidged})
+  for (FractalType t :
+       {FractalType::kFbm, FractalType::kTurbulence, FractalType::kBillow, FractalType::kRidged})
     for (double warp : {0.0, 0.3}) {
       FractalParams p = params(t, 4);
       p.warp = warp;
@@ -97,7 +99,8 @@ TEST(Fractal, TileableMatchesAcrossTheSeam) {
       const Fractal f(p);
       for (int k = 0; k < 200; ++k) {
         const double a = rng::uniform(9, k, 0, 0), b = rng::uniform(9, k, 1, 0) * 0.5;
-        const Sample s0 = f.sample(0.0, b), s1 = f.sample(1.0, b), s2 = f.sample(a, 0.0), s3 = f.sample(a, 0.5);
+        const Sample s0 = f.sample(0.0, b), s1 = f.sample(1.0, b), s2 = f.sample(a, 0.0),
+                     s3 = f.sample(a, 0.5);
         EXPECT_NEAR(s0.value, s1.value, 1e-9);
         EXPECT_NEAR(s2.value, s3.value, 1e-9);
         for (int i = 0; i < 2; ++i) {

@@ -1,4 +1,4 @@
-#include "proc/noise/fractal.hpp"
+#include "proc/noise/fractal_sum.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -18,7 +18,12 @@ constexpr double kMaxRelativeFrequency = 0x1p40;
 }  // namespace
 
 namespace {
-constexpr auto kFractalTypeNames = enumNames<FractalType>({{FractalType::kPerlin, "perlin"}, {FractalType::kFbm, "fbm"}, {FractalType::kTurbulence, "turbulence"}, {FractalType::kBillow, "billow"}, {FractalType::kRidged, "ridged"}, {FractalType::kCellular, "cellular"}});
+constexpr auto kFractalTypeNames = enumNames<FractalType>({{FractalType::kPerlin, "perlin"},
+                                                           {FractalType::kFbm, "fbm"},
+                                                           {FractalType::kTurbulence, "turbulence"},
+                                                           {FractalType::kBillow, "billow"},
+                                                           {FractalType::kRidged, "ridged"},
+                                                           {FractalType::kCellular, "cellular"}});
 }  // namespace
 
 std::optional<FractalType> parseFractalType(std::string_view name) { return kFractalTypeNames.parse(name); }
@@ -28,22 +33,26 @@ std::string_view fractalTypeName(FractalType value) { return kFractalTypeNames.n
 void validate(const FractalParams& p) {
   const bool cellular = p.type == FractalType::kCellular;
   if (p.dimensions < 2 || p.dimensions > (cellular ? 3 : 4))
-    throwInput("dimensions must be 2, 3", cellular ? "" : " or 4", " for ", fractalTypeName(p.type), " noise, got ",
-               p.dimensions);
+    throwInput("dimensions must be 2, 3", cellular ? "" : " or 4", " for ", fractalTypeName(p.type),
+               " noise, got ", p.dimensions);
   if (p.octaves < 1 || p.octaves > 64) throwInput("octaves must be 1 … 64, got ", p.octaves);
-  if (!(p.frequency >= 0 && p.frequency <= 1e15)) throwInput("frequency must be within [0, 1e15], got ", shortest(p.frequency));
-  if (!(p.lacunarity >= 1 && p.lacunarity <= 1e3)) throwInput("lacunarity must be within [1, 1000], got ", shortest(p.lacunarity));
+  if (!(p.frequency >= 0 && p.frequency <= 1e15))
+    throwInput("frequency must be within [0, 1e15], got ", shortest(p.frequency));
+  if (!(p.lacunarity >= 1 && p.lacunarity <= 1e3))
+    throwInput("lacunarity must be within [1, 1000], got ", shortest(p.lacunarity));
   if (!(p.gain >= 0 && p.gain <= 1)) throwInput("gain must be within [0, 1], got ", shortest(p.gain));
   if (!(std::isfinite(p.ridgeOffset) && std::fabs(p.ridgeOffset) <= 1e6))
     throwInput("ridge offset must be finite, got ", shortest(p.ridgeOffset));
-  if (!(p.ridgeGain >= 0 && p.ridgeGain <= 1e6)) throwInput("ridge gain must be within [0, 1e6], got ", shortest(p.ridgeGain));
+  if (!(p.ridgeGain >= 0 && p.ridgeGain <= 1e6))
+    throwInput("ridge gain must be within [0, 1e6], got ", shortest(p.ridgeGain));
   if (!(p.warp >= 0 && p.warp <= 1e12)) throwInput("warp must be within [0, 1e12], got ", shortest(p.warp));
   for (double t : p.tile)
     if (!(t >= 0 && t <= 1e12)) throwInput("tile size must be within [0, 1e12], got ", shortest(t));
 }
 
 Fractal::Fractal(const FractalParams& params)
-    : params_(params), perm_(params.referencePermutation ? Permutation::reference() : Permutation(params.seed)) {
+    : params_(params),
+      perm_(params.referencePermutation ? Permutation::reference() : Permutation(params.seed)) {
   validate(params_);
   const bool single = params_.type == FractalType::kPerlin;
   const int n = single ? 1 : params_.octaves;
@@ -66,7 +75,10 @@ Fractal::Fractal(const FractalParams& params)
       if (tile > 0) {
         // Round so the tile holds a whole number of this octave's cells.
         const double cells = std::max(1.0, std::round(frequency * tile));
-        std::int64_t* period = i == 0 ? &o.period.x : i == 1 ? &o.period.y : i == 2 ? &o.period.z : &o.period.w;
+        std::int64_t* period = i == 0   ? &o.period.x
+                               : i == 1 ? &o.period.y
+                               : i == 2 ? &o.period.z
+                                        : &o.period.w;
         *period = std::int64_t(cells);
       }
     }
@@ -132,7 +144,9 @@ Sample Fractal::base(const Octave& o, const double* p) const {
     const CellularReturn r = params_.cellularReturn;
     s.value = r == CellularReturn::kF1 ? c.f1 : r == CellularReturn::kF2 ? c.f2 : c.f2 - c.f1;
     for (int i = 0; i < d; ++i) {
-      const double g = r == CellularReturn::kF1 ? c.g1[i] : r == CellularReturn::kF2 ? c.g2[i] : c.g2[i] - c.g1[i];
+      const double g = r == CellularReturn::kF1   ? c.g1[i]
+                       : r == CellularReturn::kF2 ? c.g2[i]
+                                                  : c.g2[i] - c.g1[i];
       s.gradient[i] = g * scale[i];
     }
     return s;

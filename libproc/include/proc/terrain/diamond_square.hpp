@@ -1,7 +1,12 @@
 // Fractal terrain on an unbounded world lattice: diamond-square (Fournier,
 // Fussell & Carpenter 1982, with the variance law of Saupe's MidPointFM2D in
 // "The Science of Fractal Images", 1988) and Miller's (1986) crease-free
-// square-square subdivision, behind one interface.
+// square-square subdivision, behind one interface. (Diamond-square is
+// also written diamond–square, "random midpoint displacement", "the plasma
+// fractal" or "cloud fractal"; Fournier, Fussell & Carpenter, "Computer
+// Rendering of Stochastic Models", CACM 1982. Square-square: G. S. P.
+// Miller, "The Definition and Rendering of Terrain Maps", SIGGRAPH 1986.
+// Saupe's "successive random additions" is the variance rule per level.)
 //
 // The world. The coarsest level is a lattice of spacing L = 2^latticeLog2
 // samples whose values are independent N(0, amplitude²) draws. Each finer level

@@ -1,4 +1,4 @@
-#include "proc/fractal/escape.hpp"
+#include "proc/fractal/escape_time.hpp"
 
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
@@ -12,7 +12,7 @@
 
 #include <glm/geometric.hpp>
 
-#include "escape_rows.hpp"
+#include "escape_time_rows.hpp"
 #include "proc/core/enum_names.hpp"
 #include "proc/core/error.hpp"
 #include "proc/core/format.hpp"
@@ -22,7 +22,11 @@
 namespace proc::fractal {
 
 namespace {
-constexpr auto kFormulaNames = enumNames<Formula>({{Formula::kMandelbrot, "mandelbrot"}, {Formula::kJulia, "julia"}, {Formula::kMultibrot, "multibrot"}, {Formula::kBurningShip, "burning-ship"}, {Formula::kNewton, "newton"}});
+constexpr auto kFormulaNames = enumNames<Formula>({{Formula::kMandelbrot, "mandelbrot"},
+                                                   {Formula::kJulia, "julia"},
+                                                   {Formula::kMultibrot, "multibrot"},
+                                                   {Formula::kBurningShip, "burning-ship"},
+                                                   {Formula::kNewton, "newton"}});
 }  // namespace
 
 std::optional<Formula> parseFormula(std::string_view name) { return kFormulaNames.parse(name); }
@@ -69,7 +73,8 @@ namespace {
 double parseDouble(const std::string& text, const char* what) {
   char* end = nullptr;
   const double v = std::strtod(text.c_str(), &end);
-  if (text.empty() || *end != '\0' || !std::isfinite(v)) throwInput(what, " '", text, "' is not a finite decimal number");
+  if (text.empty() || *end != '\0' || !std::isfinite(v))
+    throwInput(what, " '", text, "' is not a finite decimal number");
   return v;
 }
 
@@ -87,9 +92,9 @@ View parseView(const ViewText& t, std::int64_t width, std::int64_t height) {
   const double magnitude = std::max(std::hypot(v.cx, v.cy), 1e-300);
   const double resolvable = std::log10(magnitude) + std::log10(0x1p-44);
   if (lspacing < resolvable || lspacing < -300) {
-    throwInput("radius ", t.radius, " at centre ", t.re, ",", t.im, " needs a pixel spacing of 1e", shortest(std::round(lspacing * 10) / 10),
-               ", finer than double resolves there (about 1e", shortest(std::round(resolvable * 10) / 10),
-               " at |c| = ", shortest(magnitude),
+    throwInput("radius ", t.radius, " at centre ", t.re, ",", t.im, " needs a pixel spacing of 1e",
+               shortest(std::round(lspacing * 10) / 10), ", finer than double resolves there (about 1e",
+               shortest(std::round(resolvable * 10) / 10), " at |c| = ", shortest(magnitude),
                "): a zoom of 1e", shortest(std::round(-lr * 10) / 10),
                " needs arbitrary precision, which a later version adds; the image would be blocky");
   }
@@ -247,7 +252,8 @@ Pixel newtonPixel(double px, double py, const EscapeParams& p, const std::vector
     cd dp;
     const cd f = evalPoly(p.polynomial, z, &dp);
     ++out.iterations;
-    if (std::abs(dp) == 0 || !std::isfinite(dp.real()) || !std::isfinite(dp.imag())) return out;  // critical point
+    if (std::abs(dp) == 0 || !std::isfinite(dp.real()) || !std::isfinite(dp.imag()))
+      return out;  // critical point
     const cd next = z - f / dp;
     if (!std::isfinite(next.real()) || !std::isfinite(next.imag())) return out;
     const double step = std::abs(next - z);
@@ -276,7 +282,9 @@ struct Target {
 };
 
 double pixelRe(const View& v, double i, double step) { return v.cx + (i + 0.5 - double(v.width) / 2) * step; }
-double pixelIm(const View& v, double j, double step) { return v.cy + (double(v.height) / 2 - j - 0.5) * step; }
+double pixelIm(const View& v, double j, double step) {
+  return v.cy + (double(v.height) / 2 - j - 0.5) * step;
+}
 
 Pixel computePixel(Target& t, std::int64_t i, std::int64_t j) {
   const double re = pixelRe(*t.view, double(i), t.step), im = pixelIm(*t.view, double(j), t.step);
@@ -323,17 +331,21 @@ void simdRows(Target& t, std::int64_t j0, std::int64_t j1) {
     if (p.smooth) {
       for (std::int64_t i = 0; i < v.width; ++i) {
         const float n = out.count[i];
-        const double cx = row.julia ? p.julia.x : pixelRe(v, double(i), t.step), cy = row.julia ? p.julia.y : row.y;
-        t.img->smooth(i, j) = n < 0 ? -1.0f : smoothFrom(zx[std::size_t(i)], zy[std::size_t(i)], cx, cy, std::int64_t(n), p);
+        const double cx = row.julia ? p.julia.x : pixelRe(v, double(i), t.step),
+                     cy = row.julia ? p.julia.y : row.y;
+        t.img->smooth(i, j) =
+            n < 0 ? -1.0f : smoothFrom(zx[std::size_t(i)], zy[std::size_t(i)], cx, cy, std::int64_t(n), p);
       }
     }
   }
   t.iterations += out.iterations, t.byTest += out.interiorByTest, t.byPeriod += out.interiorByPeriod;
 }
 
-// Mariani–Silver: a rectangle whose whole border has one count is filled
-// with it; otherwise split in four. Borders are computed once each.
-void guessRect(Target& t, std::int64_t x0, std::int64_t y0, std::int64_t x1, std::int64_t y1, Grid<std::uint8_t>& done) {
+// Mariani–Silver solid guessing: a rectangle whose whole border has one
+// count is filled with it; otherwise split in four. Borders are computed
+// once each.
+void solidGuess(Target& t, std::int64_t x0, std::int64_t y0, std::int64_t x1, std::int64_t y1,
+                Grid<std::uint8_t>& done) {
   auto at = [&](std::int64_t i, std::int64_t j) {
     if (!done(i, j)) {
       const Pixel px = computePixel(t, i, j);
@@ -371,25 +383,29 @@ void guessRect(Target& t, std::int64_t x0, std::int64_t y0, std::int64_t x1, std
     return;
   }
   const std::int64_t mx = x0 + w / 2, my = y0 + h / 2;
-  guessRect(t, x0, y0, mx, my, done);
-  guessRect(t, mx, y0, x1, my, done);
-  guessRect(t, x0, my, mx, y1, done);
-  guessRect(t, mx, my, x1, y1, done);
+  solidGuess(t, x0, y0, mx, my, done);
+  solidGuess(t, mx, y0, x1, my, done);
+  solidGuess(t, x0, my, mx, y1, done);
+  solidGuess(t, mx, my, x1, y1, done);
 }
 
 void validate(const EscapeParams& p) {
-  if (p.maxIterations < 1 || p.maxIterations > 1000000000) throwInput("iterations ", p.maxIterations, " must be in 1 … 1e9");
-  if (p.formula == Formula::kMultibrot && (p.power < 2 || p.power > 64)) throwInput("power ", p.power, " must be in 2 … 64");
+  if (p.maxIterations < 1 || p.maxIterations > 1000000000)
+    throwInput("iterations ", p.maxIterations, " must be in 1 … 1e9");
+  if (p.formula == Formula::kMultibrot && (p.power < 2 || p.power > 64))
+    throwInput("power ", p.power, " must be in 2 … 64");
   if (!std::isfinite(p.julia.x) || !std::isfinite(p.julia.y)) throwInput("the Julia constant must be finite");
   if (p.formula == Formula::kNewton) {
-    if (p.polynomial.size() < 2 || p.polynomial.size() > 33) throwInput("a Newton polynomial needs degree 1 … 32");
+    if (p.polynomial.size() < 2 || p.polynomial.size() > 33)
+      throwInput("a Newton polynomial needs degree 1 … 32");
     if (p.polynomial[0] == 0) throwInput("a Newton polynomial's leading coefficient must not be 0");
     for (double c : p.polynomial)
       if (!std::isfinite(c)) throwInput("polynomial coefficients must be finite");
   }
 }
 
-EscapeImage render(const View& view, const EscapeParams& params, bool allowSimd, Stats* stats, ProgressSink* progress) {
+EscapeImage render(const View& view, const EscapeParams& params, bool allowSimd, Stats* stats,
+                   ProgressSink* progress) {
   validate(params);
   const std::uint64_t px = std::uint64_t(view.width) * std::uint64_t(view.height);
   checkMemory(px * (4 + (params.smooth ? 4 : 0) + (params.distance ? 4 : 0) + (params.guess ? 1 : 0) +
@@ -415,21 +431,26 @@ EscapeImage render(const View& view, const EscapeParams& params, bool allowSimd,
     Grid<std::uint8_t> done(view.width, view.height, std::uint8_t(0), 1.0);
     constexpr std::int64_t kTile = 64;
     const std::int64_t tx = (view.width + kTile - 1) / kTile, ty = (view.height + kTile - 1) / kTile;
-    tbb::parallel_for(tbb::blocked_range<std::int64_t>(0, tx * ty, 1), [&](const tbb::blocked_range<std::int64_t>& r) {
-      for (std::int64_t k = r.begin(); k < r.end(); ++k) {
-        const std::int64_t x0 = (k % tx) * kTile, y0 = (k / tx) * kTile;
-        guessRect(t, x0, y0, std::min(x0 + kTile, view.width), std::min(y0 + kTile, view.height), done);
-        if ((k % tx) == tx - 1) prog.advance(std::min(kTile, view.height - y0));
-      }
-    });
+    tbb::parallel_for(
+        tbb::blocked_range<std::int64_t>(0, tx * ty, 1), [&](const tbb::blocked_range<std::int64_t>& r) {
+          for (std::int64_t k = r.begin(); k < r.end(); ++k) {
+            const std::int64_t x0 = (k % tx) * kTile, y0 = (k / tx) * kTile;
+            solidGuess(t, x0, y0, std::min(x0 + kTile, view.width), std::min(y0 + kTile, view.height), done);
+            if ((k % tx) == tx - 1) prog.advance(std::min(kTile, view.height - y0));
+          }
+        });
   } else {
-    tbb::parallel_for(tbb::blocked_range<std::int64_t>(0, view.height, 4), [&](const tbb::blocked_range<std::int64_t>& r) {
-      if (simd) simdRows(t, r.begin(), r.end());
-      else scalarRows(t, r.begin(), r.end());
-      prog.advance(r.end() - r.begin());
-    });
+    tbb::parallel_for(tbb::blocked_range<std::int64_t>(0, view.height, 4),
+                      [&](const tbb::blocked_range<std::int64_t>& r) {
+                        if (simd)
+                          simdRows(t, r.begin(), r.end());
+                        else
+                          scalarRows(t, r.begin(), r.end());
+                        prog.advance(r.end() - r.begin());
+                      });
   }
-  img.iterations = t.iterations, img.interiorByTest = t.byTest, img.interiorByPeriod = t.byPeriod, img.guessed = t.guessed;
+  img.iterations = t.iterations, img.interiorByTest = t.byTest, img.interiorByPeriod = t.byPeriod,
+  img.guessed = t.guessed;
   const double seconds = timer.stop();
   if (stats) {
     stats->setCount("pixels", std::int64_t(px));

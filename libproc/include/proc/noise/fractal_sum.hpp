@@ -1,6 +1,9 @@
-// Fractal noise: sums of octaves of improved Perlin noise (or cellular
+// Fractal sums of noise: octaves of improved Perlin noise (or cellular
 // noise), each with its guaranteed output bound, analytic gradients, domain
-// warping and exactly tileable variants.
+// warping and exactly tileable variants. (Also called fractal noise, octave
+// noise, fBm — fractional Brownian motion — or spectral synthesis; Perlin,
+// "An Image Synthesizer", SIGGRAPH 1985; turbulence |n|; Musgrave's ridged
+// multifractal in Ebert et al., "Texturing and Modeling", 1994/2003.)
 //
 // Octave k samples the base noise at frequency f_k = frequency · lacunarity^k
 // with amplitude a_k = gain^k, shifted by a per-octave offset (hashed from the
@@ -46,14 +49,14 @@ std::string_view fractalTypeName(FractalType type);
 
 struct FractalParams {
   FractalType type = FractalType::kFbm;
-  int dimensions = 3;           ///< 2, 3 or 4 (cellular: 2 or 3)
-  int octaves = 8;              ///< 1 … 64 (kPerlin: always 1)
-  double frequency = 1.0;       ///< ≥ 0, lattice cells per input unit at octave 0
-  double lacunarity = 2.0;      ///< ≥ 1
-  double gain = 0.5;            ///< ≥ 0 (≤ 1 keeps the sum convergent)
-  double ridgeOffset = 1.0;     ///< Musgrave's offset (ridged)
-  double ridgeGain = 2.0;       ///< Musgrave's gain (ridged)
-  double warp = 0.0;            ///< domain-warp amplitude in input units (0 = none)
+  int dimensions = 3;        ///< 2, 3 or 4 (cellular: 2 or 3)
+  int octaves = 8;           ///< 1 … 64 (kPerlin: always 1)
+  double frequency = 1.0;    ///< ≥ 0, lattice cells per input unit at octave 0
+  double lacunarity = 2.0;   ///< ≥ 1
+  double gain = 0.5;         ///< ≥ 0 (≤ 1 keeps the sum convergent)
+  double ridgeOffset = 1.0;  ///< Musgrave's offset (ridged)
+  double ridgeGain = 2.0;    ///< Musgrave's gain (ridged)
+  double warp = 0.0;         ///< domain-warp amplitude in input units (0 = none)
   std::uint64_t seed = 0;
   bool referencePermutation = true;  ///< Perlin's table (the seed then only shifts octaves)
   Distance cellularMetric = Distance::kEuclidean;
@@ -90,7 +93,7 @@ class Fractal {
     double frequency;
     double amplitude;
     double offset[4];
-    Period period;  ///< lattice period of this octave (tileable), else 0
+    Period period;    ///< lattice period of this octave (tileable), else 0
     double scale[4];  ///< lattice cells per input unit per axis (frequency, or period / tile)
   };
   const std::vector<Octave>& octaves() const { return octaves_; }

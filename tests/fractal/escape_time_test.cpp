@@ -5,7 +5,7 @@
 
 #include "proc/core/error.hpp"
 #include "proc/core/simd.hpp"
-#include "proc/fractal/escape.hpp"
+#include "proc/fractal/escape_time.hpp"
 
 namespace proc::fractal {
 namespace {
@@ -29,7 +29,8 @@ TEST(Escape, SlowEscapeNearTheParabolicPointTakesThePublishedCount) {
 TEST(Escape, TheRealAxisInTheSetIsExactlyMinusTwoToAQuarter) {
   for (double x : {-2.0, -1.9, -1.5, -1.0, -0.75, -0.5, 0.0, 0.2, 0.25})
     EXPECT_EQ(escapeCount({x, 0}, mandelbrot(200000, false)), -1) << x;
-  for (double x : {-2.0000001, 0.2501, 0.26, 0.3, -2.1}) EXPECT_GT(escapeCount({x, 0}, mandelbrot(200000)), 0) << x;
+  for (double x : {-2.0000001, 0.2501, 0.26, 0.3, -2.1})
+    EXPECT_GT(escapeCount({x, 0}, mandelbrot(200000)), 0) << x;
 }
 
 TEST(Escape, JuliaSetsAreConnectedExactlyForParametersInTheSet) {
@@ -95,7 +96,8 @@ TEST(Escape, SolidGuessingReportsWhatItGuessed) {
   const EscapeImage guessed = renderEscape(v, p);
   EXPECT_GT(guessed.guessed, 320 * 180 / 10);
   std::int64_t differ = 0;
-  for (std::int64_t k = 0; k < exact.count.size(); ++k) differ += exact.count.data()[k] != guessed.count.data()[k];
+  for (std::int64_t k = 0; k < exact.count.size(); ++k)
+    differ += exact.count.data()[k] != guessed.count.data()[k];
   EXPECT_LT(differ, 320 * 180 / 100);
 }
 
@@ -120,7 +122,8 @@ TEST(Escape, NewtonBasinsAndItsCriticalPoint) {
 
 TEST(Escape, AMillionIterationsAndPointsOnTheBoundary) {
   // Boundary points: the cusp 1/4, the tip −2, the Misiurewicz point i.
-  for (dvec2 c : {dvec2(0.25, 0), dvec2(-2, 0), dvec2(0, 1)}) EXPECT_EQ(escapeCount(c, mandelbrot(1000000, false)), -1);
+  for (dvec2 c : {dvec2(0.25, 0), dvec2(-2, 0), dvec2(0, 1)})
+    EXPECT_EQ(escapeCount(c, mandelbrot(1000000, false)), -1);
   EXPECT_EQ(escapeCount({-0.1, 0.1}, mandelbrot(1000000, false)), -1);
 }
 

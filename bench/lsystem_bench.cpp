@@ -38,7 +38,8 @@ void run(benchmark::State& state, const Grammar& g, int n) {
     benchmark::DoNotOptimize(modules);
   }
   state.counters["modules"] = double(modules);
-  state.counters["modules_per_second"] = benchmark::Counter(double(modules), benchmark::Counter::kIsIterationInvariantRate);
+  state.counters["modules_per_second"] =
+      benchmark::Counter(double(modules), benchmark::Counter::kIsIterationInvariantRate);
 }
 
 void BM_Plain(benchmark::State& state) {

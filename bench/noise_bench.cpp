@@ -28,9 +28,9 @@ double frequencyOf(benchmark::State& s) { return s.range(0) == 0 ? 0.01 : 1.37; 
 int octavesOf(benchmark::State& s) { return int(s.range(1)); }
 
 void counters(benchmark::State& state) {
-  state.counters["ns_per_sample"] = benchmark::Counter(double(kSize * kSize) * 1e-9,
-                                                       benchmark::Counter::kIsIterationInvariantRate |
-                                                           benchmark::Counter::kInvert);
+  state.counters["ns_per_sample"] =
+      benchmark::Counter(double(kSize * kSize) * 1e-9,
+                         benchmark::Counter::kIsIterationInvariantRate | benchmark::Counter::kInvert);
 }
 
 proc::noise::Fractal fractal(int octaves) {
@@ -81,8 +81,9 @@ void BM_StbPerlin(benchmark::State& state) {
       const float y = (float(j) + 0.5f) * f;
       for (std::int64_t i = 0; i < kSize; ++i) {
         const float x = (float(i) + 0.5f) * f;
-        out[std::size_t(j * kSize + i)] = octaves == 1 ? stb_perlin_noise3(x, y, float(kZ), 0, 0, 0)
-                                                       : stb_perlin_fbm_noise3(x, y, float(kZ), 2.0f, 0.5f, octaves);
+        out[std::size_t(j * kSize + i)] = octaves == 1
+                                              ? stb_perlin_noise3(x, y, float(kZ), 0, 0, 0)
+                                              : stb_perlin_fbm_noise3(x, y, float(kZ), 2.0f, 0.5f, octaves);
       }
     }
     benchmark::DoNotOptimize(out.data());
@@ -101,7 +102,8 @@ void BM_Libnoise(benchmark::State& state) {
   for (auto _ : state) {
     for (std::int64_t j = 0; j < kSize; ++j) {
       const double y = (double(j) + 0.5) * f;
-      for (std::int64_t i = 0; i < kSize; ++i) out[std::size_t(j * kSize + i)] = float(perlin.GetValue((double(i) + 0.5) * f, y, kZ));
+      for (std::int64_t i = 0; i < kSize; ++i)
+        out[std::size_t(j * kSize + i)] = float(perlin.GetValue((double(i) + 0.5) * f, y, kZ));
     }
     benchmark::DoNotOptimize(out.data());
   }

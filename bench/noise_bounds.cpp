@@ -85,7 +85,8 @@ int main(int argc, char** argv) {
     const Permutation p = s < 0 ? Permutation::reference() : Permutation(std::uint64_t(s));
     const double a = search<2>(p, 11, samples), b = search<3>(p, 12, samples), c = search<4>(p, 13, samples);
     m2 = std::max(m2, a), m3 = std::max(m3, b), m4 = std::max(m4, c);
-    std::printf("| %s | %.6f | %.6f | %.6f |\n", s < 0 ? "reference" : ("seed " + std::to_string(s)).c_str(), a, b, c);
+    std::printf("| %s | %.6f | %.6f | %.6f |\n", s < 0 ? "reference" : ("seed " + std::to_string(s)).c_str(),
+                a, b, c);
   }
   std::printf("| documented bound | %.2f | %.2f | %.2f |\n", kBound2, kBound3, kBound4);
   return m2 <= kBound2 && m3 <= kBound3 && m4 <= kBound4 ? 0 : 1;

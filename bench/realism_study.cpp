@@ -37,7 +37,8 @@ mesh::TriMesh quad(double half) {
 
 double rmse(const Frame& a, const Frame& b) {
   double s = 0;
-  for (std::size_t i = 0; i < a.color.size(); ++i) s += double(a.color[i] - b.color[i]) * double(a.color[i] - b.color[i]);
+  for (std::size_t i = 0; i < a.color.size(); ++i)
+    s += double(a.color[i] - b.color[i]) * double(a.color[i] - b.color[i]);
   return std::sqrt(s / double(a.color.size()));
 }
 
@@ -87,7 +88,9 @@ int main() {
   st.width = 320, st.height = 180;
   st.environment.type = Environment::Type::kSky;
 
-  std::printf("## Anti-aliasing (320x180, area light 16 samples)\n\n| spp | time (s) | RMSE vs 256 spp |\n|---:|---:|---:|\n");
+  std::printf(
+      "## Anti-aliasing (320x180, area light 16 samples)\n\n| spp | time (s) | RMSE vs 256 spp "
+      "|\n|---:|---:|---:|\n");
   area.samples = 16;
   Settings ref = st;
   ref.spp = 256;
@@ -100,7 +103,9 @@ int main() {
   }
   std::printf("| 256 | %.3f | (reference) |\n", reference.seconds);
 
-  std::printf("\n## Soft shadows (320x180, 1 spp)\n\n| samples | time (s) | RMSE vs 1024 samples |\n|---:|---:|---:|\n");
+  std::printf(
+      "\n## Soft shadows (320x180, 1 spp)\n\n| samples | time (s) | RMSE vs 1024 samples "
+      "|\n|---:|---:|---:|\n");
   Light refLight = area;
   refLight.samples = 1024;
   const Result shadowRef = run(scene, cam, {refLight}, st);
@@ -112,8 +117,9 @@ int main() {
   }
   std::printf("| 1024 | %.3f | (reference) |\n", shadowRef.seconds);
 
-  std::printf("\n## Texture filters (receding checkerboard, 320x180, 1 spp)\n\n"
-              "| filter | time (s) | RMSE vs 256-spp bilinear |\n|---|---:|---:|\n");
+  std::printf(
+      "\n## Texture filters (receding checkerboard, 320x180, 1 spp)\n\n"
+      "| filter | time (s) | RMSE vs 256-spp bilinear |\n|---|---:|---:|\n");
   Scene plane;
   Material tex = floor;
   tex.ambient = vec3(1.0f);
@@ -132,7 +138,8 @@ int main() {
   Settings fref = flat;
   fref.spp = 256;
   const Result texRef = run(plane, low, {}, fref);
-  for (Filter f : {Filter::kNearest, Filter::kBilinear, Filter::kBicubic, Filter::kTrilinear, Filter::kAnisotropic}) {
+  for (Filter f :
+       {Filter::kNearest, Filter::kBilinear, Filter::kBicubic, Filter::kTrilinear, Filter::kAnisotropic}) {
     Scene p2;
     Material mm = tex;
     mm.filter = f;
@@ -140,13 +147,18 @@ int main() {
     p2.commit();
     run(p2, low, {}, flat);  // mip-maps are built on first use: time the second render
     const Result r = run(p2, low, {}, flat);
-    std::printf("| %s | %.4f | %.4f |\n", std::string(filterName(f)).c_str(), r.seconds, rmse(r.frame, texRef.frame));
+    std::printf("| %s | %.4f | %.4f |\n", std::string(filterName(f)).c_str(), r.seconds,
+                rmse(r.frame, texRef.frame));
   }
 
-  std::printf("\n## Bump mapping vs displacement (320x180, 1 spp, light at 30 degrees)\n\n"
-              "| surface | triangles | BVH (s) | render (s) | RMSE vs 1025² displacement |\n|---|---:|---:|---:|---:|\n");
+  std::printf(
+      "\n## Bump mapping vs displacement (320x180, 1 spp, light at 30 degrees)\n\n"
+      "| surface | triangles | BVH (s) | render (s) | RMSE vs 1025² displacement "
+      "|\n|---|---:|---:|---:|---:|\n");
   const double A = 0.02, L = 0.5;
-  auto h = [=](double x, double z) { return A * std::sin(2 * 3.14159265358979 * x / L) * std::cos(2 * 3.14159265358979 * z / L); };
+  auto h = [=](double x, double z) {
+    return A * std::sin(2 * 3.14159265358979 * x / L) * std::cos(2 * 3.14159265358979 * z / L);
+  };
   Camera top;
   top.position = {0, 2.2, 2.2};
   top.lookAt = {0, 0, 0};
@@ -172,21 +184,23 @@ int main() {
   {
     Material bumped;
     bumped.mapping = Mapping::kPlanar;
-    bumped.bump = std::make_shared<ProceduralTexture>([=](const TexCoord& t) { return vec3(float(h(t.uv.x, -t.uv.y))); });
+    bumped.bump = std::make_shared<ProceduralTexture>(
+        [=](const TexCoord& t) { return vec3(float(h(t.uv.x, -t.uv.y))); });
     mesh::TriMesh q = quad(2);
     Scene b;
     Stats bs;
     b.addMesh(q, dmat4(1.0), {bumped});
     b.commit(BuildQuality::kMedium, &bs);
     const Result r = run(b, top, {sun}, ss);
-    std::printf("| bump map on one quad | 2 | %.4f | %.3f | %.4f |\n", bs.time("bvh"), r.seconds, rmse(r.frame, dispRef.frame));
+    std::printf("| bump map on one quad | 2 | %.4f | %.3f | %.4f |\n", bs.time("bvh"), r.seconds,
+                rmse(r.frame, dispRef.frame));
   }
   for (int n : {33, 65, 129, 257}) {
     Stats bs;
     const auto d = displaced(n, &bs);
     const Result r = run(*d, top, {sun}, ss);
-    std::printf("| displaced, %d² samples | %lld | %.4f | %.3f | %.4f |\n", n, 2LL * (n - 1) * (n - 1), bs.time("bvh"),
-                r.seconds, rmse(r.frame, dispRef.frame));
+    std::printf("| displaced, %d² samples | %lld | %.4f | %.3f | %.4f |\n", n, 2LL * (n - 1) * (n - 1),
+                bs.time("bvh"), r.seconds, rmse(r.frame, dispRef.frame));
   }
   std::printf("| displaced, 1025² samples | %lld | %.4f | %.3f | (reference) |\n", 2LL * 1024 * 1024,
               refStats.time("bvh"), dispRef.seconds);

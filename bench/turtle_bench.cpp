@@ -83,7 +83,16 @@ void BM_BranchMesh(benchmark::State& state) {
   state.counters["triangles_per_second"] =
       benchmark::Counter(double(m.triangleCount()), benchmark::Counter::kIsIterationInvariantRate);
 }
-BENCHMARK(BM_BranchMesh)->Name("BranchMesh")->Arg(3)->Arg(4)->Arg(6)->Arg(8)->Arg(12)->Arg(16)->Arg(24)->Arg(32)
+BENCHMARK(BM_BranchMesh)
+    ->Name("BranchMesh")
+    ->Arg(3)
+    ->Arg(4)
+    ->Arg(6)
+    ->Arg(8)
+    ->Arg(12)
+    ->Arg(16)
+    ->Arg(24)
+    ->Arg(32)
     ->Unit(benchmark::kMillisecond);
 
 }  // namespace

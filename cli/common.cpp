@@ -27,10 +27,11 @@ void addCommonOptions(CLI::App& app, CommonOptions& o) {
       ->check(CLI::Range(0, 4096))
       ->group(g);
   app.add_flag("-q,--quiet", o.quiet, "No progress and no summary on stderr")->group(g);
-  o.jsonOption = app.add_option("--json", o.jsonFile,
-                 "Print run statistics as one JSON object: to stdout, or to FILE with --json=FILE")
-      ->expected(0, 1)
-      ->group(g);
+  o.jsonOption =
+      app.add_option("--json", o.jsonFile,
+                     "Print run statistics as one JSON object: to stdout, or to FILE with --json=FILE")
+          ->expected(0, 1)
+          ->group(g);
   app.add_option("--memory-limit", o.memoryLimit,
                  "Largest allowed peak allocation, e.g. 8G or 512MiB (default: physical memory)")
       ->group(g);
@@ -100,7 +101,9 @@ std::uint64_t parseSeed(const std::string& text) {
   const bool hex = text.size() > 2 && text[0] == '0' && (text[1] == 'x' || text[1] == 'X');
   const std::string digits = hex ? text.substr(2) : text;
   bool ok = !digits.empty();
-  for (char c : digits) ok = ok && (hex ? std::isxdigit(static_cast<unsigned char>(c)) : std::isdigit(static_cast<unsigned char>(c)));
+  for (char c : digits)
+    ok = ok &&
+         (hex ? std::isxdigit(static_cast<unsigned char>(c)) : std::isdigit(static_cast<unsigned char>(c)));
   errno = 0;
   const unsigned long long v = ok ? std::strtoull(digits.c_str(), nullptr, hex ? 16 : 10) : 0;
   if (!ok || errno == ERANGE)
@@ -118,7 +121,8 @@ std::vector<double> parseNumbers(const std::string& text, const char* flag, std:
       usage(cat(flag, ": '", p, "' is not a finite number"));
     values.push_back(v);
   }
-  if (values.size() != count) usage(cat(flag, ": expected ", count, " comma-separated numbers, got '", text, "'"));
+  if (values.size() != count)
+    usage(cat(flag, ": expected ", count, " comma-separated numbers, got '", text, "'"));
   return values;
 }
 
@@ -130,7 +134,8 @@ std::vector<std::int64_t> parseIntegers(const std::string& text, const char* fla
     if (!parseInt64(p, v)) usage(cat(flag, ": '", p, "' is not an integer"));
     values.push_back(v);
   }
-  if (values.size() != count) usage(cat(flag, ": expected ", count, " comma-separated integers, got '", text, "'"));
+  if (values.size() != count)
+    usage(cat(flag, ": expected ", count, " comma-separated integers, got '", text, "'"));
   return values;
 }
 
@@ -144,7 +149,8 @@ void checkOutputs(const std::vector<OutputPlan>& outputs) {
         usage(cat(o.path, ": unknown mesh format (use ", io::meshExtensions(), ")"));
     } else if (o.kind == "svg") {
       const std::string ext = std::filesystem::path(o.path).extension().string();
-      if (ext != ".svg" && ext != ".SVG") usage(cat(o.path, ": the drawing is written as SVG: use a .svg name"));
+      if (ext != ".svg" && ext != ".SVG")
+        usage(cat(o.path, ": the drawing is written as SVG: use a .svg name"));
     } else if (!io::imageFormatFromPath(o.path)) {
       usage(cat(o.path, ": unknown image format for the ", o.kind, " map (use ", io::imageExtensions(), ")"));
     }

@@ -66,7 +66,8 @@ int runNoise(NoiseOptions& o) {
   if (!o.preset.empty()) {
     preset = noise::parsePreset(o.preset);
     if (!preset)
-      throw Error(ErrorKind::kUsage, cat("--preset: unknown preset '", o.preset, "' (known: ", noise::presetNames(), ")"));
+      throw Error(ErrorKind::kUsage,
+                  cat("--preset: unknown preset '", o.preset, "' (known: ", noise::presetNames(), ")"));
     noise::FractalParams pp = noise::presetFractal(*preset, params.seed);
     pp.referencePermutation = params.referencePermutation;
     params = pp;
@@ -78,7 +79,8 @@ int runNoise(NoiseOptions& o) {
     ramp = noise::presetRamp(*preset);
   }
   const auto origin = parseNumbers(o.origin, "--origin", 2);
-  if (!(o.extent > 0 && std::isfinite(o.extent))) throw Error(ErrorKind::kUsage, "--extent must be a positive number");
+  if (!(o.extent > 0 && std::isfinite(o.extent)))
+    throw Error(ErrorKind::kUsage, "--extent must be a positive number");
   if (!(o.heightScale > 0 && std::isfinite(o.heightScale)))
     throw Error(ErrorKind::kUsage, "--height-scale must be a positive number");
   const double step = o.extent / double(width);
@@ -137,7 +139,8 @@ int runNoise(NoiseOptions& o) {
     if (texture) {
       lo = 0, hi = 1;
       if (needGradient) gradient = Grid<vec2>(width, height, step);
-      noise::fillTexture(*texture, sampling, field.view(), needGradient ? &gradient : nullptr, &stats, progress.get());
+      noise::fillTexture(*texture, sampling, field.view(), needGradient ? &gradient : nullptr, &stats,
+                         progress.get());
     } else if (needGradient) {
       gradient = Grid<vec2>(width, height, step);
       noise::fillWithGradient(fractal, sampling, field.view(), gradient.view(), &stats, progress.get());
@@ -174,7 +177,8 @@ int runNoise(NoiseOptions& o) {
       io::HeightMapWriteOptions hw;
       hw.range = std::pair(lo, hi);
       io::writeHeightMap(o.height, field, std::move(m), hw, progress.get());
-      report.addOutput("height", o.height, floating ? "float" : cat("16-bit, ", o.range, " mapped to [0,1]"), width, height);
+      report.addOutput("height", o.height, floating ? "float" : cat("16-bit, ", o.range, " mapped to [0,1]"),
+                       width, height);
     }
     if (!o.bump.empty()) {
       StageTimer timer(&stats, "write bump");
@@ -192,7 +196,8 @@ int runNoise(NoiseOptions& o) {
       io::Image image;
       image.width = width, image.height = height, image.channels = 3;
       image.pixels = maps::encodeNormals(maps::normalMapFromGradient(
-          gradient, o.heightScale, o.convention == "directx" ? maps::NormalConvention::kDirectX : maps::NormalConvention::kOpenGL));
+          gradient, o.heightScale,
+          o.convention == "directx" ? maps::NormalConvention::kDirectX : maps::NormalConvention::kOpenGL));
       image.metadata = meta;
       image.metadata.emplace_back("proc:kind", "normal");
       image.metadata.emplace_back("proc:normal_convention", o.convention);
@@ -216,22 +221,31 @@ Verb registerNoise(CLI::App& app) {
   const auto* g = "Image";
   cmd->add_option("--size", o.size, "Image size N or WxH")->capture_default_str()->group(g);
   cmd->add_flag("--tileable", o.tileable, "Repeat exactly across the image edges")->group(g);
-  cmd->add_option("--origin", o.origin, "X,Y: input coordinate of the image's top-left corner")->capture_default_str()->group(g);
-  cmd->add_option("--extent", o.extent, "Input units across the image width")->capture_default_str()->group(g);
+  cmd->add_option("--origin", o.origin, "X,Y: input coordinate of the image's top-left corner")
+      ->capture_default_str()
+      ->group(g);
+  cmd->add_option("--extent", o.extent, "Input units across the image width")
+      ->capture_default_str()
+      ->group(g);
   cmd->add_option("--z", o.z, "z of the slice (3D/4D noise)")->capture_default_str()->group(g);
   cmd->add_option("--w", o.w, "w of the slice (4D noise)")->capture_default_str()->group(g);
   cmd->add_option("--preset", o.preset, "Procedural texture: marble, wood, clouds, granite")->group(g);
-  cmd->add_option("--ramp", o.ramp, "Colour ramp: a name (grey, marble, wood, clouds, granite, terrain, fire) or stops 0:#000000,1:#ffffff")
+  cmd->add_option("--ramp", o.ramp,
+                  "Colour ramp: a name (grey, marble, wood, clouds, granite, terrain, fire) or stops "
+                  "0:#000000,1:#ffffff")
       ->group(g);
-  cmd->add_option("-o,--out", o.out, "Image: colour through the ramp, else the value as grey")->group("Outputs");
-  cmd->add_option("--height", o.height, "Height map: EXR float values, or 16-bit with the bound mapped to [0,1]")
+  cmd->add_option("-o,--out", o.out, "Image: colour through the ramp, else the value as grey")
+      ->group("Outputs");
+  cmd->add_option("--height", o.height,
+                  "Height map: EXR float values, or 16-bit with the bound mapped to [0,1]")
       ->group("Outputs");
   cmd->add_option("--normal", o.normal, "Normal map from the analytic gradient")->group("Outputs");
   cmd->add_option("--normal-convention", o.convention, "opengl (Y+) or directx (Y-)")
       ->capture_default_str()
       ->check(CLI::IsMember({"opengl", "directx"}))
       ->group("Outputs");
-  cmd->add_option("--height-scale", o.heightScale, "Normal map strength: height = value x scale (input units)")
+  cmd->add_option("--height-scale", o.heightScale,
+                  "Normal map strength: height = value x scale (input units)")
       ->capture_default_str()
       ->group("Outputs");
   cmd->add_option("--bump", o.bump, "Bump map: value normalised to [0,1], 16-bit")->group("Outputs");

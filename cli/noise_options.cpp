@@ -30,14 +30,21 @@ void addFractalOptions(CLI::App& cmd, NoiseFractalOptions& o) {
   cmd.add_option("--frequency", o.frequency, "Lattice cells per unit at octave 0 (images: per texture width)")
       ->capture_default_str()
       ->group(g);
-  cmd.add_option("--lacunarity", o.lacunarity, "Frequency ratio between octaves (>= 1)")->capture_default_str()->group(g);
+  cmd.add_option("--lacunarity", o.lacunarity, "Frequency ratio between octaves (>= 1)")
+      ->capture_default_str()
+      ->group(g);
   auto* gain = cmd.add_option("--gain", o.gain, kGainHelp)->group(g);
   cmd.add_option("--hurst", o.hurst, "Hurst exponent H >= 0 instead of --gain (gain = lacunarity^-H)")
       ->excludes(gain)
       ->group(g);
-  cmd.add_option("--seed", o.seed, "Seed: a shuffled permutation (default: Perlin's reference permutation)")->group(g);
-  cmd.add_option("--warp", o.warp, "Domain-warp amplitude in input units (0 = none)")->capture_default_str()->group(g);
-  cmd.add_option("--ridge-offset", o.ridgeOffset, "Ridged multifractal offset")->capture_default_str()->group(g);
+  cmd.add_option("--seed", o.seed, "Seed: a shuffled permutation (default: Perlin's reference permutation)")
+      ->group(g);
+  cmd.add_option("--warp", o.warp, "Domain-warp amplitude in input units (0 = none)")
+      ->capture_default_str()
+      ->group(g);
+  cmd.add_option("--ridge-offset", o.ridgeOffset, "Ridged multifractal offset")
+      ->capture_default_str()
+      ->group(g);
   cmd.add_option("--ridge-gain", o.ridgeGain, "Ridged multifractal gain")->capture_default_str()->group(g);
   cmd.add_option("--distance", o.distance, "Cellular metric: euclidean, manhattan, chebyshev")
       ->capture_default_str()
@@ -76,7 +83,8 @@ noise::FractalParams toParams(const NoiseFractalOptions& o) {
   p.cellularMetric = *noise::parseDistance(o.distance);
   p.cellularReturn = *noise::parseCellularReturn(o.cellular);
   if (!o.period.empty()) {
-    const auto periods = parseIntegers(o.period, "--period", std::size_t(std::count(o.period.begin(), o.period.end(), ',') + 1));
+    const auto periods = parseIntegers(o.period, "--period",
+                                       std::size_t(std::count(o.period.begin(), o.period.end(), ',') + 1));
     if (periods.size() < 2 || periods.size() > 4)
       throw Error(ErrorKind::kUsage, "--period: expected 2 to 4 comma-separated integers");
     if (!(p.frequency > 0)) throw Error(ErrorKind::kUsage, "--period needs a positive --frequency");

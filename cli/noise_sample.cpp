@@ -10,7 +10,8 @@
 
 namespace proc::cli {
 
-const char* const kSampleFooter = R"(Reads one point per line from stdin: "x y", "x y z" or "x y z w" (2D, 3D or 4D
+const char* const kSampleFooter =
+    R"(Reads one point per line from stdin: "x y", "x y z" or "x y z w" (2D, 3D or 4D
 noise), and prints "value dx dy [dz [dw]]" (analytic gradient) in shortest
 round-trip form. With no options: Perlin's reference permutation, improved
 Perlin noise, one octave, frequency 1 — Perlin's reference implementation.

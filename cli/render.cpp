@@ -36,16 +36,19 @@ struct RenderOptions {
 };
 
 void addRenderFlags(CLI::App& cmd, RenderOptions& o) {
-  cmd.add_option("-o,--output", o.output, "Image to write: .png (sRGB 8-bit), .exr (linear float), .tif (sRGB 16-bit)")
+  cmd.add_option("-o,--output", o.output,
+                 "Image to write: .png (sRGB 8-bit), .exr (linear float), .tif (sRGB 16-bit)")
       ->required();
-  cmd.add_option("--spp", o.spp, "Samples per pixel, a square (1, 4, 9, 16, …): n×n stratified supersampling");
+  cmd.add_option("--spp", o.spp,
+                 "Samples per pixel, a square (1, 4, 9, 16, …): n×n stratified supersampling");
   cmd.add_option("--size", o.size, "Image size WIDTHxHEIGHT (e.g. 1920x1080)");
   cmd.add_option("--shading", o.shading, "Force one shading mode on every material: phong, gouraud or flat");
   cmd.add_flag("--no-shadows", o.noShadows, "Cast no shadow rays");
   cmd.add_flag("--no-textures", o.noTextures, "Turn every texture and bump map off (none is loaded)");
   cmd.add_flag("--fast", o.fast, "LOW BVH build quality: faster build, slower rays (large one-off previews)");
-  cmd.add_option("--aov", o.aov,
-                 "Also write debugging images, comma-separated: depth, normal, id — as OUTPUT-stem.depth.exr etc.");
+  cmd.add_option(
+      "--aov", o.aov,
+      "Also write debugging images, comma-separated: depth, normal, id — as OUTPUT-stem.depth.exr etc.");
   addCommonOptions(cmd, o.common);
 }
 
@@ -81,7 +84,8 @@ int run(scene::SceneDesc desc, RenderOptions& o, const std::string& command) {
   }
   if (!o.shading.empty()) {
     ov.shading = render::parseShading(o.shading);
-    if (!ov.shading) throw Error(ErrorKind::kUsage, cat("--shading ", o.shading, ": use phong, gouraud or flat"));
+    if (!ov.shading)
+      throw Error(ErrorKind::kUsage, cat("--shading ", o.shading, ": use phong, gouraud or flat"));
   }
   ov.noShadows = o.noShadows;
   ov.noTextures = o.noTextures;
@@ -108,12 +112,14 @@ int run(scene::SceneDesc desc, RenderOptions& o, const std::string& command) {
 
   const auto format = io::imageFormatFromPath(o.output);
   if (format == io::ImageFormat::kRaw16)
-    throw Error(ErrorKind::kUsage, cat(o.output, ": a rendered image has three channels; use .png, .exr or .tif"));
+    throw Error(ErrorKind::kUsage,
+                cat(o.output, ": a rendered image has three channels; use .png, .exr or .tif"));
   std::vector<OutputPlan> plan = {{"image", o.output}};
   for (const std::string& a : aovs) plan.push_back({a, aovPath(o.output, a)});
   if (!o.saveScene.empty()) {
     const std::string ext = std::filesystem::path(o.saveScene).extension().string();
-    if (ext != ".toml") throw Error(ErrorKind::kUsage, cat(o.saveScene, ": --save-scene writes TOML: use a .toml name"));
+    if (ext != ".toml")
+      throw Error(ErrorKind::kUsage, cat(o.saveScene, ": --save-scene writes TOML: use a .toml name"));
     io::checkWritable(o.saveScene);
   }
   checkOutputs(plan);
@@ -137,7 +143,8 @@ int run(scene::SceneDesc desc, RenderOptions& o, const std::string& command) {
       io::writeFileAtomic(o.saveScene, scene::saveScene(desc, &b));
     }
     const render::Camera camera = scene::resolveCamera(desc, rs.bounds());
-    frame = rs.render(camera, scene::resolveLights(desc), scene::resolveSettings(desc), &stats, progress.get());
+    frame =
+        rs.render(camera, scene::resolveLights(desc), scene::resolveSettings(desc), &stats, progress.get());
   });
   if (stats.count("nan_samples") > 0)
     report.note(cat(stats.count("nan_samples"), " samples were not finite and were written as black"));
@@ -145,8 +152,9 @@ int run(scene::SceneDesc desc, RenderOptions& o, const std::string& command) {
     StageTimer t(&stats, "write image");
     const bool linear = format == io::ImageFormat::kExr;
     io::writeImage(o.output, colorImage(frame, linear, format == io::ImageFormat::kPng),
-                   linear ? io::PixelType::kFloat
-                          : (format == io::ImageFormat::kPng ? io::PixelType::kUInt8 : io::PixelType::kUInt16));
+                   linear
+                       ? io::PixelType::kFloat
+                       : (format == io::ImageFormat::kPng ? io::PixelType::kUInt8 : io::PixelType::kUInt16));
     for (const std::string& a : aovs) {
       const std::string path = aovPath(o.output, a);
       if (a == "depth") io::writeImage(path, aovImage(frame, frame.depth, 1), io::PixelType::kFloat);
@@ -154,9 +162,10 @@ int run(scene::SceneDesc desc, RenderOptions& o, const std::string& command) {
       if (a == "id") io::writeImage(path, aovImage(frame, frame.id, 1), io::PixelType::kFloat);
     }
   }
-  report.addOutput("image", o.output, cat(frame.width, "x", frame.height, ", ", desc.settings.spp, " spp"), frame.width,
-                   frame.height);
-  for (const std::string& a : aovs) report.addOutput(a, aovPath(o.output, a), "linear float AOV", frame.width, frame.height);
+  report.addOutput("image", o.output, cat(frame.width, "x", frame.height, ", ", desc.settings.spp, " spp"),
+                   frame.width, frame.height);
+  for (const std::string& a : aovs)
+    report.addOutput(a, aovPath(o.output, a), "linear float AOV", frame.width, frame.height);
   if (!o.saveScene.empty()) report.addOutput("scene", o.saveScene, "resolved scene");
   auto& r = report.results();
   r["rays_primary"] = stats.count("rays.primary");
@@ -178,7 +187,8 @@ Verb registerRender(CLI::App& app) {
   cmd->add_option("--save-scene", o->saveScene,
                   "Also write the scene with every default explicit (rendering it gives the same image)");
   cmd->footer(
-      "Lighting follows OpenGL's fixed-function model (global ambient; per-light ambient, diffuse, specular;\n"
+      "Lighting follows OpenGL's fixed-function model (global ambient; per-light ambient, diffuse, "
+      "specular;\n"
       "directional, point and spot lights; Phong or Blinn highlights). Stats at the end: BVH build time,\n"
       "rays by kind, Mrays/s, time per stage; --json for all of it.\n\n"
       "Examples:\n"
@@ -190,8 +200,10 @@ Verb registerRender(CLI::App& app) {
 
 Verb registerPreview(CLI::App& app) {
   auto o = std::make_shared<RenderOptions>();
-  CLI::App* cmd = app.add_subcommand("preview", "Render any mesh, height map or grammar with an automatic camera");
-  cmd->add_option("file", o->input, "A mesh (.obj .ply .stl .off .glb), height map (.png .exr .tif .r16) or grammar (.lsys)")
+  CLI::App* cmd =
+      app.add_subcommand("preview", "Render any mesh, height map or grammar with an automatic camera");
+  cmd->add_option("file", o->input,
+                  "A mesh (.obj .ply .stl .off .glb), height map (.png .exr .tif .r16) or grammar (.lsys)")
       ->required();
   addRenderFlags(*cmd, *o);
   cmd->footer(

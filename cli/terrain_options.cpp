@@ -3,7 +3,8 @@
 
 namespace proc::cli {
 
-const char* const kTerrainFooter = R"(Roughness: --roughness is the Hurst exponent H in [0, 1], and HIGHER H IS SMOOTHER:
+const char* const kTerrainFooter =
+    R"(Roughness: --roughness is the Hurst exponent H in [0, 1], and HIGHER H IS SMOOTHER:
   H = 1 rolling hills, H = 0.5 Brownian relief, H near 0 rough and noisy.
   Displacements follow the fBm law sigma(d) = amplitude * (d / L)^H.
 
@@ -24,13 +25,17 @@ Examples:
 void addTerrainOptions(CLI::App& cmd, TerrainOptions& o) {
   const auto* g = "Terrain";
   cmd.add_option("--size", o.size, "Lattice size N or WxH (any size; 2^n+1 avoids cropping)")
-      ->capture_default_str()->group(g);
+      ->capture_default_str()
+      ->group(g);
   cmd.add_option("--roughness,--hurst", o.roughness, "Hurst exponent H in [0,1]; HIGHER IS SMOOTHER")
-      ->capture_default_str()->group(g);
+      ->capture_default_str()
+      ->group(g);
   cmd.add_option("--amplitude", o.amplitude, "Std. deviation of the coarse lattice heights (world units)")
-      ->capture_default_str()->group(g);
+      ->capture_default_str()
+      ->group(g);
   cmd.add_option("--cell-size", o.cellSize, "Distance between samples (world units, metres)")
-      ->capture_default_str()->group(g);
+      ->capture_default_str()
+      ->group(g);
   cmd.add_option("--seed", o.seed, "Unsigned 64-bit seed")->capture_default_str()->group(g);
   cmd.add_option("--method", o.method,
                  "diamond-square (classic; creases along early subdivision lines) or "
@@ -38,7 +43,8 @@ void addTerrainOptions(CLI::App& cmd, TerrainOptions& o) {
       ->capture_default_str()
       ->check(CLI::IsMember({"diamond-square", "ds", "square-square", "ss"}))
       ->group(g);
-  cmd.add_option("--corners", o.corners, "A,B,C,D: heights at world (0,0), (L,0), (0,L), (L,L) (diamond-square)")
+  cmd.add_option("--corners", o.corners,
+                 "A,B,C,D: heights at world (0,0), (L,0), (0,L), (L,L) (diamond-square)")
       ->group(g);
   cmd.add_flag("--wrap", o.wrap, "Periodic world: the terrain tiles (size 2^n or 2^n+1)")->group(g);
   cmd.add_option("--window", o.window, "X0,Y0,W,H: produce only this window of the world")->group(g);
@@ -63,7 +69,8 @@ void addTerrainOptions(CLI::App& cmd, TerrainOptions& o) {
                  "LO,HI: fixed range for integer height/bump maps (default: the terrain's min,max)")
       ->group(out);
   cmd.add_option("--height-scale", o.heightScale, "Vertical scale applied to maps and mesh")
-      ->capture_default_str()->group(out);
+      ->capture_default_str()
+      ->group(out);
   cmd.add_option("--bits", o.bits, "Bits per channel of PNG/TIFF outputs: 8, 16, or 32 (float, TIFF only)")
       ->capture_default_str()
       ->check(CLI::IsMember({8, 16, 32}))

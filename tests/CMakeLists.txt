@@ -46,3 +46,12 @@ add_test(NAME lint.layering
                  -DTABLE=${CMAKE_CURRENT_BINARY_DIR}/layering_table.cmake -P ${CMAKE_CURRENT_SOURCE_DIR}/lint/layering.cmake)
 set_tests_properties(lint.layering PROPERTIES LABELS lint)
 
+# Lint: every C++ file as clang-format 14 leaves it (other versions format
+# differently, so the check needs exactly that one).
+find_program(PROC_CLANG_FORMAT NAMES clang-format-14)
+if(PROC_CLANG_FORMAT)
+  add_test(NAME lint.format
+           COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${PROJECT_SOURCE_DIR} -DCLANG_FORMAT=${PROC_CLANG_FORMAT}
+                   -P ${CMAKE_CURRENT_SOURCE_DIR}/lint/format.cmake)
+  set_tests_properties(lint.format PROPERTIES LABELS lint)
+endif()

@@ -22,7 +22,9 @@
 namespace proc::test {
 
 /// grammars/<name>.lsys of the source tree.
-inline std::string grammarPath(const std::string& name) { return std::string(PROC_GRAMMARS) + "/" + name + ".lsys"; }
+inline std::string grammarPath(const std::string& name) {
+  return std::string(PROC_GRAMMARS) + "/" + name + ".lsys";
+}
 
 /// Derives `g` for n steps (its own iterations by default) with `seed`.
 inline lsystem::Derivation run(const lsystem::Grammar& g, std::optional<int> n = std::nullopt,
@@ -63,7 +65,8 @@ class TempDir {
   std::string listing() const {
     std::string out;
     std::vector<std::string> names;
-    for (const auto& e : std::filesystem::directory_iterator(path_)) names.push_back(e.path().filename().string());
+    for (const auto& e : std::filesystem::directory_iterator(path_))
+      names.push_back(e.path().filename().string());
     std::sort(names.begin(), names.end());
     for (const auto& n : names) out += n + " ";
     return out;
@@ -89,7 +92,8 @@ inline std::string readText(const std::string& path) {
 /// Runs `proc <args>` through the shell, capturing stdout and stderr.
 inline RunResult runProc(const std::string& args, const std::string& env = "") {
   TempDir capture;
-  const std::string cmd = env + " " + PROC_CLI_PATH + " " + args + " >" + (capture / "out") + " 2>" + (capture / "err");
+  const std::string cmd =
+      env + " " + PROC_CLI_PATH + " " + args + " >" + (capture / "out") + " 2>" + (capture / "err");
   const int status = std::system(cmd.c_str());
   RunResult r;
   r.exitCode = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
@@ -113,7 +117,8 @@ inline std::vector<CountsRow> lsystemCountsTable() {
   std::ifstream in(std::string(PROC_TEST_DATA) + "/lsystem-counts.md");
   std::vector<CountsRow> rows;
   for (std::string line; std::getline(in, line);) {
-    if (line.rfind("| ", 0) != 0 || line.find("---") != std::string::npos || line.find("| figure") == 0) continue;
+    if (line.rfind("| ", 0) != 0 || line.find("---") != std::string::npos || line.find("| figure") == 0)
+      continue;
     CountsRow row;
     std::stringstream ss(line.substr(1));
     for (std::string cell; std::getline(ss, cell, '|');) row.cells.push_back(cell);
@@ -142,7 +147,8 @@ inline EdgeCounts edgesOf(const mesh::TriMesh& m) {
   std::map<std::pair<std::uint32_t, std::uint32_t>, int> edges;
   for (std::size_t t = 0; t < m.triangleCount(); ++t)
     for (int k = 0; k < 3; ++k) {
-      std::uint32_t a = id[m.indices[3 * t + std::size_t(k)]], b = id[m.indices[3 * t + std::size_t(k + 1) % 3]];
+      std::uint32_t a = id[m.indices[3 * t + std::size_t(k)]],
+                    b = id[m.indices[3 * t + std::size_t(k + 1) % 3]];
       ++edges[{std::min(a, b), std::max(a, b)}];
     }
   EdgeCounts c;

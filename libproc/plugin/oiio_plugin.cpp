@@ -18,10 +18,14 @@ const char* fail(const std::string& message) {
 
 OIIO::TypeDesc typeDesc(int t) {
   switch (t) {
-    case 0: return OIIO::TypeDesc::UINT8;
-    case 1: return OIIO::TypeDesc::UINT16;
-    case 2: return OIIO::TypeDesc::HALF;
-    default: return OIIO::TypeDesc::FLOAT;
+    case 0:
+      return OIIO::TypeDesc::UINT8;
+    case 1:
+      return OIIO::TypeDesc::UINT16;
+    case 2:
+      return OIIO::TypeDesc::HALF;
+    default:
+      return OIIO::TypeDesc::FLOAT;
   }
 }
 
@@ -36,8 +40,8 @@ int storedTypeOf(OIIO::TypeDesc t) {
 
 extern "C" __attribute__((visibility("default"))) const char* proc_oiio_write(
     const char* path, const char* format, std::int64_t width, std::int64_t height, int channels, int type,
-    const float* pixels, const char* colorSpace, const char* const* keys, const char* const* values, int count,
-    bool (*progress)(void*, float), void* opaque) {
+    const float* pixels, const char* colorSpace, const char* const* keys, const char* const* values,
+    int count, bool (*progress)(void*, float), void* opaque) {
   auto out = OIIO::ImageOutput::create(format);
   if (!out) return fail(std::string("OpenImageIO has no writer for ") + format);
   OIIO::ImageSpec spec(int(width), int(height), channels, typeDesc(type));
@@ -57,8 +61,8 @@ extern "C" __attribute__((visibility("default"))) const char* proc_oiio_write(
     if (f == "openexr") spec.attribute("compression", "zip");
   }
   if (!out->open(path, spec)) return fail("cannot write: " + out->geterror());
-  if (!out->write_image(OIIO::TypeDesc::FLOAT, pixels, OIIO::AutoStride, OIIO::AutoStride, OIIO::AutoStride, progress,
-                        opaque))
+  if (!out->write_image(OIIO::TypeDesc::FLOAT, pixels, OIIO::AutoStride, OIIO::AutoStride, OIIO::AutoStride,
+                        progress, opaque))
     return fail("cannot write: " + out->geterror());
   if (!out->close()) return fail("cannot write: " + out->geterror());
   return nullptr;

@@ -33,7 +33,8 @@ TEST(LsystemCli, JsonReportsModulesPerStep) {
   EXPECT_GT(j["stats"]["counts"]["peak_bytes"].get<long>(), 0);
   // --emit needs --json=FILE (stdout carries the string).
   EXPECT_EQ(runProc("lsystem " + grammar("abop-1.24a") + " --emit string --json").exitCode, 2);
-  const RunResult both = runProc("lsystem " + grammar("abop-1.24a") + " -n 1 --emit string -q --json=" + (dir / "s.json"));
+  const RunResult both =
+      runProc("lsystem " + grammar("abop-1.24a") + " -n 1 --emit string -q --json=" + (dir / "s.json"));
   EXPECT_EQ(both.out, "F[+F]F[-F]F\n");
   EXPECT_EQ(nlohmann::json::parse(readText(dir / "s.json"))["stats"]["counts"]["modules"], 11);
 }
@@ -78,8 +79,8 @@ TEST(LsystemCli, CheckLintsAndStrictFails) {
 
 TEST(LsystemCli, MeshAndSvgOfTheHondaTree) {
   TempDir dir;
-  const RunResult r = runProc("lsystem " + grammar("abop-2.6a") + " -n 6 --mesh " + (dir / "plant.glb") + " --svg " +
-                              (dir / "plant.svg") + " --sides 8 --json -q");
+  const RunResult r = runProc("lsystem " + grammar("abop-2.6a") + " -n 6 --mesh " + (dir / "plant.glb") +
+                              " --svg " + (dir / "plant.svg") + " --sides 8 --json -q");
   ASSERT_EQ(r.exitCode, 0) << r.err;
   const auto j = nlohmann::json::parse(r.out);
   const auto& t = j["results"]["turtle"];
@@ -95,9 +96,11 @@ TEST(LsystemCli, MeshAndSvgOfTheHondaTree) {
   EXPECT_NE(svg.find("proc_grammar="), std::string::npos);
   EXPECT_GT(readText(dir / "plant.glb").size(), std::size_t(63 * 16 * 12));
   // OBJ gets its MTL; PLY its vertex colours.
-  ASSERT_EQ(runProc("lsystem " + grammar("abop-1.25") + " -n 3 --mesh " + (dir / "bush.obj") + " -q").exitCode, 0);
+  ASSERT_EQ(
+      runProc("lsystem " + grammar("abop-1.25") + " -n 3 --mesh " + (dir / "bush.obj") + " -q").exitCode, 0);
   EXPECT_NE(readText(dir / "bush.mtl").find("newmtl"), std::string::npos);
-  ASSERT_EQ(runProc("lsystem " + grammar("abop-1.25") + " -n 3 --mesh " + (dir / "bush.ply") + " -q").exitCode, 0);
+  ASSERT_EQ(
+      runProc("lsystem " + grammar("abop-1.25") + " -n 3 --mesh " + (dir / "bush.ply") + " -q").exitCode, 0);
   EXPECT_NE(readText(dir / "bush.ply").find("property uchar red"), std::string::npos);
 }
 

@@ -14,9 +14,9 @@ namespace {
 
 TEST(NoiseCli, WritesTextureNormalAndHeight) {
   TempDir dir;
-  const RunResult r = runProc("noise --type fbm --octaves 8 --frequency 4 --size 128 --seed 1 --tileable -o " +
-                              (dir / "tex.png") + " --normal " + (dir / "n.png") + " --height " + (dir / "h.exr") +
-                              " --json -q");
+  const RunResult r = runProc(
+      "noise --type fbm --octaves 8 --frequency 4 --size 128 --seed 1 --tileable -o " + (dir / "tex.png") +
+      " --normal " + (dir / "n.png") + " --height " + (dir / "h.exr") + " --json -q");
   ASSERT_EQ(r.exitCode, 0) << r.err;
   const auto j = nlohmann::json::parse(r.out);
   EXPECT_EQ(j["command"], "noise");
@@ -32,7 +32,9 @@ TEST(NoiseCli, WritesTextureNormalAndHeight) {
 // A tileable texture shifted by one whole tile is the same image.
 TEST(NoiseCli, TileableShiftedByATileIsIdentical) {
   TempDir dir;
-  const std::string common = "noise --type ridged --octaves 5 --frequency 3 --lacunarity 1.9 --size 64x48 --tileable -q --simd scalar";
+  const std::string common =
+      "noise --type ridged --octaves 5 --frequency 3 --lacunarity 1.9 --size 64x48 --tileable -q --simd "
+      "scalar";
   ASSERT_EQ(runProc(common + " --height " + (dir / "a.exr")).exitCode, 0);
   ASSERT_EQ(runProc(common + " --origin 1,0.75 --height " + (dir / "b.exr")).exitCode, 0);
   const io::Image a = io::readImage(dir / "a.exr"), b = io::readImage(dir / "b.exr");

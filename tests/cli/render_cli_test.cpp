@@ -28,8 +28,9 @@ size = [8, 8]
 TEST(RenderCli, RendersPngAndExrWithAovsAndStats) {
   TempDir dir;
   std::ofstream(dir / "s.toml") << kScene;
-  const RunResult r = runProc("render " + (dir / "s.toml") + " -o " + (dir / "s.png") +
-                              " --spp 4 --size 64x48 --aov depth,normal,id --json=" + (dir / "s.json") + " -q");
+  const RunResult r =
+      runProc("render " + (dir / "s.toml") + " -o " + (dir / "s.png") +
+              " --spp 4 --size 64x48 --aov depth,normal,id --json=" + (dir / "s.json") + " -q");
   ASSERT_EQ(r.exitCode, 0) << r.err;
   const io::Image png = io::readImage(dir / "s.png");
   EXPECT_EQ(png.width, 64);
@@ -45,7 +46,8 @@ TEST(RenderCli, RendersPngAndExrWithAovsAndStats) {
   EXPECT_GT(j["stats"]["times"]["bvh"].get<double>(), 0.0);
   EXPECT_GT(j["stats"]["metrics"]["mrays_per_s"]["value"].get<double>(), 0.0);
   // --no-shadows casts none.
-  const RunResult n = runProc("render " + (dir / "s.toml") + " -o " + (dir / "n.exr") + " --no-shadows --json -q");
+  const RunResult n =
+      runProc("render " + (dir / "s.toml") + " -o " + (dir / "n.exr") + " --no-shadows --json -q");
   ASSERT_EQ(n.exitCode, 0) << n.err;
   EXPECT_EQ(nlohmann::json::parse(n.out)["stats"]["counts"]["rays.shadow"], 0);
   EXPECT_EQ(io::readImage(dir / "n.exr").storedType, io::PixelType::kFloat);
@@ -54,7 +56,10 @@ TEST(RenderCli, RendersPngAndExrWithAovsAndStats) {
 TEST(RenderCli, SavedSceneRendersTheSameBytes) {
   TempDir dir;
   std::ofstream(dir / "s.toml") << kScene;
-  ASSERT_EQ(runProc("render " + (dir / "s.toml") + " -o " + (dir / "a.png") + " --save-scene " + (dir / "r.toml") + " -q").exitCode, 0);
+  ASSERT_EQ(runProc("render " + (dir / "s.toml") + " -o " + (dir / "a.png") + " --save-scene " +
+                    (dir / "r.toml") + " -q")
+                .exitCode,
+            0);
   ASSERT_EQ(runProc("render " + (dir / "r.toml") + " -o " + (dir / "b.png") + " -q").exitCode, 0);
   EXPECT_EQ(readText(dir / "a.png"), readText(dir / "b.png"));
   EXPECT_NE(readText(dir / "r.toml").find("auto = false"), std::string::npos);
@@ -65,7 +70,8 @@ TEST(RenderCli, BadInputFailsOnceWithNoOutput) {
   std::ofstream(dir / "bad.toml") << "[render]\nshadow = false\n";
   const RunResult r = runProc("render " + (dir / "bad.toml") + " -o " + (dir / "x.png"));
   EXPECT_EQ(r.exitCode, 2);
-  EXPECT_EQ(r.err, "proc render: error: " + (dir / "bad.toml") + ":2:1: unknown key 'shadow' in [render] (did you mean 'shadows'?)\n");
+  EXPECT_EQ(r.err, "proc render: error: " + (dir / "bad.toml") +
+                       ":2:1: unknown key 'shadow' in [render] (did you mean 'shadows'?)\n");
   EXPECT_FALSE(std::filesystem::exists(dir / "x.png"));
   std::ofstream(dir / "s.toml") << kScene;
   EXPECT_EQ(runProc("render " + (dir / "s.toml") + " -o " + (dir / "x.png") + " --spp 5").exitCode, 2);
@@ -77,8 +83,8 @@ TEST(RenderCli, BadInputFailsOnceWithNoOutput) {
 
 TEST(RenderCli, PreviewFramesAGrammarAndAHeightMap) {
   TempDir dir;
-  const RunResult g = runProc("preview " + std::string(PROC_GRAMMARS) + "/abop-2.6a.lsys -o " + (dir / "t.png") +
-                              " --size 160x120 --spp 1 --json -q");
+  const RunResult g = runProc("preview " + std::string(PROC_GRAMMARS) + "/abop-2.6a.lsys -o " +
+                              (dir / "t.png") + " --size 160x120 --spp 1 --json -q");
   ASSERT_EQ(g.exitCode, 0) << g.err;
   const auto j = nlohmann::json::parse(g.out);
   EXPECT_GT(j["stats"]["counts"]["triangles"].get<long>(), 1000);
@@ -87,12 +93,14 @@ TEST(RenderCli, PreviewFramesAGrammarAndAHeightMap) {
   int top = 120, bottom = -1;
   for (int y = 0; y < 120; ++y)
     for (int x = 0; x < 160; ++x)
-      if (std::abs(img.pixels[3 * std::size_t(y * 160 + x)] - img.pixels[0]) > 0.02f) top = std::min(top, y), bottom = std::max(bottom, y);
+      if (std::abs(img.pixels[3 * std::size_t(y * 160 + x)] - img.pixels[0]) > 0.02f)
+        top = std::min(top, y), bottom = std::max(bottom, y);
   EXPECT_GT(bottom - top, 120 / 2);
   EXPECT_GT(top, 0);
   EXPECT_LT(bottom, 119);
   ASSERT_EQ(runProc("terrain --size 65 --height " + (dir / "h.png") + " -q").exitCode, 0);
-  const RunResult h = runProc("preview " + (dir / "h.png") + " -o " + (dir / "h_preview.png") + " --size 64x48 --json -q");
+  const RunResult h =
+      runProc("preview " + (dir / "h.png") + " -o " + (dir / "h_preview.png") + " --size 64x48 --json -q");
   ASSERT_EQ(h.exitCode, 0) << h.err;
   EXPECT_EQ(nlohmann::json::parse(h.out)["stats"]["counts"]["grid_quads"], 64 * 64);
   EXPECT_EQ(runProc("preview " + (dir / "nothing.xyz") + " -o " + (dir / "p.png")).exitCode, 2);

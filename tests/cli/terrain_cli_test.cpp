@@ -23,10 +23,10 @@ int lineCount(const std::string& s) { return int(std::count(s.begin(), s.end(), 
 
 TEST(TerrainCli, WritesEveryOutputAndJson) {
   TempDir dir;
-  const RunResult r = runProc("terrain --size 129 --roughness 0.7 --seed 7 --height " + (dir / "h.png") +
-                              " --normal " + (dir / "n.png") + " --bump " + (dir / "b.tif") + " --slope " +
-                              (dir / "s.exr") + " --curvature " + (dir / "c.exr") + " --mesh " + (dir / "t.ply") +
-                              " --json -q");
+  const RunResult r =
+      runProc("terrain --size 129 --roughness 0.7 --seed 7 --height " + (dir / "h.png") + " --normal " +
+              (dir / "n.png") + " --bump " + (dir / "b.tif") + " --slope " + (dir / "s.exr") +
+              " --curvature " + (dir / "c.exr") + " --mesh " + (dir / "t.ply") + " --json -q");
   ASSERT_EQ(r.exitCode, 0) << r.err;
   EXPECT_EQ(r.err, "");  // --quiet
   const auto j = nlohmann::json::parse(r.out);
@@ -61,7 +61,8 @@ TEST(TerrainCli, SameArgumentsSameBytesForAnyThreadCount) {
 TEST(TerrainCli, WindowMatchesCropOfTheFullRun) {
   TempDir dir;
   ASSERT_EQ(runProc("terrain --size 257 --seed 5 -q -o " + (dir / "full.exr")).exitCode, 0);
-  ASSERT_EQ(runProc("terrain --size 257 --seed 5 -q --window 40,60,100,50 -o " + (dir / "win.exr")).exitCode, 0);
+  ASSERT_EQ(runProc("terrain --size 257 --seed 5 -q --window 40,60,100,50 -o " + (dir / "win.exr")).exitCode,
+            0);
   const io::Image full = io::readImage(dir / "full.exr"), win = io::readImage(dir / "win.exr");
   ASSERT_EQ(win.width, 100);
   ASSERT_EQ(win.height, 50);
@@ -134,7 +135,8 @@ TEST(TerrainCli, UnwritableOutputExitsOneAndLeavesNothing) {
   EXPECT_EQ(missing.exitCode, 1) << missing.err;
   EXPECT_NE(missing.err.find("does not exist"), std::string::npos) << missing.err;
   std::filesystem::create_directory(dir / "ro");
-  std::filesystem::permissions(dir / "ro", std::filesystem::perms::owner_read | std::filesystem::perms::owner_exec);
+  std::filesystem::permissions(dir / "ro",
+                               std::filesystem::perms::owner_read | std::filesystem::perms::owner_exec);
   if (::geteuid() != 0) {  // root writes anywhere
     const RunResult ro = runProc("terrain --size 65 -o " + (dir / "ro/h.png"));
     EXPECT_EQ(ro.exitCode, 1) << ro.err;
@@ -175,8 +177,8 @@ TEST(TerrainCli, SigtermMidWriteLeavesNoPartialFile) {
 
 TEST(TerrainCli, DecimationReportsMeasuredError) {
   TempDir dir;
-  const RunResult r =
-      runProc("terrain --size 129 --seed 2 --amplitude 10 --mesh " + (dir / "t.obj") + " --decimate 0.25 --json -q");
+  const RunResult r = runProc("terrain --size 129 --seed 2 --amplitude 10 --mesh " + (dir / "t.obj") +
+                              " --decimate 0.25 --json -q");
   ASSERT_EQ(r.exitCode, 0) << r.err;
   const auto j = nlohmann::json::parse(r.out);
   const double maxErr = j["stats"]["metrics"]["decimate.max_vertical_error"]["value"];

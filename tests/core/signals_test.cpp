@@ -48,7 +48,8 @@ TEST(Signals, ASignalRemovesRegisteredFilesAndExitsWith128PlusN) {
 TEST(Signals, AtMostSixtyFourSlotsAndUnregisteringFreesOne) {
   std::vector<int> slots;
   try {
-    for (int i = 0; i < 100; ++i) slots.push_back(registerTempFile("/nonexistent/proc-slot-" + std::to_string(i)));
+    for (int i = 0; i < 100; ++i)
+      slots.push_back(registerTempFile("/nonexistent/proc-slot-" + std::to_string(i)));
     ADD_FAILURE() << "no limit";
   } catch (const Error& e) {
     EXPECT_EQ(e.kind(), ErrorKind::kInternal);

@@ -65,9 +65,11 @@ TEST(Geometric, ExtrudedSnowflakeIsAClosedSolidOfTheRightVolume) {
     std::map<std::pair<std::uint32_t, std::uint32_t>, int> directed;
     double volume = 0;
     for (std::size_t t = 0; t < m.indices.size(); t += 3) {
-      const glm::dvec3 a(m.positions[m.indices[t]]), b(m.positions[m.indices[t + 1]]), c(m.positions[m.indices[t + 2]]);
+      const glm::dvec3 a(m.positions[m.indices[t]]), b(m.positions[m.indices[t + 1]]),
+          c(m.positions[m.indices[t + 2]]);
       volume += glm::dot(a, glm::cross(b, c)) / 6;
-      for (int k = 0; k < 3; ++k) ++directed[{m.indices[t + std::size_t(k)], m.indices[t + std::size_t((k + 1) % 3)]}];
+      for (int k = 0; k < 3; ++k)
+        ++directed[{m.indices[t + std::size_t(k)], m.indices[t + std::size_t((k + 1) % 3)]}];
     }
     // Watertight and consistently oriented: every directed edge once, its reverse once.
     for (const auto& [e, count] : directed) {
@@ -89,8 +91,10 @@ TEST(Geometric, HeighwayDragonEndsAtOneMinusIToTheNAndRepeatsNoEdge) {
     EXPECT_EQ(d.back().y, end.imag()) << n;
     std::set<std::array<long long, 4>> edges;
     for (std::size_t i = 0; i + 1 < d.size(); ++i) {
-      std::array<long long, 4> e{(long long)d[i].x, (long long)d[i].y, (long long)d[i + 1].x, (long long)d[i + 1].y};
-      if (std::make_pair(e[0], e[1]) > std::make_pair(e[2], e[3])) std::swap(e[0], e[2]), std::swap(e[1], e[3]);
+      std::array<long long, 4> e{(long long)d[i].x, (long long)d[i].y, (long long)d[i + 1].x,
+                                 (long long)d[i + 1].y};
+      if (std::make_pair(e[0], e[1]) > std::make_pair(e[2], e[3]))
+        std::swap(e[0], e[2]), std::swap(e[1], e[3]);
       EXPECT_TRUE(edges.insert(e).second) << "edge repeated at step " << i << " of level " << n;
     }
   }
@@ -112,13 +116,15 @@ TEST(Geometric, BoxCountingDimensions) {
   // Sierpinski triangle and carpet from rasterised images.
   const int N = 2187;  // 3^7
   Grid<std::uint8_t> carpet(N, N, std::uint8_t(0), 1.0);
-  for (const auto& [lo, hi] : sierpinskiCarpet(7)) carpet(std::int64_t(lo.x * N + 0.5), std::int64_t(lo.y * N + 0.5)) = 1;
+  for (const auto& [lo, hi] : sierpinskiCarpet(7))
+    carpet(std::int64_t(lo.x * N + 0.5), std::int64_t(lo.y * N + 0.5)) = 1;
   EXPECT_NEAR(boxCountingDimension(carpet, 3, 1, 6).dimension, std::log(8.0) / std::log(3.0), 0.03);
   const int M = 2048;
   Grid<std::uint8_t> tri(M, M, std::uint8_t(0), 1.0);
   for (const auto& t : sierpinskiTriangle(11)) {
     const dvec2 c = (t[0] + t[1] + t[2]) / 3.0;
-    tri(std::min<std::int64_t>(std::int64_t(c.x * M), M - 1), std::min<std::int64_t>(std::int64_t(c.y * M), M - 1)) = 1;
+    tri(std::min<std::int64_t>(std::int64_t(c.x * M), M - 1),
+        std::min<std::int64_t>(std::int64_t(c.y * M), M - 1)) = 1;
   }
   EXPECT_NEAR(boxCountingDimension(tri, 2, 2, 8).dimension, std::log(3.0) / std::log(2.0), 0.03);
 }

@@ -65,12 +65,15 @@ TEST(Ifs, SierpinskiAttractorHasItsDimension) {
 }
 
 TEST(Ifs, FormatErrorsAndProbabilities) {
-  EXPECT_EQ(errorOf("map 1 2 3 4 5\n"), "t.ifs:1:14: a map needs 6 coefficients a b c d e f (and a probability), got 5");
+  EXPECT_EQ(errorOf("map 1 2 3 4 5\n"),
+            "t.ifs:1:14: a map needs 6 coefficients a b c d e f (and a probability), got 5");
   EXPECT_EQ(errorOf("map 1 2 x 4 5 6\n"), "t.ifs:1:9: 'x' is not a finite number");
   EXPECT_EQ(errorOf("map 0.5 0 0 0.5 0 0 -0.1\n"), "t.ifs:1:21: probability -0.1 is negative");
-  EXPECT_EQ(errorOf("mapp 0.5 0 0 0.5 0 0\n"), "t.ifs:1:1: expected 'map a b c d e f [p]' or 'ifs: name', got 'mapp' (did you mean 'map'?)");
+  EXPECT_EQ(errorOf("mapp 0.5 0 0 0.5 0 0\n"),
+            "t.ifs:1:1: expected 'map a b c d e f [p]' or 'ifs: name', got 'mapp' (did you mean 'map'?)");
   EXPECT_EQ(errorOf("# nothing\n"), "t.ifs:2:1: no maps (expected lines 'map a b c d e f [p]')");
-  EXPECT_EQ(errorOf("map 0.5 0 0 0.5 0 0 0\nmap 0.5 0 0 0.5 1 0 0\n"), "t.ifs:1:1: the probabilities sum to 0");
+  EXPECT_EQ(errorOf("map 0.5 0 0 0.5 0 0 0\nmap 0.5 0 0 0.5 1 0 0\n"),
+            "t.ifs:1:1: the probabilities sum to 0");
   // Probabilities that do not sum to 1 are normalised, with a warning.
   const Ifs ifs = parseIfs("map 0.5 0 0 0.5 0 0 1\nmap 0.5 0 0 0.5 1 0 3\n", "t.ifs");
   EXPECT_DOUBLE_EQ(ifs.maps[0].p, 0.25);

@@ -11,7 +11,8 @@
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   try {
-    const proc::fractal::Ifs ifs = proc::fractal::parseIfs(std::string_view(reinterpret_cast<const char*>(data), size), "fuzz.ifs");
+    const proc::fractal::Ifs ifs =
+        proc::fractal::parseIfs(std::string_view(reinterpret_cast<const char*>(data), size), "fuzz.ifs");
     double sum = 0;
     for (const auto& m : ifs.maps) sum += m.p;
     if (!(std::abs(sum - 1) < 1e-6)) std::abort();

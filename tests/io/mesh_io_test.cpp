@@ -66,7 +66,8 @@ TEST(MeshIo, GlbKeepsNormalsUvsAndOrigin) {
 TEST(MeshIo, ObjWithMaterialsWritesMtlBeside) {
   test::TempDir dir;
   mesh::TriMesh m = sampleMesh({0, 0});
-  m.materials = {mesh::Material{"bark", vec3(0.4f, 0.2f, 0.1f)}, mesh::Material{"leaf", vec3(0.1f, 0.6f, 0.1f)}};
+  m.materials = {mesh::Material{"bark", vec3(0.4f, 0.2f, 0.1f)},
+                 mesh::Material{"leaf", vec3(0.1f, 0.6f, 0.1f)}};
   m.materialIds.assign(m.triangleCount(), 0);
   for (std::size_t t = 0; t < m.triangleCount(); t += 2) m.materialIds[t] = 1;
   writeMesh(dir / "plant.obj", m);

@@ -24,9 +24,10 @@ TEST(Image, RawWithoutSidecarMustBeSquare) {
 
 TEST(Image, BadRawSidecarsAreInputErrors) {
   const std::string data(8, '\0');
-  for (const char* side : {"{", "[]", R"({"width": 2})", R"({"width": 2, "height": 3})",
-                           R"({"width": -2, "height": -1})", R"({"width": 2, "height": 2, "byte_order": "middle"})",
-                           R"({"width": "2", "height": 2})", "11111111E11111", "{\"w\": 1e99999}"}) {
+  for (const char* side :
+       {"{", "[]", R"({"width": 2})", R"({"width": 2, "height": 3})", R"({"width": -2, "height": -1})",
+        R"({"width": 2, "height": 2, "byte_order": "middle"})", R"({"width": "2", "height": 2})",
+        "11111111E11111", "{\"w\": 1e99999}"}) {
     try {
       parseRaw16(data, side, "x.r16");
       FAIL() << side;
@@ -35,7 +36,8 @@ TEST(Image, BadRawSidecarsAreInputErrors) {
       EXPECT_EQ(std::string(e.what()).rfind("x.r16: ", 0), 0u) << e.what();
     }
   }
-  const Image big = parseRaw16(std::string("\x12\x34\x00\x01", 4), R"({"width": 2, "height": 1, "byte_order": "big"})", "b");
+  const Image big = parseRaw16(std::string("\x12\x34\x00\x01", 4),
+                               R"({"width": 2, "height": 1, "byte_order": "big"})", "b");
   EXPECT_EQ(std::lround(big.pixels[0] * 65535), 0x1234);
   EXPECT_EQ(std::lround(big.pixels[1] * 65535), 1);
 }
@@ -48,7 +50,9 @@ TEST(Raw, SamplesAreLittleEndianSixteenBitAndFlipReversesRows) {
   writeRaw16(dir / "a.r16", im);
   const std::string bytes = test::readText(dir / "a.r16");
   ASSERT_EQ(bytes.size(), 12u);
-  auto code = [&](std::size_t i) { return unsigned(std::uint8_t(bytes[2 * i])) | unsigned(std::uint8_t(bytes[2 * i + 1])) << 8; };
+  auto code = [&](std::size_t i) {
+    return unsigned(std::uint8_t(bytes[2 * i])) | unsigned(std::uint8_t(bytes[2 * i + 1])) << 8;
+  };
   const unsigned want[] = {0, 1, 256, 0x1234, 65534, 65535};
   for (std::size_t i = 0; i < 6; ++i) EXPECT_EQ(code(i), want[i]) << i;
   // Flipped: the bottom row first on disk, the same image read back.

@@ -64,7 +64,8 @@ TEST(LsystemGrowth, ParikhPredictionIsExactForPlainGrammars) {
     const GrowthPrediction b = predictGrowth(h, h.iterations);
     EXPECT_FALSE(b.exact) << name;
     const Derivation e = run(h);
-    for (std::size_t k = 0; k < e.modulesPerStep.size(); ++k) EXPECT_LE(e.modulesPerStep[k], b.modules[k]) << name;
+    for (std::size_t k = 0; k < e.modulesPerStep.size(); ++k)
+      EXPECT_LE(e.modulesPerStep[k], b.modules[k]) << name;
   }
 }
 
@@ -100,10 +101,10 @@ TEST(LsystemContext, LpfgBracketSemantics) {
   const Grammar g = parseGrammar(
       "axiom: A[B]C D[E[F]]G [H]I\n"
       "A < C > D -> Y\n"  // C's left: skip the branch [B] → A; C's right: D
-      "A < B -> Z\n"   // B's left: skip '[' → A
-      "D > G -> W\n"   // D's right: skip [E[F]] → G
-      "E > G -> Q\n"   // E's right stops at ']' closing its branch: never G
-      "H > I -> R\n",  // H's right: ']' closes the branch → no match
+      "A < B -> Z\n"      // B's left: skip '[' → A
+      "D > G -> W\n"      // D's right: skip [E[F]] → G
+      "E > G -> Q\n"      // E's right stops at ']' closing its branch: never G
+      "H > I -> R\n",     // H's right: ']' closes the branch → no match
       "ctx.lsys");
   const std::string out = toString(g, run(g, 1).string);
   EXPECT_EQ(out, "A[Z]YW[E[F]]G[H]I");
@@ -128,7 +129,8 @@ TEST(LsystemEmit, RoundTripsThroughTheNotation) {
   const Derivation again = run(back, 0);
   EXPECT_EQ(toString(back, again.string), text);
   ASSERT_EQ(again.string.params.size(), d.string.params.size());
-  for (std::size_t i = 0; i < d.string.params.size(); ++i) EXPECT_EQ(again.string.params[i], d.string.params[i]);
+  for (std::size_t i = 0; i < d.string.params.size(); ++i)
+    EXPECT_EQ(again.string.params[i], d.string.params[i]);
 }
 
 TEST(LsystemDecomposition, AndInterpretationAndCut) {
@@ -154,7 +156,8 @@ TEST(LsystemExtremes, NextStepOverTheLimitStopsBeforeAllocating) {
     FAIL();
   } catch (const Error& e) {
     EXPECT_EQ(e.kind(), ErrorKind::kLimit);
-    EXPECT_NE(std::string(e.what()).find("step 9 would produce 4882811 modules"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("step 9 would produce 4882811 modules"), std::string::npos)
+        << e.what();
   }
   // The same for a non-plain grammar (counted exactly before allocating).
   const Grammar h = loadGrammar(grammarPath("abop-1.27"));
@@ -194,7 +197,8 @@ TEST(LsystemExtremes, EndlessDecompositionStopsAtItsDepthWithAWarning) {
   const Derivation d = run(g, 0);
   EXPECT_EQ(d.string.size(), 11u);  // A followed by 10 B
   ASSERT_EQ(d.warnings.size(), 1u);
-  EXPECT_NE(d.warnings[0].find("loop.lsys:3:1: warning: decomposition rule 'A -> AB' still applies after 10 passes"),
+  EXPECT_NE(d.warnings[0].find(
+                "loop.lsys:3:1: warning: decomposition rule 'A -> AB' still applies after 10 passes"),
             std::string::npos)
       << d.warnings[0];
 }

@@ -16,7 +16,8 @@ using test::run;
 // expected location and message.
 TEST(LsystemErrors, MalformedGrammarCorpus) {
   int files = 0;
-  for (const auto& entry : std::filesystem::directory_iterator(std::string(PROC_TEST_DATA) + "/lsystem/bad")) {
+  for (const auto& entry :
+       std::filesystem::directory_iterator(std::string(PROC_TEST_DATA) + "/lsystem/bad")) {
     const std::string path = entry.path().string();
     std::ifstream in(path);
     std::string first;

@@ -67,7 +67,8 @@ std::vector<double> numbersIn(const std::string& cell) {
       s += '-';
       i += 2;
     } else {
-      s += std::isdigit(static_cast<unsigned char>(cell[i])) || cell[i] == '.' || cell[i] == '-' ? cell[i] : ' ';
+      s += std::isdigit(static_cast<unsigned char>(cell[i])) || cell[i] == '.' || cell[i] == '-' ? cell[i]
+                                                                                                 : ' ';
     }
   }
   std::istringstream in(s);
@@ -242,8 +243,8 @@ TEST(Turtle, UnbalancedBracketsWarnAndDepthIsUnbounded) {
   EXPECT_EQ(t.warnings.size(), 2u);  // the stray ']' (once) and the unclosed '['
   // 10^6 nested branches: an explicit stack, no recursion.
   const std::size_t depth = 1000000;
-  const TurtleResult deep =
-      interpretTurtle(g, stringOf(g, std::string(depth, '[') + "+F" + std::string(depth, ']') + "F"), TurtleSettings{});
+  const TurtleResult deep = interpretTurtle(
+      g, stringOf(g, std::string(depth, '[') + "+F" + std::string(depth, ']') + "F"), TurtleSettings{});
   EXPECT_EQ(deep.maxDepth, std::int64_t(depth));
   EXPECT_EQ(deep.segments, 2);
   EXPECT_EQ(deep.final.position, dvec3(0, 1, 0));
@@ -251,7 +252,8 @@ TEST(Turtle, UnbalancedBracketsWarnAndDepthIsUnbounded) {
 }
 
 TEST(Turtle, SurfacesAndColours) {
-  const Grammar g = parseGrammar("module: leaf flower petal\naxiom: F'(1)~(2)leaf'(4)~flower~petal\n", "t.lsys");
+  const Grammar g =
+      parseGrammar("module: leaf flower petal\naxiom: F'(1)~(2)leaf'(4)~flower~petal\n", "t.lsys");
   const TurtleResult t = interpretTurtle(g, derive(g).string, TurtleSettings::from(g));
   ASSERT_EQ(t.instances.size(), 3u);
   EXPECT_EQ(t.instances[0].surface, "leaf");
@@ -279,7 +281,8 @@ TEST(Turtle, SurfacesAndColours) {
     for (std::size_t i = 0; i < s->triangleCount(); ++i) {
       const vec3 a = s->positions[s->indices[3 * i]], b = s->positions[s->indices[3 * i + 1]],
                  c = s->positions[s->indices[3 * i + 2]];
-      const vec3 n = s->normals[s->indices[3 * i]] + s->normals[s->indices[3 * i + 1]] + s->normals[s->indices[3 * i + 2]];
+      const vec3 n = s->normals[s->indices[3 * i]] + s->normals[s->indices[3 * i + 1]] +
+                     s->normals[s->indices[3 * i + 2]];
       EXPECT_GT(glm::dot(glm::cross(b - a, c - a), n), 0.0f) << i;
     }
 }

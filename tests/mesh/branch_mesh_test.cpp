@@ -17,8 +17,8 @@ namespace {
 // Moved from tests/lsystem/turtle_test.cpp (skeletons drawn by the turtle).
 using test::draw;
 using test::drawText;
-using test::edgesOf;
 using test::EdgeCounts;
+using test::edgesOf;
 using test::grammarPath;
 
 constexpr double kPi = 3.141592653589793;
@@ -236,7 +236,8 @@ TEST(BranchMesh, PlanarCurveDoesNotTwistAndMitresLieOnBothCylinders) {
   // stretches only within the plane.
   for (int k = 1; k <= segments; ++k)
     for (int j = 0; j <= n; ++j)
-      EXPECT_NEAR(m.positions[std::size_t(k * (n + 1) + j)].z, m.positions[std::size_t(j)].z, 1e-5) << k << " " << j;
+      EXPECT_NEAR(m.positions[std::size_t(k * (n + 1) + j)].z, m.positions[std::size_t(j)].z, 1e-5)
+          << k << " " << j;
   // The ring at an inner joint lies on the cylinders of both segments.
   for (int k = 1; k < segments; ++k)
     for (int j = 0; j < n; ++j) {
@@ -251,7 +252,7 @@ TEST(BranchMesh, StraightContinuationsShareATubeAndBranchesStartTheirOwn) {
   const int n = 8;
   CurveSet c;
   addSegment(c, {0, 0, 0}, {0, 1, 0}, 0.1f, 0.1f);
-  addSegment(c, {0, 1, 0}, {0, 2, 0}, 0.1f, 0.1f);             // straight on: the same tube
+  addSegment(c, {0, 1, 0}, {0, 2, 0}, 0.1f, 0.1f);              // straight on: the same tube
   addSegment(c, {0, 1, 0}, {0.7071f, 1.7071f, 0}, 0.1f, 0.1f);  // 45°: a branch
   Stats stats;
   const TriMesh m = branchMesh(c, {n}, &stats);

@@ -23,7 +23,8 @@ double area(const std::vector<dvec3>& v, const std::vector<std::uint32_t>& tris)
 TEST(Polygons, EarClippingCoversTheShoelaceArea) {
   // An L shape (concave), tilted out of every coordinate plane.
   std::vector<dvec2> flat = {{0, 0}, {3, 0}, {3, 1}, {1, 1}, {1, 3}, {0, 3}};
-  const dvec3 e1 = glm::normalize(dvec3(1, 1, 0)), e2 = glm::normalize(dvec3(-1, 1, 1) - glm::dot(dvec3(-1, 1, 1), e1) * e1);
+  const dvec3 e1 = glm::normalize(dvec3(1, 1, 0)),
+              e2 = glm::normalize(dvec3(-1, 1, 1) - glm::dot(dvec3(-1, 1, 1), e1) * e1);
   std::vector<dvec3> v;
   for (const dvec2& p : flat) v.push_back(dvec3(5, -2, 7) + p.x * e1 + p.y * e2);
   const auto tris = triangulatePolygon(v);
@@ -31,7 +32,9 @@ TEST(Polygons, EarClippingCoversTheShoelaceArea) {
   EXPECT_NEAR(area(v, tris), 5.0, 1e-12);
   // Counter-clockwise about the polygon's own orientation (e1 × e2).
   for (std::size_t t = 0; t < tris.size(); t += 3)
-    EXPECT_GT(glm::dot(glm::cross(v[tris[t + 1]] - v[tris[t]], v[tris[t + 2]] - v[tris[t]]), glm::cross(e1, e2)), 0);
+    EXPECT_GT(
+        glm::dot(glm::cross(v[tris[t + 1]] - v[tris[t]], v[tris[t + 2]] - v[tris[t]]), glm::cross(e1, e2)),
+        0);
   // Collinear runs give no slivers; a collinear polygon gives nothing.
   const std::vector<dvec3> square = {{0, 0, 0}, {1, 0, 0}, {2, 0, 0}, {2, 2, 0}, {0, 2, 0}, {0, 1, 0}};
   const auto sq = triangulatePolygon(square);
@@ -94,9 +97,11 @@ bool inside(const std::vector<dvec2>& poly, dvec2 q) {
 
 // Segments ab and cd cross at a point inside both (not at an end point).
 bool properlyCross(dvec2 a, dvec2 b, dvec2 c, dvec2 d) {
-  const double d1 = cross2(b - a, c - a), d2 = cross2(b - a, d - a), d3 = cross2(d - c, a - c), d4 = cross2(d - c, b - c);
+  const double d1 = cross2(b - a, c - a), d2 = cross2(b - a, d - a), d3 = cross2(d - c, a - c),
+               d4 = cross2(d - c, b - c);
   const double eps = 1e-12;
-  return ((d1 > eps && d2 < -eps) || (d1 < -eps && d2 > eps)) && ((d3 > eps && d4 < -eps) || (d3 < -eps && d4 > eps));
+  return ((d1 > eps && d2 < -eps) || (d1 < -eps && d2 > eps)) &&
+         ((d3 > eps && d4 < -eps) || (d3 < -eps && d4 > eps));
 }
 
 // Places a 2D outline in a tilted plane through `at`.
@@ -141,7 +146,8 @@ std::size_t checkTriangulation(const std::vector<dvec2>& flat) {
 TEST(Polygon, ConvexPolygonsGiveNMinusTwoTriangles) {
   for (int n = 3; n <= 40; ++n) {
     std::vector<dvec2> p;
-    for (int i = 0; i < n; ++i) p.push_back(2.0 * dvec2(std::cos(2 * kPi * i / n), std::sin(2 * kPi * i / n)));
+    for (int i = 0; i < n; ++i)
+      p.push_back(2.0 * dvec2(std::cos(2 * kPi * i / n), std::sin(2 * kPi * i / n)));
     EXPECT_EQ(checkTriangulation(p), std::size_t(n - 2)) << n;
     // The regular n-gon of circumradius R has area n R² sin(2π/n) / 2.
     EXPECT_NEAR(shoelace(p), n * 4.0 * std::sin(2 * kPi / n) / 2, 1e-12);
@@ -209,7 +215,8 @@ void checkPrism(const std::vector<dvec2>& outline, double height) {
   const test::EdgeCounts e = test::edgesOf(m);
   EXPECT_EQ(e.boundary, 0u) << "not watertight";
   EXPECT_EQ(e.overShared, 0u);
-  EXPECT_NEAR(signedVolume(m), std::fabs(shoelace(outline)) * height, 1e-5 * std::fabs(shoelace(outline)) * height);
+  EXPECT_NEAR(signedVolume(m), std::fabs(shoelace(outline)) * height,
+              1e-5 * std::fabs(shoelace(outline)) * height);
   // Caps at Y = 0 and Y = height; the outline in XZ with z = −y.
   for (const vec3& p : m.positions) {
     EXPECT_TRUE(p.y == 0.0f || p.y == float(height)) << p.y;

@@ -21,9 +21,10 @@ double bruteF(std::uint64_t seed, double x, double y, Distance m, int which) {
       const auto cx = std::int64_t(fx) + i, cy = std::int64_t(fy) + j;
       // Same hash layout as cellular.cpp: rng::hash(seed, cx, cy, "CELL").
       const std::uint64_t h = rng::hash(seed, cx, cy, 0x43454C4C);
-      const double px = double(cx) + rng::toUniform(rng::mix64(h)), py = double(cy) + rng::toUniform(rng::mix64(h + rng::kGolden));
+      const double px = double(cx) + rng::toUniform(rng::mix64(h)),
+                   py = double(cy) + rng::toUniform(rng::mix64(h + rng::kGolden));
       const double dx = x - px, dy = y - py;
-      d.push_back(m == Distance::kEuclidean ? std::hypot(dx, dy)
+      d.push_back(m == Distance::kEuclidean   ? std::hypot(dx, dy)
                   : m == Distance::kManhattan ? std::fabs(dx) + std::fabs(dy)
                                               : std::max(std::fabs(dx), std::fabs(dy)));
     }
@@ -47,7 +48,8 @@ TEST(Cellular, BoundsOrderAndGradients) {
     for (int dims : {2, 3}) {
       double maxF1 = 0, maxF2 = 0;
       for (int k = 0; k < 20000; ++k) {
-        const double x = rng::uniform(2, k, 0, 0) * 50, y = rng::uniform(2, k, 1, 0) * 50, z = rng::uniform(2, k, 2, 0) * 50;
+        const double x = rng::uniform(2, k, 0, 0) * 50, y = rng::uniform(2, k, 1, 0) * 50,
+                     z = rng::uniform(2, k, 2, 0) * 50;
         const Cellular c = dims == 2 ? cellular2(8, x, y, m) : cellular3(8, x, y, z, m);
         ASSERT_LE(c.f1, c.f2);
         maxF1 = std::max(maxF1, c.f1);
@@ -68,7 +70,8 @@ TEST(Cellular, BoundsOrderAndGradients) {
 TEST(Cellular, PeriodicTiles) {
   const Period p{4, 6, 3, 0};
   for (int k = 0; k < 500; ++k) {
-    const double x = rng::uniform(3, k, 0, 0) * 4, y = rng::uniform(3, k, 1, 0) * 6, z = rng::uniform(3, k, 2, 0) * 3;
+    const double x = rng::uniform(3, k, 0, 0) * 4, y = rng::uniform(3, k, 1, 0) * 6,
+                 z = rng::uniform(3, k, 2, 0) * 3;
     EXPECT_NEAR(cellular2(1, x, y, Distance::kEuclidean, p).f1,
                 cellular2(1, x + 4, y - 12, Distance::kEuclidean, p).f1, 1e-12);
     EXPECT_NEAR(cellular3(1, x, y, z, Distance::kEuclidean, p).f2,

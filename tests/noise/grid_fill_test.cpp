@@ -31,8 +31,8 @@ Grid<float> run(const Fractal& f, const Sampling& s, std::int64_t w, std::int64_
 // frequency (offset half a sample so samples avoid lattice points), for
 // every Perlin-based type, 2D and 3D, plain and tiled.
 TEST(GridFill, SimdWithinToleranceOfTheDoublePath) {
-  for (FractalType t : {FractalType::kPerlin, FractalType::kFbm, FractalType::kTurbulence, FractalType::kBillow,
-                        FractalType::kRidged})
+  for (FractalType t : {FractalType::kPerlin, FractalType::kFbm, FractalType::kTurbulence,
+                        FractalType::kBillow, FractalType::kRidged})
     for (int dims : {2, 3})
       for (double step : {0.01, 1.37})
         for (bool tiled : {false, true}) {
@@ -71,7 +71,8 @@ TEST(GridFill, LargeImagesWithinToleranceToo) {
       double worst = 0;
       for (std::int64_t j = 0; j < 256; j += 7)
         for (std::int64_t i = 0; i < 1024; i += 13)
-          worst = std::max(worst, std::fabs(double(g(i, j)) - f.value(s.x0 + double(i) * step, s.y0 + double(j) * step, s.z)));
+          worst = std::max(worst, std::fabs(double(g(i, j)) -
+                                            f.value(s.x0 + double(i) * step, s.y0 + double(j) * step, s.z)));
       EXPECT_LT(worst, 2e-5) << dims << " " << tiled;
     }
 }

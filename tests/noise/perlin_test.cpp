@@ -69,7 +69,8 @@ TEST(Perlin, ZeroOnTheLattice) {
 
 TEST(Perlin, Period256WithTheReferencePermutation) {
   for (int k = 0; k < 200; ++k) {
-    const double x = rng::uniform(1, k, 0, 0) * 50, y = rng::uniform(1, k, 1, 0) * 50, z = rng::uniform(1, k, 2, 0) * 50;
+    const double x = rng::uniform(1, k, 0, 0) * 50, y = rng::uniform(1, k, 1, 0) * 50,
+                 z = rng::uniform(1, k, 2, 0) * 50;
     const double v = perlin3(ref(), x, y, z);
     EXPECT_NEAR(perlin3(ref(), x + 256, y, z), v, 1e-12);
     EXPECT_NEAR(perlin3(ref(), x, y - 256, z), v, 1e-12);
@@ -132,13 +133,16 @@ TEST(Perlin, SecondDerivativeIsContinuousAcrossCellFaces) {
 TEST(Perlin, PeriodicVariantTilesValuesAndGradients) {
   const Period period{5, 3, 7, 2};
   for (int k = 0; k < 200; ++k) {
-    const double x = rng::uniform(5, k, 0, 0) * 5, y = rng::uniform(5, k, 1, 0) * 3, z = rng::uniform(5, k, 2, 0) * 7;
-    const Noise3 a = perlin3Grad(ref(), x, y, z, period), b = perlin3Grad(ref(), x + 5, y - 3, z + 14, period);
+    const double x = rng::uniform(5, k, 0, 0) * 5, y = rng::uniform(5, k, 1, 0) * 3,
+                 z = rng::uniform(5, k, 2, 0) * 7;
+    const Noise3 a = perlin3Grad(ref(), x, y, z, period),
+                 b = perlin3Grad(ref(), x + 5, y - 3, z + 14, period);
     EXPECT_NEAR(a.value, b.value, 1e-12);
     EXPECT_NEAR(a.dx, b.dx, 1e-9);
     EXPECT_NEAR(a.dy, b.dy, 1e-9);
     EXPECT_NEAR(a.dz, b.dz, 1e-9);
-    const Noise4 c = perlin4Grad(ref(), x, y, z, 0.3, period), d = perlin4Grad(ref(), x - 10, y, z, 2.3, period);
+    const Noise4 c = perlin4Grad(ref(), x, y, z, 0.3, period),
+                 d = perlin4Grad(ref(), x - 10, y, z, 2.3, period);
     EXPECT_NEAR(c.value, d.value, 1e-12);
     EXPECT_NEAR(c.dw, d.dw, 1e-9);
   }

@@ -45,8 +45,8 @@ TEST(Texture, PresetsStayInUnitRangeAndRampsParse) {
   EXPECT_NEAR(linearToSrgb(srgbToLinear(0.3f)), 0.3f, 1e-6);
   EXPECT_TRUE(Ramp::named("terrain").has_value());
   EXPECT_FALSE(Ramp::named("nope").has_value());
-  for (const char* bad : {"", "0:#000000", "0:#00000,1:#ffffff", "0.5:#000000,0.2:#ffffff", "x:#000000,1:#ffffff",
-                          "0 #000000,1:#ffffff", "0:#000000,2:#ffffff"})
+  for (const char* bad : {"", "0:#000000", "0:#00000,1:#ffffff", "0.5:#000000,0.2:#ffffff",
+                          "x:#000000,1:#ffffff", "0 #000000,1:#ffffff", "0:#000000,2:#ffffff"})
     EXPECT_THROW(Ramp::parse(bad), Error) << bad;
 }
 
@@ -61,9 +61,9 @@ TEST(Ramp, InterpolatesLinearlyBetweenStopsAndClampsAtTheEnds) {
   EXPECT_NEAR(srgbDecode(128), 0.2158605, 1e-6);
   const dvec3 orange(1.0, srgbDecode(128), 0.0);
   expectColour(r.at(0.5), orange);
-  expectColour(r.at(0.25), 0.5 * orange);                        // halfway to the middle stop
-  expectColour(r.at(0.75), 0.5 * (orange + dvec3(1.0)));         // halfway to white
-  expectColour(r.at(0.6), 0.8 * orange + 0.2 * dvec3(1.0));      // a fifth of the way
+  expectColour(r.at(0.25), 0.5 * orange);                    // halfway to the middle stop
+  expectColour(r.at(0.75), 0.5 * (orange + dvec3(1.0)));     // halfway to white
+  expectColour(r.at(0.6), 0.8 * orange + 0.2 * dvec3(1.0));  // a fifth of the way
   // Colours interpolate in linear light, not in sRGB codes.
   const Ramp c = Ramp::parse("0:#102030,1:#c0d0e0");
   expectColour(c.at(0.0), dvec3(srgbDecode(0x10), srgbDecode(0x20), srgbDecode(0x30)));
@@ -81,12 +81,12 @@ TEST(Ramp, ParseErrorsAreUsageErrorsNamingTheStop) {
     const char* text;
     const char* names;  // expected in the message
   };
-  for (const Bad& b : {Bad{"0#000000,1:#ffffff", "stop 1"}, Bad{"0:#000000,1.5:#ffffff", "stop 2"},
-                       Bad{"0:#000000,-0.1:#ffffff", "stop 2"}, Bad{"0.5:#000000,0.2:#ffffff", "stop 2"},
-                       Bad{"0:#00000,1:#ffffff", "stop 1"}, Bad{"0:#000000,1:#gg0000", "stop 2"},
-                       Bad{"x:#000000,1:#ffffff", "stop 1"}, Bad{"0:#000000,,1:#ffffff", "stop 2"},
-                       Bad{"0:#000000,1:#ffffff,0.5:#000000", "stop 3"}, Bad{"0:#000000", "two stops"},
-                       Bad{"", ""}}) {
+  for (const Bad& b :
+       {Bad{"0#000000,1:#ffffff", "stop 1"}, Bad{"0:#000000,1.5:#ffffff", "stop 2"},
+        Bad{"0:#000000,-0.1:#ffffff", "stop 2"}, Bad{"0.5:#000000,0.2:#ffffff", "stop 2"},
+        Bad{"0:#00000,1:#ffffff", "stop 1"}, Bad{"0:#000000,1:#gg0000", "stop 2"},
+        Bad{"x:#000000,1:#ffffff", "stop 1"}, Bad{"0:#000000,,1:#ffffff", "stop 2"},
+        Bad{"0:#000000,1:#ffffff,0.5:#000000", "stop 3"}, Bad{"0:#000000", "two stops"}, Bad{"", ""}}) {
     try {
       Ramp::parse(b.text);
       ADD_FAILURE() << "no error for '" << b.text << "'";
@@ -166,7 +166,8 @@ TEST(NoiseTexture, GradientMatchesFiniteDifferences) {
                             (tex.pattern(x, y + h, z).value - tex.pattern(x, y - h, z).value) / (2 * h),
                             (tex.pattern(x, y, z + h).value - tex.pattern(x, y, z - h).value) / (2 * h)};
       bool ok = true;
-      for (int k = 0; k < 3; ++k) ok = ok && std::fabs(fd[k] - s.gradient[k]) <= 1e-3 * (1 + std::fabs(fd[k]));
+      for (int k = 0; k < 3; ++k)
+        ok = ok && std::fabs(fd[k] - s.gradient[k]) <= 1e-3 * (1 + std::fabs(fd[k]));
       agree += ok;
     }
     EXPECT_GE(agree, n * 9 / 10) << presetName(p);
@@ -186,9 +187,15 @@ TEST(NoiseTexture, WithoutNoiseThePatternsAreTheirBareShapes) {
       const double x = rng.uniform(-2, 2), y = rng.uniform(-2, 2), z = rng.uniform(-2, 2);
       const double v = tex.pattern(x, y, z).value;
       switch (p) {
-        case Preset::kMarble: EXPECT_NEAR(v, tex.pattern(x, 0, 0).value, 1e-12); break;
-        case Preset::kWood: EXPECT_NEAR(v, tex.pattern(x, y, 0).value, 1e-12); break;
-        default: EXPECT_NEAR(v, tex.pattern(0, 0, 0).value, 1e-12) << presetName(p); break;
+        case Preset::kMarble:
+          EXPECT_NEAR(v, tex.pattern(x, 0, 0).value, 1e-12);
+          break;
+        case Preset::kWood:
+          EXPECT_NEAR(v, tex.pattern(x, y, 0).value, 1e-12);
+          break;
+        default:
+          EXPECT_NEAR(v, tex.pattern(0, 0, 0).value, 1e-12) << presetName(p);
+          break;
       }
     }
   }

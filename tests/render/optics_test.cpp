@@ -15,7 +15,7 @@ TEST(Optics, ReflectionKeepsTheAngleAndTheSpeed) {
   const vec3 r = reflect(d, n);
   EXPECT_NEAR(glm::length(r), 1.0f, 1e-6f);
   EXPECT_NEAR(glm::dot(r, n), -glm::dot(d, n), 1e-6f);  // angle of incidence = angle of reflection
-  EXPECT_NEAR(r.x, d.x, 1e-6f);                        // tangential part unchanged
+  EXPECT_NEAR(r.x, d.x, 1e-6f);                         // tangential part unchanged
   EXPECT_NEAR(r.z, d.z, 1e-6f);
 }
 

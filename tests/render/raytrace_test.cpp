@@ -8,11 +8,11 @@
 #include <glm/geometric.hpp>
 #include <glm/gtc/matrix_transform.hpp>
 
+#include "fixtures.hpp"
 #include "proc/core/error.hpp"
 #include "proc/core/rng.hpp"
 #include "proc/render/renderer.hpp"
 #include "proc/render/texture.hpp"
-#include "fixtures.hpp"
 
 namespace proc::render {
 namespace {
@@ -20,7 +20,6 @@ namespace {
 using test::quad;
 
 constexpr double kPi = 3.14159265358979323846;
-
 
 Camera ortho(dvec3 dir, double height, dvec3 up = dvec3(0, 1, 0), dvec3 at = dvec3(0)) {
   return test::orthoCamera(dir, height, up, at, 20.0);
@@ -108,7 +107,9 @@ TEST(RayTrace, OverIsAssociativeInPremultipliedForm) {
   for (int i = 0; i < 1000; ++i) {
     auto random = [&](int k) {
       const float a = float(rng::uniform(9, i, k, 0));
-      return Rgba{a * vec3(float(rng::uniform(9, i, k, 1)), float(rng::uniform(9, i, k, 2)), float(rng::uniform(9, i, k, 3))), a};
+      return Rgba{a * vec3(float(rng::uniform(9, i, k, 1)), float(rng::uniform(9, i, k, 2)),
+                           float(rng::uniform(9, i, k, 3))),
+                  a};
     };
     const Rgba a = random(0), b = random(1), c = random(2);
     const Rgba l = over(over(a, b), c), r = over(a, over(b, c));
@@ -192,7 +193,9 @@ TEST(RayTrace, IndexOfRefractionOneDoesNotBendAndTenStaysFinite) {
 // A texture that shows the mip level a trilinear lookup would use.
 class LodProbe : public Texture {
  public:
-  vec3 eval(const TexCoord& t, Filter) const override { return vec3(ImageTexture::lodOf(t.dx, t.dy, 1024, 1024)); }
+  vec3 eval(const TexCoord& t, Filter) const override {
+    return vec3(ImageTexture::lodOf(t.dx, t.dy, 1024, 1024));
+  }
 };
 
 TEST(Texture, MipLevelOnARecedingPlaneRisesWithDistanceAsTheFootprintPredicts) {
@@ -219,7 +222,8 @@ TEST(Texture, MipLevelOnARecedingPlaneRisesWithDistanceAsTheFootprintPredicts) {
     const double dist = 1 / std::sin(phi);
     // A step of one pixel on the image plane turns the ray by pixel/(1 + y²)
     // vertically and pixel/√(1 + y²) sideways (centre column).
-    const double along = dist * pixel / ((1 + y * y) * std::sin(phi)), across = dist * pixel / std::sqrt(1 + y * y);
+    const double along = dist * pixel / ((1 + y * y) * std::sin(phi)),
+                 across = dist * pixel / std::sqrt(1 + y * y);
     const double predicted = std::log2(std::max(along, across) * 1024);
     const double got = pixel == 0 ? 0 : double(f.color[3 * (std::size_t(j) * W + W / 2)]);
     EXPECT_NEAR(got, predicted, 0.03) << "row " << j;
@@ -236,7 +240,8 @@ TEST(RayTrace, BumpMappedPlaneHasTheAnalyticGradientsNormal) {
   const double A = 0.05, L = 0.7;
   auto h = [=](double u, double v) { return A * std::sin(2 * kPi * u / L) * std::cos(2 * kPi * v / L); };
   Material m;
-  m.bump = std::make_shared<ProceduralTexture>([=](const TexCoord& t) { return vec3(float(h(t.uv.x, t.uv.y))); });
+  m.bump =
+      std::make_shared<ProceduralTexture>([=](const TexCoord& t) { return vec3(float(h(t.uv.x, t.uv.y))); });
   m.mapping = Mapping::kPlanar;  // u = x, v = −z
   Scene scene;
   scene.addMesh(quad(5), dmat4(1.0), {m});
@@ -287,7 +292,7 @@ TEST(RayTrace, MirrorSphereReflectsTheEnvironmentMapsKnownDirection) {
   };
   // n = (v + d)/|v + d| with v = +Z reflects the view into d.
   const double s = std::sqrt(0.5);
-  EXPECT_GT(at(s, 0).x, 0.99f);   // reflects +X: red
+  EXPECT_GT(at(s, 0).x, 0.99f);  // reflects +X: red
   EXPECT_LT(at(s, 0).z, 0.01f);
   EXPECT_GT(at(0, s).z, 0.99f);   // reflects +Y: blue
   EXPECT_GT(at(-s, 0).z, 0.99f);  // reflects −X: blue

@@ -13,12 +13,12 @@
 #include <glm/geometric.hpp>
 #include <glm/gtc/matrix_transform.hpp>
 
+#include "fixtures.hpp"
 #include "proc/core/error.hpp"
 #include "proc/core/parallel.hpp"
 #include "proc/io/image.hpp"
 #include "proc/mesh/tri_mesh.hpp"
 #include "proc/render/renderer.hpp"
-#include "fixtures.hpp"
 
 namespace proc::render {
 namespace {
@@ -27,7 +27,6 @@ using test::orthoCamera;
 using test::quad;
 
 constexpr double kPi = 3.14159265358979323846;
-
 
 Settings settings(int w, int h) {
   Settings s;
@@ -62,13 +61,13 @@ mesh::TriMesh uvSphere(int slices, int stacks, double r) {
   }
   for (int s = 0; s < stacks; ++s)
     for (int k = 0; k < slices; ++k) {
-      const std::uint32_t a = std::uint32_t(s * (slices + 1) + k), b = a + 1, c = a + std::uint32_t(slices + 1), d = c + 1;
+      const std::uint32_t a = std::uint32_t(s * (slices + 1) + k), b = a + 1,
+                          c = a + std::uint32_t(slices + 1), d = c + 1;
       if (s > 0) m.indices.insert(m.indices.end(), {a, b, c});
       if (s < stacks - 1) m.indices.insert(m.indices.end(), {b, d, c});
     }
   return m;
 }
-
 
 void expectFinite(const Frame& f) {
   std::int64_t bad = 0;
@@ -124,12 +123,14 @@ TEST_P(SphereLighting, OrthographicSphereMatchesTheEquationPerPixelInLinearExr) 
       const double ndl = glm::dot(n, l);
       double spec = 0;
       if (ndl > 0) {
-        const double s = highlight == Highlight::kPhong ? glm::dot(2.0 * ndl * n - l, v) : glm::dot(n, glm::normalize(l + v));
+        const double s = highlight == Highlight::kPhong ? glm::dot(2.0 * ndl * n - l, v)
+                                                        : glm::dot(n, glm::normalize(l + v));
         spec = std::pow(std::max(s, 0.0), 20.0);
       }
       for (int c = 0; c < 3; ++c) {
         const double expected = m.ambient[c] * 0.2 + m.diffuse[c] * std::max(ndl, 0.0) + m.specular[c] * spec;
-        const double got = back.pixels[3 * (std::size_t(j) * std::size_t(f.width) + std::size_t(i)) + std::size_t(c)];
+        const double got =
+            back.pixels[3 * (std::size_t(j) * std::size_t(f.width) + std::size_t(i)) + std::size_t(c)];
         worst = std::max(worst, std::abs(got - expected));
         if (std::abs(got - expected) > 1.0 / 255.0) ++worse;
       }
@@ -244,7 +245,8 @@ TEST(Render, GouraudMissesAHighlightInsideATriangleThatPhongShows) {
   const mesh::TriMesh sphere = uvSphere(8, 6, 1.0);
   // Aim light and camera at the centroid of a triangle of the middle band.
   const std::uint32_t* t = &sphere.indices[3 * 20];
-  const dvec3 centroid = glm::normalize(dvec3(sphere.positions[t[0]] + sphere.positions[t[1]] + sphere.positions[t[2]]));
+  const dvec3 centroid =
+      glm::normalize(dvec3(sphere.positions[t[0]] + sphere.positions[t[1]] + sphere.positions[t[2]]));
   Material m;
   m.ambient = vec3(0.0f);
   m.diffuse = vec3(0.2f);
@@ -335,7 +337,8 @@ TEST_P(NoSelfShadow, LitPlaneAsMeshAndGridAtGrazingLight) {
       Camera cam;
       cam.position = o + dvec3(0.3, 0.6, 0.9) * size;
       cam.lookAt = o;
-      EXPECT_EQ(selfShadowed(scene, cam, sun), 0) << "mesh, size " << size << ", offset " << offset << ", elevation " << elevation;
+      EXPECT_EQ(selfShadowed(scene, cam, sun), 0)
+          << "mesh, size " << size << ", offset " << offset << ", elevation " << elevation;
     }
     {
       Grid<float> g(65, 65, 0.0f, size / 64);
@@ -346,7 +349,8 @@ TEST_P(NoSelfShadow, LitPlaneAsMeshAndGridAtGrazingLight) {
       Camera cam;
       cam.position = o + dvec3(0.3, 0.6, 0.9) * size;
       cam.lookAt = o;
-      EXPECT_EQ(selfShadowed(scene, cam, sun), 0) << "grid, size " << size << ", offset " << offset << ", elevation " << elevation;
+      EXPECT_EQ(selfShadowed(scene, cam, sun), 0)
+          << "grid, size " << size << ", offset " << offset << ", elevation " << elevation;
     }
   }
 }
@@ -422,11 +426,13 @@ TEST(Render, TerminatorFixRemovesSelfShadowOfACoarseSmoothSphere) {
   const std::int64_t plain = count(false), fixed = count(true);
   EXPECT_GT(plain, 50) << "the artefact this fixes should be there without the fix";
   EXPECT_EQ(fixed, 0);
-  std::printf("terminator: %lld self-shadowed pixels without the fix, %lld with\n", (long long)plain, (long long)fixed);
+  std::printf("terminator: %lld self-shadowed pixels without the fix, %lld with\n", (long long)plain,
+              (long long)fixed);
 }
 
 INSTANTIATE_TEST_SUITE_P(Extents, NoSelfShadow,
-                         ::testing::Values(Extent{1, 0}, Extent{1e4, 0}, Extent{1e6, 0}, Extent{1, 1e6}, Extent{1e4, 1e6}),
+                         ::testing::Values(Extent{1, 0}, Extent{1e4, 0}, Extent{1e6, 0}, Extent{1, 1e6},
+                                           Extent{1e4, 1e6}),
                          [](const auto& p) {
                            return "size" + std::to_string(int(std::log10(p.param.size))) + "_offset" +
                                   std::to_string(int(p.param.offset > 0 ? std::log10(p.param.offset) : 0));
@@ -583,7 +589,8 @@ TEST(Render, BadSettingsAndLightsAreRefused) {
   c.up = dvec3(0, 0, 1);  // parallel to the view direction
   EXPECT_THROW(scene.render(c, {}, st), Error);
   Scene bad;
-  EXPECT_THROW(bad.addSpheres({glm::dvec4(0, 0, 0, 1)}, glm::scale(dmat4(1.0), dvec3(0.0)), Material{}), Error);
+  EXPECT_THROW(bad.addSpheres({glm::dvec4(0, 0, 0, 1)}, glm::scale(dmat4(1.0), dvec3(0.0)), Material{}),
+               Error);
   Material m;
   m.shininess = 20000;
   EXPECT_THROW(bad.addSpheres({glm::dvec4(0, 0, 0, 1)}, dmat4(1.0), m), Error);

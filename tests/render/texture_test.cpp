@@ -20,11 +20,13 @@ TEST(Texture, FiltersAgreeOnTexelCentresAndOneTexel) {
   TexCoord c;
   // Texel (2, 1) centre: u = 2.5/4, v = 1 − 1.5/4.
   c.uv = {2.5 / 4, 1 - 1.5 / 4};
-  for (Filter f : {Filter::kNearest, Filter::kBilinear, Filter::kBicubic, Filter::kTrilinear, Filter::kAnisotropic})
+  for (Filter f :
+       {Filter::kNearest, Filter::kBilinear, Filter::kBicubic, Filter::kTrilinear, Filter::kAnisotropic})
     EXPECT_NEAR(t.eval(c, f).x, 6.0 / 15, 1e-6) << filterName(f);
   // A 1×1 texture is constant for every filter, coordinate and footprint.
   const ImageTexture one(1, 1, 3, {0.2f, 0.4f, 0.6f});
-  for (Filter f : {Filter::kNearest, Filter::kBilinear, Filter::kBicubic, Filter::kTrilinear, Filter::kAnisotropic})
+  for (Filter f :
+       {Filter::kNearest, Filter::kBilinear, Filter::kBicubic, Filter::kTrilinear, Filter::kAnisotropic})
     for (double u : {-3.7, 0.0, 0.5, 1e9}) {
       c.uv = {u, 0.3};
       c.dx = {0.5f, 0.0f}, c.dy = {0.0f, 0.01f};
@@ -56,7 +58,8 @@ TEST(Texture, TrilinearHasNoSeamsBetweenLevels) {
       c.dy = {0.0f, std::exp2(l) / 256.0f};
       return checker->eval(c, Filter::kTrilinear).x;
     };
-    EXPECT_NEAR(ImageTexture::lodOf({std::exp2(lod) / 256.0f, 0}, {0, std::exp2(lod) / 256.0f}, 256, 256), lod, 1e-5);
+    EXPECT_NEAR(ImageTexture::lodOf({std::exp2(lod) / 256.0f, 0}, {0, std::exp2(lod) / 256.0f}, 256, 256),
+                lod, 1e-5);
     EXPECT_NEAR(at(lod - 1e-3f), at(lod + 1e-3f), 2e-3) << "a jump at level " << lod;
   }
 }
@@ -217,7 +220,8 @@ TEST(ProceduralTexture, EvaluatesItsFunctionWhateverTheFilter) {
   // A marble solid texture bound as scene binds it: eval is the noise
   // texture's pattern at the same point, for every filter and footprint.
   const noise::Texture marble(noise::Preset::kMarble, noise::presetFractal(noise::Preset::kMarble, 4));
-  const ProceduralTexture t([&](const TexCoord& c) { return vec3(float(marble.pattern(c.p.x, c.p.y, c.p.z).value)); });
+  const ProceduralTexture t(
+      [&](const TexCoord& c) { return vec3(float(marble.pattern(c.p.x, c.p.y, c.p.z).value)); });
   EXPECT_EQ(t.resolution(), 0.0);
   for (int i = 0; i < 20; ++i) {
     TexCoord c;

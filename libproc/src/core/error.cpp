@@ -17,9 +17,7 @@ Error::Error(ErrorKind kind, FileLoc where, const std::string& message)
       where_(std::move(where)),
       message_(message) {}
 
-int Error::exitCode() const {
-  return kind_ == ErrorKind::kUsage || kind_ == ErrorKind::kInput ? 2 : 1;
-}
+int Error::exitCode() const { return kind_ == ErrorKind::kUsage || kind_ == ErrorKind::kInput ? 2 : 1; }
 
 void checkFailed(const char* expression, const char* file, int line) {
   throw Error(ErrorKind::kInternal,

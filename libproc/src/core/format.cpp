@@ -9,9 +9,7 @@
 
 namespace proc {
 
-float srgbToLinear(float c) {
-  return c <= 0.04045f ? c / 12.92f : std::pow((c + 0.055f) / 1.055f, 2.4f);
-}
+float srgbToLinear(float c) { return c <= 0.04045f ? c / 12.92f : std::pow((c + 0.055f) / 1.055f, 2.4f); }
 
 float linearToSrgb(float c) {
   c = std::clamp(c, 0.0f, 1.0f);
@@ -59,8 +57,11 @@ std::string formatBytes(std::uint64_t bytes) {
   if (unit == 0)
     std::snprintf(buffer, sizeof buffer, "%llu B", static_cast<unsigned long long>(bytes));
   else
-    std::snprintf(buffer, sizeof buffer, v < 10 ? "%.2f %s" : v < 100 ? "%.1f %s" : "%.0f %s", v,
-                  kUnits[unit]);
+    std::snprintf(buffer, sizeof buffer,
+                  v < 10    ? "%.2f %s"
+                  : v < 100 ? "%.1f %s"
+                            : "%.0f %s",
+                  v, kUnits[unit]);
   return buffer;
 }
 

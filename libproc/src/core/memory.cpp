@@ -57,8 +57,8 @@ void setMemoryLimit(std::uint64_t bytes) { g_limit.store(bytes); }
 void checkMemory(std::uint64_t bytes, std::string_view what) {
   const std::uint64_t limit = memoryLimit();
   if (bytes > limit)
-    throwInput(what, " needs ", formatBytes(bytes), ", more than the memory limit of ",
-               formatBytes(limit), " (--memory-limit)");
+    throwInput(what, " needs ", formatBytes(bytes), ", more than the memory limit of ", formatBytes(limit),
+               " (--memory-limit)");
 }
 
 std::uint64_t parseByteSize(std::string_view text) {
@@ -67,8 +67,7 @@ std::uint64_t parseByteSize(std::string_view text) {
   char* end = nullptr;
   const double number = std::strtod(begin, &end);
   auto fail = [&]() -> std::uint64_t {
-    throw Error(ErrorKind::kUsage,
-                cat("'", s, "' is not a memory size (expected e.g. 8G, 512MiB or 1e9)"));
+    throw Error(ErrorKind::kUsage, cat("'", s, "' is not a memory size (expected e.g. 8G, 512MiB or 1e9)"));
   };
   if (end == begin || !std::isfinite(number) || number <= 0) fail();
   std::string unit(end);
@@ -81,11 +80,20 @@ std::uint64_t parseByteSize(std::string_view text) {
     const std::string rest = unit.substr(1);
     if (!(rest.empty() || rest == "B" || rest == "IB")) fail();
     switch (prefix) {
-      case 'K': multiplier = 0x1p10; break;
-      case 'M': multiplier = 0x1p20; break;
-      case 'G': multiplier = 0x1p30; break;
-      case 'T': multiplier = 0x1p40; break;
-      default: fail();
+      case 'K':
+        multiplier = 0x1p10;
+        break;
+      case 'M':
+        multiplier = 0x1p20;
+        break;
+      case 'G':
+        multiplier = 0x1p30;
+        break;
+      case 'T':
+        multiplier = 0x1p40;
+        break;
+      default:
+        fail();
     }
   }
   const double bytes = number * multiplier;

@@ -103,8 +103,8 @@ std::string Stats::toJson() const {
   for (const auto& c : counts_) j["counts"][c.name] = c.value;
   for (const auto& m : metrics_) {
     // JSON has no NaN or infinity: such a metric is written as null.
-    nlohmann::ordered_json v = std::isfinite(m.value) ? nlohmann::ordered_json(m.value)
-                                                      : nlohmann::ordered_json(nullptr);
+    nlohmann::ordered_json v =
+        std::isfinite(m.value) ? nlohmann::ordered_json(m.value) : nlohmann::ordered_json(nullptr);
     j["metrics"][m.name] = {{"value", v}, {"unit", m.unit}};
   }
   return j.dump();

@@ -201,8 +201,10 @@ mesh::TriMesh mengerSponge(int level, Stats* stats) {
               p[a1] += du[k], p[a2] += dv[k];
               v[k] = vertex(p[0], p[1], p[2]);
             }
-            if (side) m.indices.insert(m.indices.end(), {v[0], v[1], v[2], v[0], v[2], v[3]});
-            else m.indices.insert(m.indices.end(), {v[0], v[2], v[1], v[0], v[3], v[2]});
+            if (side)
+              m.indices.insert(m.indices.end(), {v[0], v[1], v[2], v[0], v[2], v[3]});
+            else
+              m.indices.insert(m.indices.end(), {v[0], v[2], v[1], v[0], v[3], v[2]});
           }
       }
   if (stats) {
@@ -219,9 +221,10 @@ mesh::TriMesh sierpinskiTetrahedron(int level, Stats* stats) {
   checkLevel(level, 10, "Sierpinski tetrahedron");
   StageTimer timer(stats, "sierpinski");
   const std::uint64_t tets = std::uint64_t(1) << (2 * level);
-  checkMemory(mesh::meshBytes(2 * tets + 2, 4 * tets, false, false, false, false), "the Sierpinski tetrahedron");
-  const dvec3 corner[4] = {{0, 0, 0}, {1, 0, 0}, {0.5, 0, std::sqrt(3.0) / 2},
-                           {0.5, std::sqrt(2.0 / 3.0), std::sqrt(3.0) / 6}};
+  checkMemory(mesh::meshBytes(2 * tets + 2, 4 * tets, false, false, false, false),
+              "the Sierpinski tetrahedron");
+  const dvec3 corner[4] = {
+      {0, 0, 0}, {1, 0, 0}, {0.5, 0, std::sqrt(3.0) / 2}, {0.5, std::sqrt(2.0 / 3.0), std::sqrt(3.0) / 6}};
   const std::int64_t scale = std::int64_t(1) << level;
   mesh::TriMesh m;
   Welder w{{}, &m};
@@ -285,7 +288,8 @@ BoxCount fit(std::vector<std::pair<double, std::int64_t>> counts) {
 }  // namespace
 
 BoxCount boxCountingDimension(const std::vector<dvec2>& points, int base, int kMin, int kMax) {
-  if (points.empty() || base < 2 || kMin < 0 || kMax < kMin || kMax > 30) throwInput("box counting needs points and 0 <= kMin <= kMax <= 30");
+  if (points.empty() || base < 2 || kMin < 0 || kMax < kMin || kMax > 30)
+    throwInput("box counting needs points and 0 <= kMin <= kMax <= 30");
   dvec2 lo = points[0], hi = points[0];
   for (const dvec2& p : points) lo = glm::min(lo, p), hi = glm::max(hi, p);
   const double extent = std::max(hi.x - lo.x, hi.y - lo.y);
@@ -311,7 +315,8 @@ BoxCount boxCountingDimension(const Grid<std::uint8_t>& image, int base, int kMi
     for (std::int64_t y = 0; y < image.height(); ++y)
       for (std::int64_t x = 0; x < image.width(); ++x)
         if (image(x, y)) boxes.insert((std::uint64_t(x / s) << 32) | std::uint64_t(y / s));
-    counts.push_back({double(s) / double(std::max(image.width(), image.height())), std::int64_t(boxes.size())});
+    counts.push_back(
+        {double(s) / double(std::max(image.width(), image.height())), std::int64_t(boxes.size())});
   }
   return fit(std::move(counts));
 }
@@ -325,14 +330,16 @@ double massRadiusDimension(const Grid<std::uint8_t>& image, dvec2 centre, double
   std::sort(radii.begin(), radii.end());
   std::vector<std::pair<double, std::int64_t>> counts;
   for (double r = rMin; r <= rMax * (1 + 1e-9); r *= std::sqrt(2.0))
-    counts.push_back({1.0 / r, std::int64_t(std::upper_bound(radii.begin(), radii.end(), r) - radii.begin())});
+    counts.push_back(
+        {1.0 / r, std::int64_t(std::upper_bound(radii.begin(), radii.end(), r) - radii.begin())});
   return fit(std::move(counts)).dimension;
 }
 
 std::vector<dvec2> samplePolyline(const std::vector<dvec2>& line, int perSegment) {
   std::vector<dvec2> out;
   for (std::size_t i = 0; i + 1 < line.size(); ++i)
-    for (int k = 0; k < perSegment; ++k) out.push_back(line[i] + (line[i + 1] - line[i]) * (double(k) / perSegment));
+    for (int k = 0; k < perSegment; ++k)
+      out.push_back(line[i] + (line[i + 1] - line[i]) * (double(k) / perSegment));
   if (!line.empty()) out.push_back(line.back());
   return out;
 }

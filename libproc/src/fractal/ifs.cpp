@@ -33,7 +33,9 @@ Ifs parseIfs(std::string_view text, const std::string& file) {
       continue;
     }
     const std::string_view body = raw.substr(start);
-    auto fail = [&](std::size_t col, const auto&... m) { throwInput(file, ":", line, ":", col + 1, ": ", m...); };
+    auto fail = [&](std::size_t col, const auto&... m) {
+      throwInput(file, ":", line, ":", col + 1, ": ", m...);
+    };
     if (body.substr(0, 4) == "ifs:") {
       std::string name(body.substr(4));
       name.erase(0, name.find_first_not_of(" \t"));
@@ -50,13 +52,17 @@ Ifs parseIfs(std::string_view text, const std::string& file) {
         const std::string token(raw.substr(i, j - i));
         char* stop = nullptr;
         const double x = std::strtod(token.c_str(), &stop);
-        if (token.empty() || *stop != '\0' || !std::isfinite(x)) fail(i, "'", token, "' is not a finite number");
-        if (v.size() == 7) fail(i, "a map has 6 coefficients (a b c d e f) and an optional probability; '", token, "' is an 8th");
+        if (token.empty() || *stop != '\0' || !std::isfinite(x))
+          fail(i, "'", token, "' is not a finite number");
+        if (v.size() == 7)
+          fail(i, "a map has 6 coefficients (a b c d e f) and an optional probability; '", token,
+               "' is an 8th");
         if (v.size() == 6 && x < 0) fail(i, "probability ", token, " is negative");
         v.push_back(x);
         i = j;
       }
-      if (v.size() < 6) fail(raw.size(), "a map needs 6 coefficients a b c d e f (and a probability), got ", v.size());
+      if (v.size() < 6)
+        fail(raw.size(), "a map needs 6 coefficients a b c d e f (and a probability), got ", v.size());
       AffineMap m{v[0], v[1], v[2], v[3], v[4], v[5], v.size() == 7 ? v[6] : -1.0};
       (v.size() == 7 ? anyGiven : anyMissing) = true;
       ifs.maps.push_back(m);
@@ -81,9 +87,11 @@ Ifs parseIfs(std::string_view text, const std::string& file) {
   }
   double sum = 0;
   for (const AffineMap& m : ifs.maps) sum += m.p;
-  if (!(sum > 0)) throwInput(file, ":", mapLines[0].first, ":", mapLines[0].second, ": the probabilities sum to 0");
+  if (!(sum > 0))
+    throwInput(file, ":", mapLines[0].first, ":", mapLines[0].second, ": the probabilities sum to 0");
   if (std::abs(sum - 1) > 1e-9) {
-    if (anyGiven) ifs.warnings.push_back(cat(file, ": the probabilities sum to ", shortest(sum), ", not 1: normalised"));
+    if (anyGiven)
+      ifs.warnings.push_back(cat(file, ": the probabilities sum to ", shortest(sum), ", not 1: normalised"));
     for (AffineMap& m : ifs.maps) m.p /= sum;
   }
   return ifs;
@@ -124,7 +132,8 @@ std::size_t pick(const std::vector<std::uint64_t>& t, std::uint64_t h) {
 Density chaosGame(const Ifs& ifs, const ChaosOptions& o, Stats* stats, ProgressSink* progress) {
   if (o.points < 1 || o.points > 100000000000LL) throwInput("points ", o.points, " must be in 1 … 1e11");
   if (o.burnIn < 0 || o.burnIn > 1000000) throwInput("burn-in ", o.burnIn, " must be in 0 … 1e6");
-  if (o.width < 1 || o.height < 1 || o.width > 65536 || o.height > 65536) throwInput("image size out of range");
+  if (o.width < 1 || o.height < 1 || o.width > 65536 || o.height > 65536)
+    throwInput("image size out of range");
   checkMemory(std::uint64_t(o.width) * std::uint64_t(o.height) * 12, "the density image");
   StageTimer timer(stats, "chaos game");
   const auto t = thresholds(ifs);
@@ -133,7 +142,8 @@ Density chaosGame(const Ifs& ifs, const ChaosOptions& o, Stats* stats, ProgressS
   const std::int64_t probe = std::min<std::int64_t>(o.points, std::max<std::int64_t>(10000, o.points / 10));
   for (std::int64_t k = 0; k < probe + o.burnIn; ++k) {
     q = ifs.maps[pick(t, rng::hash(o.seed, k, 0, 0x1F5ull))].apply(q);
-    if (!std::isfinite(q.x) || !std::isfinite(q.y)) throwInput("the chaos game diverges: a map is not contractive enough");
+    if (!std::isfinite(q.x) || !std::isfinite(q.y))
+      throwInput("the chaos game diverges: a map is not contractive enough");
     if (k >= o.burnIn) lo = glm::min(lo, q), hi = glm::max(hi, q);
   }
   dvec2 size = hi - lo;
@@ -166,7 +176,8 @@ Density chaosGame(const Ifs& ifs, const ChaosOptions& o, Stats* stats, ProgressS
   out.maxCount = maxCount;
   out.density = Grid<float>(o.width, o.height, 1.0);
   const double norm = std::log1p(double(std::max<std::uint32_t>(maxCount, 1)));
-  for (std::size_t i = 0; i < counts.size(); ++i) out.density.data()[i] = float(std::log1p(double(counts[i])) / norm);
+  for (std::size_t i = 0; i < counts.size(); ++i)
+    out.density.data()[i] = float(std::log1p(double(counts[i])) / norm);
   if (stats) {
     stats->setCount("points", o.points);
     stats->setCount("plotted", out.plotted);
@@ -177,7 +188,9 @@ Density chaosGame(const Ifs& ifs, const ChaosOptions& o, Stats* stats, ProgressS
 
 std::vector<dvec2> iterateSeedSet(const Ifs& ifs, int depth) {
   const double n = std::pow(double(ifs.maps.size()), depth);
-  if (depth < 0 || n > 1e8) throwInput("deterministic iteration of depth ", depth, " would make ", shortest(n), " points (limit 1e8)");
+  if (depth < 0 || n > 1e8)
+    throwInput("deterministic iteration of depth ", depth, " would make ", shortest(n),
+               " points (limit 1e8)");
   checkMemory(std::uint64_t(n) * sizeof(dvec2) * 2, "the IFS point set");
   dvec2 seed(0.0);
   try {

@@ -43,8 +43,8 @@ void checkWritable(const std::string& path) {
 AtomicFile::AtomicFile(std::string finalPath) : final_(std::move(finalPath)) {
   checkWritable(final_);
   const fs::path p(final_);
-  const std::string name = cat(".", p.stem().string(), ".tmp-", ::getpid(), "-", g_counter++,
-                               p.extension().string());
+  const std::string name =
+      cat(".", p.stem().string(), ".tmp-", ::getpid(), "-", g_counter++, p.extension().string());
   temp_ = (p.parent_path() / name).string();
   slot_ = registerTempFile(temp_);
 }
@@ -60,8 +60,7 @@ void AtomicFile::commit() {
     // test can deliver a signal mid-write deterministically.
     ::usleep(static_cast<useconds_t>(std::atof(stall) * 1e6));
   }
-  if (::rename(temp_.c_str(), final_.c_str()) != 0)
-    throwIo(final_, ": cannot write: ", std::strerror(errno));
+  if (::rename(temp_.c_str(), final_.c_str()) != 0) throwIo(final_, ": cannot write: ", std::strerror(errno));
   committed_ = true;
 }
 

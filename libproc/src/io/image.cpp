@@ -13,12 +13,12 @@
 #include <cstring>
 #include <mutex>
 
+#include "oiio_plugin_api.hpp"
 #include "proc/core/enum_names.hpp"
 #include "proc/core/error.hpp"
 #include "proc/core/memory.hpp"
 #include "proc/io/atomic_file.hpp"
 #include "proc/io/raw.hpp"
-#include "oiio_plugin_api.hpp"
 
 namespace proc::io {
 
@@ -32,23 +32,34 @@ std::string lowerExtension(const std::string& path) {
 
 int typeCode(PixelType t) {
   switch (t) {
-    case PixelType::kUInt8: return 0;
-    case PixelType::kUInt16: return 1;
-    case PixelType::kHalf: return 2;
-    default: return 3;
+    case PixelType::kUInt8:
+      return 0;
+    case PixelType::kUInt16:
+      return 1;
+    case PixelType::kHalf:
+      return 2;
+    default:
+      return 3;
   }
 }
 
 PixelType pixelTypeOf(int code) {
-  return code == 0 ? PixelType::kUInt8 : code == 1 ? PixelType::kUInt16 : code == 2 ? PixelType::kHalf : PixelType::kFloat;
+  return code == 0   ? PixelType::kUInt8
+         : code == 1 ? PixelType::kUInt16
+         : code == 2 ? PixelType::kHalf
+                     : PixelType::kFloat;
 }
 
 const char* oiioFormatName(ImageFormat f) {
   switch (f) {
-    case ImageFormat::kPng: return "png";
-    case ImageFormat::kExr: return "openexr";
-    case ImageFormat::kTiff: return "tiff";
-    default: return "";
+    case ImageFormat::kPng:
+      return "png";
+    case ImageFormat::kExr:
+      return "openexr";
+    case ImageFormat::kTiff:
+      return "tiff";
+    default:
+      return "";
   }
 }
 
@@ -70,7 +81,10 @@ std::optional<ImageFormat> imageFormatFromPath(const std::string& path) {
 }
 
 namespace {
-constexpr auto kImageFormatNames = enumNames<ImageFormat>({{ImageFormat::kPng, "png"}, {ImageFormat::kExr, "exr"}, {ImageFormat::kTiff, "tiff"}, {ImageFormat::kRaw16, "raw16"}});
+constexpr auto kImageFormatNames = enumNames<ImageFormat>({{ImageFormat::kPng, "png"},
+                                                           {ImageFormat::kExr, "exr"},
+                                                           {ImageFormat::kTiff, "tiff"},
+                                                           {ImageFormat::kRaw16, "raw16"}});
 }  // namespace
 
 std::string_view imageFormatName(ImageFormat value) { return kImageFormatNames.name(value); }
@@ -95,10 +109,11 @@ struct Plugin {
 #ifdef PROC_OIIO_LINKED
 }  // namespace
 }  // namespace proc::io
-extern "C" const char* proc_oiio_write(const char*, const char*, std::int64_t, std::int64_t, int, int, const float*,
-                                       const char*, const char* const*, const char* const*, int, bool (*)(void*, float),
-                                       void*);
-extern "C" const char* proc_oiio_read(const char*, void*, float* (*)(void*, std::int64_t, std::int64_t, int, int),
+extern "C" const char* proc_oiio_write(const char*, const char*, std::int64_t, std::int64_t, int, int,
+                                       const float*, const char*, const char* const*, const char* const*, int,
+                                       bool (*)(void*, float), void*);
+extern "C" const char* proc_oiio_read(const char*, void*,
+                                      float* (*)(void*, std::int64_t, std::int64_t, int, int),
                                       void (*)(void*, const char*, const char*));
 namespace proc::io {
 namespace {
@@ -133,7 +148,8 @@ const Plugin& plugin() {
       if (r.write && r.read) return r;
       tried += cat("\n  ", c, ": not a libproc OpenImageIO plugin");
     }
-    r.error = cat("cannot load libproc's OpenImageIO plugin (set PROC_OIIO_PLUGIN to libproc_oiio.so):", tried);
+    r.error =
+        cat("cannot load libproc's OpenImageIO plugin (set PROC_OIIO_PLUGIN to libproc_oiio.so):", tried);
     return r;
   }();
   if (!p.write) throwIo(p.error);
@@ -178,13 +194,15 @@ struct CFile {
 
 void writePng(const std::string& path, const std::string& tempPath, const Image& image, PixelType type,
               ProgressSink* sink) {
-  if (image.channels < 1 || image.channels > 4) throw Error(ErrorKind::kUsage, cat(path, ": PNG holds 1 to 4 channels"));
+  if (image.channels < 1 || image.channels > 4)
+    throw Error(ErrorKind::kUsage, cat(path, ": PNG holds 1 to 4 channels"));
   if (image.width > 0x7FFFFFFF || image.height > 0x7FFFFFFF) throwInput(path, ": image too large for PNG");
   CFile file;
   file.f = std::fopen(tempPath.c_str(), "wb");
   if (!file.f) throwIo(path, ": cannot write: ", std::strerror(errno));
   PngWrite w;
-  w.png = png_create_write_struct(PNG_LIBPNG_VER_STRING, const_cast<std::string*>(&path), pngError, pngWarning);
+  w.png =
+      png_create_write_struct(PNG_LIBPNG_VER_STRING, const_cast<std::string*>(&path), pngError, pngWarning);
   if (!w.png) throwIo(path, ": PNG: out of memory");
   w.info = png_create_info_struct(w.png);
   png_init_io(w.png, file.f);
@@ -193,14 +211,16 @@ void writePng(const std::string& path, const std::string& tempPath, const Image&
                         : image.channels == 2 ? PNG_COLOR_TYPE_GRAY_ALPHA
                         : image.channels == 3 ? PNG_COLOR_TYPE_RGB
                                               : PNG_COLOR_TYPE_RGB_ALPHA;
-  png_set_IHDR(w.png, w.info, png_uint_32(image.width), png_uint_32(image.height), sixteen ? 16 : 8, colorType,
-               PNG_INTERLACE_NONE, PNG_COMPRESSION_TYPE_DEFAULT, PNG_FILTER_TYPE_DEFAULT);
+  png_set_IHDR(w.png, w.info, png_uint_32(image.width), png_uint_32(image.height), sixteen ? 16 : 8,
+               colorType, PNG_INTERLACE_NONE, PNG_COMPRESSION_TYPE_DEFAULT, PNG_FILTER_TYPE_DEFAULT);
   // zlib level 2 and the SUB filter alone: about 15% larger than the
   // defaults (level 6, adaptive filters) at under half the time.
   png_set_compression_level(w.png, 2);
   png_set_filter(w.png, 0, PNG_FILTER_SUB);
-  if (image.colorSpace == "sRGB") png_set_sRGB(w.png, w.info, PNG_sRGB_INTENT_PERCEPTUAL);
-  else png_set_gAMA(w.png, w.info, 1.0);
+  if (image.colorSpace == "sRGB")
+    png_set_sRGB(w.png, w.info, PNG_sRGB_INTENT_PERCEPTUAL);
+  else
+    png_set_gAMA(w.png, w.info, 1.0);
   std::vector<png_text> texts(image.metadata.size());
   for (std::size_t i = 0; i < image.metadata.size(); ++i) {
     texts[i].compression = PNG_TEXT_COMPRESSION_NONE;
@@ -246,7 +266,8 @@ Image readPng(const std::string& path) {
   file.f = std::fopen(path.c_str(), "rb");
   if (!file.f) throwIo(path, ": cannot read image: ", std::strerror(errno));
   PngRead r;
-  r.png = png_create_read_struct(PNG_LIBPNG_VER_STRING, const_cast<std::string*>(&path), pngError, pngWarning);
+  r.png =
+      png_create_read_struct(PNG_LIBPNG_VER_STRING, const_cast<std::string*>(&path), pngError, pngWarning);
   if (!r.png) throwIo(path, ": PNG: out of memory");
   r.info = png_create_info_struct(r.png);
   png_init_io(r.png, file.f);
@@ -281,14 +302,17 @@ Image readPng(const std::string& path) {
   png_textp texts = nullptr;
   int count = 0;
   png_get_text(r.png, r.info, &texts, &count);
-  for (int i = 0; i < count; ++i) image.metadata.emplace_back(texts[i].key, std::string(texts[i].text, texts[i].text_length));
+  for (int i = 0; i < count; ++i)
+    image.metadata.emplace_back(texts[i].key, std::string(texts[i].text, texts[i].text_length));
   // sRGB when marked so, or when an 8-bit file says nothing (most 8-bit
   // pictures are sRGB); linear with gAMA 1.0 (ours) or 16-bit without marks.
   int intent = 0;
   double gamma = 0;
   const bool srgbChunk = png_get_sRGB(r.png, r.info, &intent) != 0;
   const bool gammaChunk = png_get_gAMA(r.png, r.info, &gamma) != 0;
-  image.colorSpace = srgbChunk || (!gammaChunk && depth == 8) || (gammaChunk && std::abs(gamma - 1.0) > 0.01) ? "sRGB" : "Linear";
+  image.colorSpace = srgbChunk || (!gammaChunk && depth == 8) || (gammaChunk && std::abs(gamma - 1.0) > 0.01)
+                         ? "sRGB"
+                         : "Linear";
   return image;
 }
 
@@ -301,7 +325,8 @@ void writeImage(const std::string& path, const Image& image, PixelType requested
   const bool byteImage = !image.bytes.empty();
   if (byteImage) {
     PROC_CHECK(image.bytes.size() == std::size_t(image.width * image.height * image.channels));
-    if (imageFormatFromPath(path) != ImageFormat::kPng || (requested != PixelType::kAuto && requested != PixelType::kUInt8))
+    if (imageFormatFromPath(path) != ImageFormat::kPng ||
+        (requested != PixelType::kAuto && requested != PixelType::kUInt8))
       throwInternal(path, ": 8-bit byte images are written as 8-bit PNG only");
   } else {
     PROC_CHECK(image.pixels.size() == std::size_t(image.width * image.height * image.channels));
@@ -314,7 +339,8 @@ void writeImage(const std::string& path, const Image& image, PixelType requested
     return;
   }
   if (*format == ImageFormat::kPng && (type == PixelType::kHalf || type == PixelType::kFloat))
-    throw Error(ErrorKind::kUsage, cat(path, ": PNG holds 8- or 16-bit integers; use .exr or .tif for float"));
+    throw Error(ErrorKind::kUsage,
+                cat(path, ": PNG holds 8- or 16-bit integers; use .exr or .tif for float"));
   if (*format == ImageFormat::kExr && (type == PixelType::kUInt8 || type == PixelType::kUInt16))
     throw Error(ErrorKind::kUsage, cat(path, ": EXR holds half or float pixels"));
 
@@ -329,9 +355,10 @@ void writeImage(const std::string& path, const Image& image, PixelType requested
   for (const auto& [k, v] : image.metadata) keys.push_back(k.c_str()), values.push_back(v.c_str());
   Progress progress(sink, "write", 1000);
   std::pair<Progress*, std::int64_t> state(&progress, 0);
-  if (const char* err = p.write(file.tempPath().c_str(), oiioFormatName(*format), image.width, image.height,
-                                image.channels, typeCode(type), image.pixels.data(), image.colorSpace.c_str(),
-                                keys.data(), values.data(), int(keys.size()), sink ? reportProgress : nullptr, &state))
+  if (const char* err =
+          p.write(file.tempPath().c_str(), oiioFormatName(*format), image.width, image.height, image.channels,
+                  typeCode(type), image.pixels.data(), image.colorSpace.c_str(), keys.data(), values.data(),
+                  int(keys.size()), sink ? reportProgress : nullptr, &state))
     throwIo(path, ": ", err);
   file.commit();
 }

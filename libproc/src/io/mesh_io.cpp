@@ -17,12 +17,12 @@
 #if defined(__GNUC__) && !defined(__clang__)
 #pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
 #endif
+#include <tiny_gltf.h>
 #include <OpenMesh/Core/IO/IOManager.hh>
 #include <OpenMesh/Core/IO/MeshIO.hh>
 #include <OpenMesh/Core/IO/exporter/BaseExporter.hh>
 #include <OpenMesh/Core/Mesh/PolyMesh_ArrayKernelT.hh>
 #include <OpenMesh/Core/System/omstream.hh>
-#include <tiny_gltf.h>
 
 #include <glm/geometric.hpp>
 
@@ -118,7 +118,8 @@ class ArrayExporter : public OpenMesh::IO::BaseExporter {
   unsigned int get_vhandles(FH f, std::vector<VH>& handles) const override {
     tick();
     handles.clear();
-    for (int k = 0; k < 3; ++k) handles.emplace_back(int(m_.indices[std::size_t(f.idx()) * 3 + std::size_t(k)]));
+    for (int k = 0; k < 3; ++k)
+      handles.emplace_back(int(m_.indices[std::size_t(f.idx()) * 3 + std::size_t(k)]));
     return 3;
   }
   HH getHeh(FH, VH) const override { return HH(); }
@@ -280,8 +281,8 @@ constexpr std::uint64_t kGlbJsonAllowance = 64 * 1024;
 
 std::uint64_t pad4(std::uint64_t n) { return (n + 3) & ~std::uint64_t{3}; }
 
-int addView(tinygltf::Model& model, std::vector<unsigned char>& bin, const void* data,
-            std::size_t bytes, int target) {
+int addView(tinygltf::Model& model, std::vector<unsigned char>& bin, const void* data, std::size_t bytes,
+            int target) {
   const std::size_t offset = bin.size();
   bin.resize(pad4(offset + bytes));
   std::memcpy(bin.data() + offset, data, bytes);
@@ -316,22 +317,23 @@ void writeGlb(const std::string& path, const TriMesh& m, const Metadata& metadat
   if (!extras.empty()) model.asset.extras = tinygltf::Value(extras);
 
   std::vector<unsigned char> bin;
-  bin.reserve(glbBytes(m.vertexCount(), m.triangleCount(), !m.normals.empty(), !m.uvs.empty(),
-                       !m.colors.empty()));
+  bin.reserve(
+      glbBytes(m.vertexCount(), m.triangleCount(), !m.normals.empty(), !m.uvs.empty(), !m.colors.empty()));
   tinygltf::Primitive base;
   base.mode = TINYGLTF_MODE_TRIANGLES;
   {
     const int view = addView(model, bin, m.positions.data(), m.positions.size() * sizeof(vec3),
                              TINYGLTF_TARGET_ARRAY_BUFFER);
-    const int acc = addAccessor(model, view, TINYGLTF_COMPONENT_TYPE_FLOAT, m.vertexCount(), TINYGLTF_TYPE_VEC3);
+    const int acc =
+        addAccessor(model, view, TINYGLTF_COMPONENT_TYPE_FLOAT, m.vertexCount(), TINYGLTF_TYPE_VEC3);
     const auto [lo, hi] = mesh::localBounds(m);
     model.accessors[acc].minValues = {lo.x, lo.y, lo.z};
     model.accessors[acc].maxValues = {hi.x, hi.y, hi.z};
     base.attributes["POSITION"] = acc;
   }
   if (!m.normals.empty()) {
-    const int view = addView(model, bin, m.normals.data(), m.normals.size() * sizeof(vec3),
-                             TINYGLTF_TARGET_ARRAY_BUFFER);
+    const int view =
+        addView(model, bin, m.normals.data(), m.normals.size() * sizeof(vec3), TINYGLTF_TARGET_ARRAY_BUFFER);
     base.attributes["NORMAL"] =
         addAccessor(model, view, TINYGLTF_COMPONENT_TYPE_FLOAT, m.vertexCount(), TINYGLTF_TYPE_VEC3);
   }
@@ -344,8 +346,8 @@ void writeGlb(const std::string& path, const TriMesh& m, const Metadata& metadat
         addAccessor(model, view, TINYGLTF_COMPONENT_TYPE_FLOAT, m.vertexCount(), TINYGLTF_TYPE_VEC2);
   }
   if (!m.colors.empty()) {
-    const int view = addView(model, bin, m.colors.data(), m.colors.size() * sizeof(u8vec4),
-                             TINYGLTF_TARGET_ARRAY_BUFFER);
+    const int view =
+        addView(model, bin, m.colors.data(), m.colors.size() * sizeof(u8vec4), TINYGLTF_TARGET_ARRAY_BUFFER);
     base.attributes["COLOR_0"] = addAccessor(model, view, TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE,
                                              m.vertexCount(), TINYGLTF_TYPE_VEC4, true);
   }
@@ -420,7 +422,8 @@ TriMesh readGlb(const std::string& path) {
       auto read = [&](int accessor, auto sink) {
         const auto& a = model.accessors[std::size_t(accessor)];
         const auto& v = model.bufferViews[std::size_t(a.bufferView)];
-        const unsigned char* base = model.buffers[std::size_t(v.buffer)].data.data() + v.byteOffset + a.byteOffset;
+        const unsigned char* base =
+            model.buffers[std::size_t(v.buffer)].data.data() + v.byteOffset + a.byteOffset;
         sink(a, base);
       };
       if (!prim.attributes.count("POSITION")) continue;
@@ -430,12 +433,14 @@ TriMesh readGlb(const std::string& path) {
         loadedVertices[posAccessor] = std::uint32_t(out.positions.size());
         read(posAccessor, [&](const tinygltf::Accessor& a, const unsigned char* p) {
           const auto* f = reinterpret_cast<const float*>(p);
-          for (std::size_t i = 0; i < a.count; ++i) out.positions.emplace_back(f[3 * i], f[3 * i + 1], f[3 * i + 2]);
+          for (std::size_t i = 0; i < a.count; ++i)
+            out.positions.emplace_back(f[3 * i], f[3 * i + 1], f[3 * i + 2]);
         });
         if (prim.attributes.count("NORMAL"))
           read(prim.attributes.at("NORMAL"), [&](const tinygltf::Accessor& a, const unsigned char* p) {
             const auto* f = reinterpret_cast<const float*>(p);
-            for (std::size_t i = 0; i < a.count; ++i) out.normals.emplace_back(f[3 * i], f[3 * i + 1], f[3 * i + 2]);
+            for (std::size_t i = 0; i < a.count; ++i)
+              out.normals.emplace_back(f[3 * i], f[3 * i + 1], f[3 * i + 2]);
           });
         if (prim.attributes.count("TEXCOORD_0"))
           read(prim.attributes.at("TEXCOORD_0"), [&](const tinygltf::Accessor& a, const unsigned char* p) {
@@ -530,8 +535,7 @@ std::optional<MeshFormat> meshFormatFromPath(const std::string& path) {
 
 std::string_view meshExtensions() { return ".obj, .ply, .stl, .off, .glb"; }
 
-std::uint64_t glbBytes(std::uint64_t vertices, std::uint64_t triangles, bool normals, bool uvs,
-                       bool colors) {
+std::uint64_t glbBytes(std::uint64_t vertices, std::uint64_t triangles, bool normals, bool uvs, bool colors) {
   std::uint64_t perVertex = 12 + (normals ? 12 : 0) + (uvs ? 8 : 0) + (colors ? 4 : 0);
   return addSat(addSat(28 + kGlbJsonAllowance, mulSat(vertices, perVertex)), mulSat(triangles, 12));
 }
@@ -544,7 +548,8 @@ void checkGlbSize(std::uint64_t vertices, std::uint64_t triangles, bool normals,
                "or write .ply/.obj");
 }
 
-void writeMesh(const std::string& path, const TriMesh& mesh, const Metadata& metadata, ProgressSink* progress) {
+void writeMesh(const std::string& path, const TriMesh& mesh, const Metadata& metadata,
+               ProgressSink* progress) {
   const auto format = meshFormatFromPath(path);
   if (!format)
     throw Error(ErrorKind::kUsage, cat(path, ": unknown mesh format (use ", meshExtensions(), ")"));

@@ -14,16 +14,17 @@ extern "C" {
 /// "tiff", "png") with pixel type 0 uint8, 1 uint16, 2 half, 3 float.
 /// metadata: `count` key/value pairs. Returns null on success, else a message
 /// (valid until the next call on this thread).
-typedef const char* (*ProcOiioWrite)(const char* path, const char* format, std::int64_t width, std::int64_t height,
-                                     int channels, int type, const float* pixels, const char* colorSpace,
-                                     const char* const* keys, const char* const* values, int count,
+typedef const char* (*ProcOiioWrite)(const char* path, const char* format, std::int64_t width,
+                                     std::int64_t height, int channels, int type, const float* pixels,
+                                     const char* colorSpace, const char* const* keys,
+                                     const char* const* values, int count,
                                      bool (*progress)(void* opaque, float done), void* opaque);
 
 /// Reads an image: calls allocate(ctx, w, h, channels, storedType) for the
 /// float buffer (null return = refuse, e.g. past the memory limit), meta(ctx,
 /// key, value) for each string attribute. Returns null on success or a message.
 typedef const char* (*ProcOiioRead)(const char* path, void* ctx,
-                                    float* (*allocate)(void* ctx, std::int64_t w, std::int64_t h, int channels,
-                                                       int storedType),
+                                    float* (*allocate)(void* ctx, std::int64_t w, std::int64_t h,
+                                                       int channels, int storedType),
                                     void (*meta)(void* ctx, const char* key, const char* value));
 }

@@ -56,7 +56,9 @@ void writeRaw16(const std::string& path, const Image& image, const RawOptions& o
 }
 
 Image parseRaw16(std::string_view data, std::string_view sidecarJson, const std::string& name) {
-  auto bad = [&](const std::string& what) -> Error { return Error(ErrorKind::kInput, cat(name, ": ", what)); };
+  auto bad = [&](const std::string& what) -> Error {
+    return Error(ErrorKind::kInput, cat(name, ": ", what));
+  };
   Image image;
   image.channels = 1;
   image.storedType = PixelType::kUInt16;
@@ -78,7 +80,8 @@ Image parseRaw16(std::string_view data, std::string_view sidecarJson, const std:
       if (!side.contains(key) || !side[key].is_number_integer())
         throw bad(cat("sidecar needs an integer \"", key, "\""));
       const std::int64_t v = side[key].get<std::int64_t>();
-      if (v < 1 || v > (std::int64_t{1} << 31)) throw bad(cat("sidecar \"", key, "\" = ", v, " is out of range"));
+      if (v < 1 || v > (std::int64_t{1} << 31))
+        throw bad(cat("sidecar \"", key, "\" = ", v, " is out of range"));
       return v;
     };
     image.width = dimension("width");
@@ -86,7 +89,8 @@ Image parseRaw16(std::string_view data, std::string_view sidecarJson, const std:
     if (side.contains("byte_order")) {
       if (!side["byte_order"].is_string()) throw bad("sidecar \"byte_order\" must be \"little\" or \"big\"");
       const std::string order = side["byte_order"].get<std::string>();
-      if (order != "little" && order != "big") throw bad("sidecar \"byte_order\" must be \"little\" or \"big\"");
+      if (order != "little" && order != "big")
+        throw bad("sidecar \"byte_order\" must be \"little\" or \"big\"");
       bigEndian = order == "big";
     }
     if (side.contains("flip_vertical")) {
@@ -103,7 +107,8 @@ Image parseRaw16(std::string_view data, std::string_view sidecarJson, const std:
   } else {
     const auto side = static_cast<std::int64_t>(std::llround(std::sqrt(double(samples))));
     if (side < 1 || std::uint64_t(side) * std::uint64_t(side) != samples)
-      throw bad(cat("RAW16 file of ", samples, " samples is not square and has no sidecar (", name, ".json)"));
+      throw bad(
+          cat("RAW16 file of ", samples, " samples is not square and has no sidecar (", name, ".json)"));
     image.width = image.height = side;
   }
   checkMemory(mulSat(samples, sizeof(float)), cat("reading ", name));

@@ -1,8 +1,8 @@
 #include "proc/io/svg.hpp"
 
 #include <algorithm>
-#include <cmath>
 #include <cctype>
+#include <cmath>
 #include <cstdio>
 
 #include <glm/common.hpp>
@@ -25,11 +25,20 @@ std::string escape(const std::string& s) {
   std::string out;
   for (char c : s) {
     switch (c) {
-      case '&': out += "&amp;"; break;
-      case '<': out += "&lt;"; break;
-      case '>': out += "&gt;"; break;
-      case '"': out += "&quot;"; break;
-      default: out += c;
+      case '&':
+        out += "&amp;";
+        break;
+      case '<':
+        out += "&lt;";
+        break;
+      case '>':
+        out += "&gt;";
+        break;
+      case '"':
+        out += "&quot;";
+        break;
+      default:
+        out += c;
     }
   }
   return out;
@@ -72,8 +81,8 @@ void writeSvg(const std::string& path, const std::vector<SvgPath>& paths, const 
   const double scale = o.pixels / std::max(w, h);
   std::string out;
   out += "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n";
-  out += "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"" + num(w * scale) + "\" height=\"" + num(h * scale) +
-         "\" viewBox=\"0 0 " + num(w) + " " + num(h) + "\">\n";
+  out += "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"" + num(w * scale) + "\" height=\"" +
+         num(h * scale) + "\" viewBox=\"0 0 " + num(w) + " " + num(h) + "\">\n";
   if (!metadata.empty()) {
     out += "<metadata><proc";
     for (const auto& [k, v] : metadata) {
@@ -97,7 +106,8 @@ void writeSvg(const std::string& path, const std::vector<SvgPath>& paths, const 
     if (p.filled)
       out += "\" fill=\"" + hex(p.color) + "\"/>\n";
     else
-      out += "\" stroke=\"" + hex(p.color) + "\" stroke-width=\"" + num(p.width > 0 ? p.width : hairline) + "\"/>\n";
+      out += "\" stroke=\"" + hex(p.color) + "\" stroke-width=\"" + num(p.width > 0 ? p.width : hairline) +
+             "\"/>\n";
   }
   out += "</g>\n</svg>\n";
   writeFileAtomic(path, out);

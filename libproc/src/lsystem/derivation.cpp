@@ -1,11 +1,11 @@
 #include "proc/lsystem/derivation.hpp"
 
 #include <algorithm>
+#include <cmath>
 #include <cstdint>
 #include <cstdlib>
-#include <mutex>
-#include <cmath>
 #include <limits>
+#include <mutex>
 #include <sstream>
 
 #include <tbb/blocked_range.h>
@@ -23,8 +23,8 @@ using std::int64_t;
 using std::uint32_t;
 using std::uint64_t;
 
-constexpr int64_t kChunk = 1 << 15;           // fixed: results never depend on the thread count
-constexpr uint64_t kChoiceLevel = 0x43484F53;  // "CHOS"
+constexpr int64_t kChunk = 1 << 15;             // fixed: results never depend on the thread count
+constexpr uint64_t kChoiceLevel = 0x43484F53;   // "CHOS"
 constexpr uint32_t kConditionDraws = 1u << 20;  // conditions draw from their own range
 constexpr int kMaxBound = 64;
 
@@ -76,9 +76,12 @@ struct Compiled {
         succ.counts.push_back(uint32_t(t.params.size()));
         for (const Expression& e : t.params) {
           FastParam f;
-          if (e.asParameter() >= 0) f.parameter = e.asParameter();
-          else if (e.isConstant()) f.constant = e.constantValue();
-          else f.expression = &e;
+          if (e.asParameter() >= 0)
+            f.parameter = e.asParameter();
+          else if (e.isConstant())
+            f.constant = e.constantValue();
+          else
+            f.expression = &e;
           succ.params.push_back(f);
         }
       }
@@ -181,7 +184,8 @@ bool bindRule(const StepContext& c, const Rule& r, int64_t i, double* bound) {
         }
         break;
       }
-      if (s.symbol(std::size_t(j)) != want.symbol || s.count(std::size_t(j)) != int(want.names.size())) return false;
+      if (s.symbol(std::size_t(j)) != want.symbol || s.count(std::size_t(j)) != int(want.names.size()))
+        return false;
       slot -= int(want.names.size());
       if (!want.names.empty()) std::copy_n(s.paramsOf(std::size_t(j)), want.names.size(), bound + slot);
       --j;
@@ -207,7 +211,8 @@ bool bindRule(const StepContext& c, const Rule& r, int64_t i, double* bound) {
         }
         break;
       }
-      if (s.symbol(std::size_t(j)) != want.symbol || s.count(std::size_t(j)) != int(want.names.size())) return false;
+      if (s.symbol(std::size_t(j)) != want.symbol || s.count(std::size_t(j)) != int(want.names.size()))
+        return false;
       if (!want.names.empty()) std::copy_n(s.paramsOf(std::size_t(j)), want.names.size(), bound + k);
       k += int(want.names.size());
       ++j;
@@ -366,7 +371,8 @@ bool rewrite(const Compiled& rules, const ModuleString& in, ModuleString& out, W
     bool changed = false;
     if (rules.plain) {
       for (int64_t i = b; i < e; ++i) words += rules.flatLen[in.symbol(std::size_t(i))];
-      for (int64_t i = b; i < e && !changed; ++i) changed = !rules.bySymbol[in.symbol(std::size_t(i))].empty();
+      for (int64_t i = b; i < e && !changed; ++i)
+        changed = !rules.bySymbol[in.symbol(std::size_t(i))].empty();
     } else {
       for (int64_t i = b; i < e; ++i) {
         const std::uint32_t w = in.words[std::size_t(i)];
@@ -375,7 +381,9 @@ bool rewrite(const Compiled& rules, const ModuleString& in, ModuleString& out, W
         if (quick == -2)
           r = -1;  // no rule for this symbol
         else if (quick >= 0)
-          r = ModuleString::countOf(w) == int(rules.g->rules[std::size_t(quick)].predecessor.names.size()) ? quick : -1;
+          r = ModuleString::countOf(w) == int(rules.g->rules[std::size_t(quick)].predecessor.names.size())
+                  ? quick
+                  : -1;
         else
           r = choose(c, i);
         chosen[std::size_t(i)] = r;
@@ -401,13 +409,15 @@ bool rewrite(const Compiled& rules, const ModuleString& in, ModuleString& out, W
   }
   const uint64_t total = chunkWords.back(), totalParams = chunkParams.back();
   if (total > maxModules)
-    throw Error(ErrorKind::kLimit, cat(what, " ", iteration, " would produce ", total, " modules, more than the limit of ",
-                                       maxModules, " (--max-modules); stopped before allocating it"));
+    throw Error(ErrorKind::kLimit,
+                cat(what, " ", iteration, " would produce ", total, " modules, more than the limit of ",
+                    maxModules, " (--max-modules); stopped before allocating it"));
   if (totalParams >= (uint64_t{1} << 32))
     throw Error(ErrorKind::kLimit, cat(what, " ", iteration, " would produce ", totalParams,
                                        " parameters, more than 2^32; stopped before allocating it"));
   const uint64_t bytes = satAdd(satMul(total, parametric ? 8 : 4), satMul(totalParams, 8));
-  const uint64_t live = satAdd(bytes, in.bytes() + (rules.plain ? 0 : uint64_t(n) * 4) + uint64_t(match.size()) * 8);
+  const uint64_t live =
+      satAdd(bytes, in.bytes() + (rules.plain ? 0 : uint64_t(n) * 4) + uint64_t(match.size()) * 8);
   try {
     checkMemory(live, cat(what, " ", iteration, " (", total, " modules)"));
   } catch (const Error& e) {
@@ -448,7 +458,8 @@ bool rewrite(const Compiled& rules, const ModuleString& in, ModuleString& out, W
       const int r = chosen[std::size_t(i)];
       apply(c, r, i, words, starts, params, paramBase);
       const int64_t produced = r < 0 ? 1 : int64_t(rules.successors[std::size_t(r)].words.size());
-      const int64_t paramsProduced = r < 0 ? in.count(std::size_t(i)) : rules.successors[std::size_t(r)].paramCount;
+      const int64_t paramsProduced =
+          r < 0 ? in.count(std::size_t(i)) : rules.successors[std::size_t(r)].paramCount;
       words += produced;
       if (starts) starts += produced, params += paramsProduced, paramBase += uint32_t(paramsProduced);
     }
@@ -506,13 +517,13 @@ ModuleString axiomString(const Grammar& g) {
 }
 
 // Applies `rules` until nothing changes, at most maxDepth passes.
-void exhaust(const Compiled& rules, ModuleString& s, Workspace& ws, uint64_t seed, uint64_t stepBase, int maxDepth,
-             uint64_t maxModules, int iteration, const char* what, std::vector<std::string>* warnings,
-             uint64_t& peakBytes) {
+void exhaust(const Compiled& rules, ModuleString& s, Workspace& ws, uint64_t seed, uint64_t stepBase,
+             int maxDepth, uint64_t maxModules, int iteration, const char* what,
+             std::vector<std::string>* warnings, uint64_t& peakBytes) {
   if (!rules.any) return;
   for (int depth = 0;; ++depth) {
-    const bool changed = rewrite(rules, s, ws.spare, ws, seed, stepBase + uint64_t(depth) * 0x100000001ull, maxModules,
-                                 what, iteration, peakBytes);
+    const bool changed = rewrite(rules, s, ws.spare, ws, seed, stepBase + uint64_t(depth) * 0x100000001ull,
+                                 maxModules, what, iteration, peakBytes);
     if (!changed) return;
     std::swap(s, ws.spare);
     if (depth + 1 >= maxDepth) {
@@ -525,8 +536,9 @@ void exhaust(const Compiled& rules, ModuleString& s, Workspace& ws, uint64_t see
         if (r >= 0) {
           const Rule& rule = rules.g->rules[std::size_t(r)];
           if (warnings)
-            warnings->push_back(cat(rule.where.str(), ": warning: ", what, " rule '", rule.text, "' still applies after ",
-                                    maxDepth, " passes; stopped at the maximum depth (", what, ": depth N)"));
+            warnings->push_back(cat(rule.where.str(), ": warning: ", what, " rule '", rule.text,
+                                    "' still applies after ", maxDepth,
+                                    " passes; stopped at the maximum depth (", what, ": depth N)"));
           break;
         }
       }
@@ -586,7 +598,8 @@ GrowthPrediction predictGrowth(const Grammar& g, int iterations) {
 Derivation derive(const Grammar& g, const DeriveOptions& options, Stats* stats, ProgressSink* progressSink) {
   StageTimer timer(stats, "derive");
   const int iterations = options.iterations.value_or(g.iterations);
-  if (iterations < 0 || iterations > 100000) throwInput("iterations must be in [0, 100000], got ", iterations);
+  if (iterations < 0 || iterations > 100000)
+    throwInput("iterations must be in [0, 100000], got ", iterations);
   const uint64_t seed = options.seed.value_or(g.seed);
   const Compiled productions(g, Section::kProductions);
   const Compiled decomposition(g, Section::kDecomposition);
@@ -599,15 +612,15 @@ Derivation derive(const Grammar& g, const DeriveOptions& options, Stats* stats, 
       if (prediction.modules[std::size_t(k)] > options.maxModules)
         throw Error(ErrorKind::kLimit,
                     cat("step ", k, " would produce ", prediction.modules[std::size_t(k)],
-                        " modules (exact, from the Parikh vectors), more than the limit of ", options.maxModules,
-                        " (--max-modules); nothing was derived"));
+                        " modules (exact, from the Parikh vectors), more than the limit of ",
+                        options.maxModules, " (--max-modules); nothing was derived"));
 
   Derivation d;
   Progress progress(progressSink, "derive", iterations);
   Workspace ws;
   ModuleString s = axiomString(g);
-  exhaust(decomposition, s, ws, seed, 0xDEC0000000ull, g.decompositionDepth, options.maxModules, 0, "decomposition",
-          &d.warnings, d.peakBytes);
+  exhaust(decomposition, s, ws, seed, 0xDEC0000000ull, g.decompositionDepth, options.maxModules, 0,
+          "decomposition", &d.warnings, d.peakBytes);
   if (cut) s = applyCut(g, s);
   d.modulesPerStep.push_back(s.size());
   if (options.trace && options.traceSteps >= 0) options.trace(0, s);
@@ -632,14 +645,15 @@ Derivation derive(const Grammar& g, const DeriveOptions& options, Stats* stats, 
   return d;
 }
 
-ModuleString interpret(const Grammar& g, const ModuleString& s, uint64_t seed, std::vector<std::string>* warnings,
-                       uint64_t maxModules) {
+ModuleString interpret(const Grammar& g, const ModuleString& s, uint64_t seed,
+                       std::vector<std::string>* warnings, uint64_t maxModules) {
   const Compiled rules(g, Section::kInterpretation);
   if (!rules.any) return s;
   uint64_t peak = 0;
   Workspace ws;
   ModuleString out = s;
-  exhaust(rules, out, ws, seed, 0x1A7E000000ull, g.interpretationDepth, maxModules, 0, "interpretation", warnings, peak);
+  exhaust(rules, out, ws, seed, 0x1A7E000000ull, g.interpretationDepth, maxModules, 0, "interpretation",
+          warnings, peak);
   return out;
 }
 

@@ -21,10 +21,10 @@ struct Function {
   int arity;
 };
 constexpr Function kFunctions[] = {
-    {"sin", Op::kSin, 1},     {"cos", Op::kCos, 1},     {"tan", Op::kTan, 1},   {"asin", Op::kAsin, 1},
-    {"acos", Op::kAcos, 1},   {"atan", Op::kAtan, 1},   {"atan2", Op::kAtan2, 2}, {"sqrt", Op::kSqrt, 1},
-    {"exp", Op::kExp, 1},     {"log", Op::kLog, 1},     {"abs", Op::kAbs, 1},   {"floor", Op::kFloor, 1},
-    {"ceil", Op::kCeil, 1},   {"min", Op::kMin, 2},     {"max", Op::kMax, 2},   {"rand", Op::kRand0, 0},
+    {"sin", Op::kSin, 1},      {"cos", Op::kCos, 1},   {"tan", Op::kTan, 1},     {"asin", Op::kAsin, 1},
+    {"acos", Op::kAcos, 1},    {"atan", Op::kAtan, 1}, {"atan2", Op::kAtan2, 2}, {"sqrt", Op::kSqrt, 1},
+    {"exp", Op::kExp, 1},      {"log", Op::kLog, 1},   {"abs", Op::kAbs, 1},     {"floor", Op::kFloor, 1},
+    {"ceil", Op::kCeil, 1},    {"min", Op::kMin, 2},   {"max", Op::kMax, 2},     {"rand", Op::kRand0, 0},
     {"nrand", Op::kNrand0, 0},
 };
 
@@ -78,9 +78,10 @@ class Compiler {
   void fold() {
     auto& c = out_.code_;
     const Op op = c.back().op;
-    const int arity = op == Op::kNeg || op == Op::kNot || (op >= Op::kSin && op <= Op::kCeil && op != Op::kAtan2) ? 1
-                      : (op >= Op::kAdd && op <= Op::kOr) || op == Op::kAtan2 || op == Op::kMin || op == Op::kMax ? 2
-                                                                                                                   : 0;
+    const int arity =
+        op == Op::kNeg || op == Op::kNot || (op >= Op::kSin && op <= Op::kCeil && op != Op::kAtan2) ? 1
+        : (op >= Op::kAdd && op <= Op::kOr) || op == Op::kAtan2 || op == Op::kMin || op == Op::kMax ? 2
+                                                                                                    : 0;
     if (arity == 0 || c.size() < std::size_t(arity + 1)) return;
     for (int a = 1; a <= arity; ++a)
       if (c[c.size() - 1 - std::size_t(a)].op != Op::kConst) return;
@@ -127,9 +128,9 @@ class Compiler {
       pos_ += op.size();
       parse(op == "^" ? prec : prec + 1);  // ^ is right-associative
       static const std::pair<const char*, Op> kOps[] = {
-          {"||", Op::kOr}, {"&&", Op::kAnd}, {"==", Op::kEq}, {"!=", Op::kNe}, {"<=", Op::kLe}, {">=", Op::kGe},
-          {"<", Op::kLt},  {">", Op::kGt},   {"+", Op::kAdd}, {"-", Op::kSub}, {"*", Op::kMul}, {"/", Op::kDiv},
-          {"^", Op::kPow}};
+          {"||", Op::kOr}, {"&&", Op::kAnd}, {"==", Op::kEq}, {"!=", Op::kNe}, {"<=", Op::kLe},
+          {">=", Op::kGe}, {"<", Op::kLt},   {">", Op::kGt},  {"+", Op::kAdd}, {"-", Op::kSub},
+          {"*", Op::kMul}, {"/", Op::kDiv},  {"^", Op::kPow}};
       for (const auto& [name, code] : kOps)
         if (op == name) emit(code, 0, at, -1);
     }
@@ -269,50 +270,116 @@ double Expression::evaluate(const double* params, const RandomSource& random) co
   for (std::size_t pc = 0; pc < code_.size(); ++pc) {
     const Instr in = code_[pc];
     switch (in.op) {
-      case Op::kConst: stack[sp++] = constants_[in.index]; break;
-      case Op::kParam: stack[sp++] = params[in.index]; break;
-      case Op::kAdd: --sp, stack[sp - 1] += stack[sp]; break;
-      case Op::kSub: --sp, stack[sp - 1] -= stack[sp]; break;
-      case Op::kMul: --sp, stack[sp - 1] *= stack[sp]; break;
+      case Op::kConst:
+        stack[sp++] = constants_[in.index];
+        break;
+      case Op::kParam:
+        stack[sp++] = params[in.index];
+        break;
+      case Op::kAdd:
+        --sp, stack[sp - 1] += stack[sp];
+        break;
+      case Op::kSub:
+        --sp, stack[sp - 1] -= stack[sp];
+        break;
+      case Op::kMul:
+        --sp, stack[sp - 1] *= stack[sp];
+        break;
       case Op::kDiv:
         --sp;
         if (stack[sp] == 0) runtimeError(*this, pc, "division by zero");
         stack[sp - 1] /= stack[sp];
         break;
-      case Op::kPow: --sp, stack[sp - 1] = std::pow(stack[sp - 1], stack[sp]); break;
-      case Op::kNeg: stack[sp - 1] = -stack[sp - 1]; break;
-      case Op::kNot: stack[sp - 1] = stack[sp - 1] == 0 ? 1 : 0; break;
-      case Op::kLt: --sp, stack[sp - 1] = stack[sp - 1] < stack[sp]; break;
-      case Op::kLe: --sp, stack[sp - 1] = stack[sp - 1] <= stack[sp]; break;
-      case Op::kGt: --sp, stack[sp - 1] = stack[sp - 1] > stack[sp]; break;
-      case Op::kGe: --sp, stack[sp - 1] = stack[sp - 1] >= stack[sp]; break;
-      case Op::kEq: --sp, stack[sp - 1] = stack[sp - 1] == stack[sp]; break;
-      case Op::kNe: --sp, stack[sp - 1] = stack[sp - 1] != stack[sp]; break;
-      case Op::kAnd: --sp, stack[sp - 1] = (stack[sp - 1] != 0 && stack[sp] != 0); break;
-      case Op::kOr: --sp, stack[sp - 1] = (stack[sp - 1] != 0 || stack[sp] != 0); break;
-      case Op::kSin: stack[sp - 1] = std::sin(stack[sp - 1] * kDegree); break;
-      case Op::kCos: stack[sp - 1] = std::cos(stack[sp - 1] * kDegree); break;
-      case Op::kTan: stack[sp - 1] = std::tan(stack[sp - 1] * kDegree); break;
-      case Op::kAsin: stack[sp - 1] = std::asin(stack[sp - 1]) / kDegree; break;
-      case Op::kAcos: stack[sp - 1] = std::acos(stack[sp - 1]) / kDegree; break;
-      case Op::kAtan: stack[sp - 1] = std::atan(stack[sp - 1]) / kDegree; break;
-      case Op::kAtan2: --sp, stack[sp - 1] = std::atan2(stack[sp - 1], stack[sp]) / kDegree; break;
-      case Op::kSqrt: stack[sp - 1] = std::sqrt(stack[sp - 1]); break;
-      case Op::kExp: stack[sp - 1] = std::exp(stack[sp - 1]); break;
-      case Op::kLog: stack[sp - 1] = std::log(stack[sp - 1]); break;
-      case Op::kAbs: stack[sp - 1] = std::fabs(stack[sp - 1]); break;
-      case Op::kFloor: stack[sp - 1] = std::floor(stack[sp - 1]); break;
-      case Op::kCeil: stack[sp - 1] = std::ceil(stack[sp - 1]); break;
-      case Op::kMin: --sp, stack[sp - 1] = std::min(stack[sp - 1], stack[sp]); break;
-      case Op::kMax: --sp, stack[sp - 1] = std::max(stack[sp - 1], stack[sp]); break;
-      case Op::kRand0: stack[sp++] = rng::toUniform(draw()); break;
+      case Op::kPow:
+        --sp, stack[sp - 1] = std::pow(stack[sp - 1], stack[sp]);
+        break;
+      case Op::kNeg:
+        stack[sp - 1] = -stack[sp - 1];
+        break;
+      case Op::kNot:
+        stack[sp - 1] = stack[sp - 1] == 0 ? 1 : 0;
+        break;
+      case Op::kLt:
+        --sp, stack[sp - 1] = stack[sp - 1] < stack[sp];
+        break;
+      case Op::kLe:
+        --sp, stack[sp - 1] = stack[sp - 1] <= stack[sp];
+        break;
+      case Op::kGt:
+        --sp, stack[sp - 1] = stack[sp - 1] > stack[sp];
+        break;
+      case Op::kGe:
+        --sp, stack[sp - 1] = stack[sp - 1] >= stack[sp];
+        break;
+      case Op::kEq:
+        --sp, stack[sp - 1] = stack[sp - 1] == stack[sp];
+        break;
+      case Op::kNe:
+        --sp, stack[sp - 1] = stack[sp - 1] != stack[sp];
+        break;
+      case Op::kAnd:
+        --sp, stack[sp - 1] = (stack[sp - 1] != 0 && stack[sp] != 0);
+        break;
+      case Op::kOr:
+        --sp, stack[sp - 1] = (stack[sp - 1] != 0 || stack[sp] != 0);
+        break;
+      case Op::kSin:
+        stack[sp - 1] = std::sin(stack[sp - 1] * kDegree);
+        break;
+      case Op::kCos:
+        stack[sp - 1] = std::cos(stack[sp - 1] * kDegree);
+        break;
+      case Op::kTan:
+        stack[sp - 1] = std::tan(stack[sp - 1] * kDegree);
+        break;
+      case Op::kAsin:
+        stack[sp - 1] = std::asin(stack[sp - 1]) / kDegree;
+        break;
+      case Op::kAcos:
+        stack[sp - 1] = std::acos(stack[sp - 1]) / kDegree;
+        break;
+      case Op::kAtan:
+        stack[sp - 1] = std::atan(stack[sp - 1]) / kDegree;
+        break;
+      case Op::kAtan2:
+        --sp, stack[sp - 1] = std::atan2(stack[sp - 1], stack[sp]) / kDegree;
+        break;
+      case Op::kSqrt:
+        stack[sp - 1] = std::sqrt(stack[sp - 1]);
+        break;
+      case Op::kExp:
+        stack[sp - 1] = std::exp(stack[sp - 1]);
+        break;
+      case Op::kLog:
+        stack[sp - 1] = std::log(stack[sp - 1]);
+        break;
+      case Op::kAbs:
+        stack[sp - 1] = std::fabs(stack[sp - 1]);
+        break;
+      case Op::kFloor:
+        stack[sp - 1] = std::floor(stack[sp - 1]);
+        break;
+      case Op::kCeil:
+        stack[sp - 1] = std::ceil(stack[sp - 1]);
+        break;
+      case Op::kMin:
+        --sp, stack[sp - 1] = std::min(stack[sp - 1], stack[sp]);
+        break;
+      case Op::kMax:
+        --sp, stack[sp - 1] = std::max(stack[sp - 1], stack[sp]);
+        break;
+      case Op::kRand0:
+        stack[sp++] = rng::toUniform(draw());
+        break;
       case Op::kRand2: {
         --sp;
         const double lo = stack[sp - 1], hi = stack[sp];
         stack[sp - 1] = lo + (hi - lo) * rng::toUniform(draw());
         break;
       }
-      case Op::kNrand0: stack[sp++] = rng::gaussianFromHash(draw()); break;
+      case Op::kNrand0:
+        stack[sp++] = rng::gaussianFromHash(draw());
+        break;
       case Op::kNrand2: {
         --sp;
         stack[sp - 1] = stack[sp - 1] + stack[sp] * rng::gaussianFromHash(draw());
@@ -338,8 +405,8 @@ void Expression::classify() {
   }
 }
 
-Expression compileExpression(const std::string& text, std::size_t begin, std::size_t end, const FileLoc& lineStart,
-                             const ExpressionScope& scope) {
+Expression compileExpression(const std::string& text, std::size_t begin, std::size_t end,
+                             const FileLoc& lineStart, const ExpressionScope& scope) {
   Expression e = Compiler(text, begin, end, lineStart, scope).run();
   e.classify();
   if (e.maxStack_ > 64)

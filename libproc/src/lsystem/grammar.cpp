@@ -18,12 +18,12 @@ namespace {
 constexpr const char* kTurtleSymbols = "FfGg+-&^\\/|$[]{.}!'~%";
 constexpr int kMaxIterations = 100000;
 
-const std::set<std::string, std::less<>> kSettingKeys = {"step", "width", "tropism", "elasticity", "sides",
-                                                         "step-scale", "width-scale", "width-factor"};
-const char* const kKeys[] = {"axiom",  "iterations",    "n",       "angle",       "seed",    "define",
-                             "module", "modules",       "ignore",  "productions", "interpret",
-                             "homomorphism", "decomposition", "step", "width", "tropism", "elasticity",
-                             "sides", "step-scale", "width-scale", "width-factor", "color"};
+const std::set<std::string, std::less<>> kSettingKeys = {
+    "step", "width", "tropism", "elasticity", "sides", "step-scale", "width-scale", "width-factor"};
+const char* const kKeys[] = {
+    "axiom",      "iterations",  "n",          "angle",        "seed",          "define", "module", "modules",
+    "ignore",     "productions", "interpret",  "homomorphism", "decomposition", "step",   "width",  "tropism",
+    "elasticity", "sides",       "step-scale", "width-scale",  "width-factor",  "color"};
 
 std::string didYouMean(const std::string& key) {
   static const std::vector<std::string_view> keys(std::begin(kKeys), std::end(kKeys));
@@ -64,7 +64,8 @@ class Parser {
     int number = 0;
     while (start <= text_.size()) {
       const std::size_t nl = text_.find('\n', start);
-      std::string line(text_.substr(start, nl == std::string_view::npos ? std::string_view::npos : nl - start));
+      std::string line(
+          text_.substr(start, nl == std::string_view::npos ? std::string_view::npos : nl - start));
       ++number;
       if (!line.empty() && line.back() == '\r') line.pop_back();
       const std::size_t hash = line.find('#');
@@ -93,7 +94,8 @@ class Parser {
   // "key:" at position b → (key, position after ':'), if the line is a setting.
   static std::optional<std::pair<std::string, std::size_t>> keyAt(const std::string& s, std::size_t b) {
     std::size_t p = b;
-    while (p < s.size() && (std::isalnum(static_cast<unsigned char>(s[p])) || s[p] == '-' || s[p] == '_')) ++p;
+    while (p < s.size() && (std::isalnum(static_cast<unsigned char>(s[p])) || s[p] == '-' || s[p] == '_'))
+      ++p;
     if (p == b || !std::isalpha(static_cast<unsigned char>(s[b]))) return std::nullopt;
     const std::size_t colon = firstNonSpace(s, p);
     if (colon >= s.size() || s[colon] != ':') return std::nullopt;
@@ -123,8 +125,9 @@ class Parser {
       s.arity = count;
       s.firstUse = where;
     } else if (s.arity != count) {
-      fail(where, cat("wrong parameter count: '", s.name, "' has ", s.arity, s.arity == 1 ? " parameter" : " parameters",
-                      " (first used so at ", s.firstUse.str(), "), got ", count));
+      fail(where, cat("wrong parameter count: '", s.name, "' has ", s.arity,
+                      s.arity == 1 ? " parameter" : " parameters", " (first used so at ", s.firstUse.str(),
+                      "), got ", count));
     }
   }
 
@@ -132,7 +135,8 @@ class Parser {
     std::size_t p = firstNonSpace(l.text, from);
     while (p < l.text.size()) {
       std::size_t e = p;
-      while (e < l.text.size() && !std::isspace(static_cast<unsigned char>(l.text[e])) && l.text[e] != ',') ++e;
+      while (e < l.text.size() && !std::isspace(static_cast<unsigned char>(l.text[e])) && l.text[e] != ',')
+        ++e;
       const std::string name = l.text.substr(p, e - p);
       for (char c : name)
         if (c == '(' || c == ')' || c == '[' || c == ']')
@@ -143,7 +147,8 @@ class Parser {
           g_.multiLetter.push_back(name);
       }
       p = e;
-      while (p < l.text.size() && (std::isspace(static_cast<unsigned char>(l.text[p])) || l.text[p] == ',')) ++p;
+      while (p < l.text.size() && (std::isspace(static_cast<unsigned char>(l.text[p])) || l.text[p] == ','))
+        ++p;
     }
     std::sort(g_.multiLetter.begin(), g_.multiLetter.end(),
               [](const std::string& a, const std::string& b) { return a.size() > b.size(); });
@@ -208,8 +213,8 @@ class Parser {
     return out;
   }
 
-  std::vector<ModuleTemplate> templates(const Line& l, std::size_t b, std::size_t e, const ExpressionScope& scope,
-                                        const char* what) {
+  std::vector<ModuleTemplate> templates(const Line& l, std::size_t b, std::size_t e,
+                                        const ExpressionScope& scope, const char* what) {
     std::vector<ModuleTemplate> out;
     std::vector<FileLoc> open;  // unclosed '[' positions
     for (RawModule& m : modules(l, b, e, false)) {
@@ -261,7 +266,7 @@ class Parser {
     if (key && (key->first == "interpret" || key->first == "homomorphism" || key->first == "decomposition" ||
                 key->first == "productions")) {
       const Section previous = section_;
-      section_ = key->first == "productions" ? Section::kProductions
+      section_ = key->first == "productions"     ? Section::kProductions
                  : key->first == "decomposition" ? Section::kDecomposition
                                                  : Section::kInterpretation;
       const std::size_t rest = firstNonSpace(s, key->second);
@@ -276,7 +281,8 @@ class Parser {
         std::istringstream in(s.substr(rest));
         std::string word;
         long depth = 0;
-        if (!(in >> word) || (word != "depth" && word != "maxdepth") || !(in >> depth) || depth < 1 || depth > 100000)
+        if (!(in >> word) || (word != "depth" && word != "maxdepth") || !(in >> depth) || depth < 1 ||
+            depth > 100000)
           fail(at(l, rest), cat("expected 'depth N' (1 … 100000) after '", key->first, ":'"));
         (section_ == Section::kDecomposition ? g_.decompositionDepth : g_.interpretationDepth) = int(depth);
       }
@@ -387,11 +393,13 @@ class Parser {
     std::vector<std::string> names;
     const std::size_t predBegin = lt != std::string::npos ? lt + 1 : b;
     const std::size_t predEnd = gt != std::string::npos ? gt : patEnd;
-    if (gt != std::string::npos && lt != std::string::npos && gt < lt) fail(at(l, gt), "'>' before '<' in the context");
+    if (gt != std::string::npos && lt != std::string::npos && gt < lt)
+      fail(at(l, gt), "'>' before '<' in the context");
     auto pred = modules(l, predBegin, predEnd, true);
     if (pred.size() != 1)
-      fail(at(l, predBegin), pred.empty() ? "expected a predecessor module"
-                                          : "the predecessor is one module (put others in '<' or '>' contexts)");
+      fail(at(l, predBegin), pred.empty()
+                                 ? "expected a predecessor module"
+                                 : "the predecessor is one module (put others in '<' or '>' contexts)");
     r.predecessor = pattern(l, pred[0], names);
     auto contextOf = [&](std::size_t cb, std::size_t ce) {
       std::vector<PatternModule> out;
@@ -414,11 +422,12 @@ class Parser {
     if (colon != std::string::npos) {
       const std::size_t cb = firstNonSpace(s, colon + 1), ce = lhsEnd;
       if (cb >= ce) fail(at(l, colon + 1), "expected a condition after ':' (or '*')");
-      if (!(ce == cb + 1 && s[cb] == '*')) r.condition = compileExpression(s, cb, ce, FileLoc{g_.file, l.number, 1}, scope);
+      if (!(ce == cb + 1 && s[cb] == '*'))
+        r.condition = compileExpression(s, cb, ce, FileLoc{g_.file, l.number, 1}, scope);
     }
     // Weight: ->(w)
     std::size_t p = firstNonSpace(s, succ);
-    if (p < s.size() && s[p] == '(' ) {
+    if (p < s.size() && s[p] == '(') {
       int d = 0;
       std::size_t q = p;
       for (; q < s.size(); ++q) {
@@ -428,7 +437,8 @@ class Parser {
       if (q >= s.size()) fail(at(l, p), "expected ')' after the rule's weight");
       const Expression w = compileExpression(s, p + 1, q, FileLoc{g_.file, l.number, 1}, scope);
       if (!w.isConstant()) fail(at(l, p + 1), "a rule's weight must be a constant");
-      if (!(w.constantValue() > 0)) fail(at(l, p + 1), cat("non-positive weight ", shortest(w.constantValue())));
+      if (!(w.constantValue() > 0))
+        fail(at(l, p + 1), cat("non-positive weight ", shortest(w.constantValue())));
       r.weight = w.constantValue();
       succ = q + 1;
     }
@@ -449,7 +459,8 @@ class Parser {
       for (const auto* ctx : {&r.left, &r.right})
         for (const auto& m : *ctx)
           if (!occurs[m.symbol])
-            fail(m.where, cat("unknown module '", g_.name(m.symbol), "' in a context (it occurs in no axiom or rule)"));
+            fail(m.where, cat("unknown module '", g_.name(m.symbol),
+                              "' in a context (it occurs in no axiom or rule)"));
     g_.ignored.assign(g_.symbols.size() + 1, false);
     for (const auto& [name, where] : ignoreList_) {
       const auto id = g_.find(name);

@@ -49,8 +49,9 @@ std::vector<std::string> lint(const Grammar& g) {
     const std::string& pred = g.name(r.predecessor.symbol);
     const bool interpretation = r.section == Section::kInterpretation;
     if (!(interpretation ? drawn : occurs)[r.predecessor.symbol]) {
-      found.push_back({r.where, cat("rule '", r.text, "' can never apply: '", pred, "' never occurs in the derivation",
-                                    interpretation ? " or its interpretation" : "")});
+      found.push_back(
+          {r.where, cat("rule '", r.text, "' can never apply: '", pred, "' never occurs in the derivation",
+                        interpretation ? " or its interpretation" : "")});
       continue;
     }
     // Shadowed: an earlier rule of the same section, predecessor and arity
@@ -58,7 +59,8 @@ std::vector<std::string> lint(const Grammar& g) {
     for (std::size_t j = 0; j < i; ++j) {
       const Rule& e = g.rules[j];
       if (e.section == r.section && e.predecessor.symbol == r.predecessor.symbol &&
-          e.predecessor.names.size() == r.predecessor.names.size() && !e.condition && !e.contextual() && e.weight == 0) {
+          e.predecessor.names.size() == r.predecessor.names.size() && !e.condition && !e.contextual() &&
+          e.weight == 0) {
         found.push_back({r.where, cat("rule '", r.text, "' can never apply: the rule at ", e.where.str(),
                                       " always applies to '", pred, "' first")});
         break;
@@ -67,11 +69,13 @@ std::vector<std::string> lint(const Grammar& g) {
     for (const auto* ctx : {&r.left, &r.right})
       for (const auto& m : *ctx) {
         if (!occurs[m.symbol])
-          found.push_back({m.where, cat("context '", g.name(m.symbol), "' never occurs in the derivation: rule '", r.text,
-                                        "' can never match")});
+          found.push_back(
+              {m.where, cat("context '", g.name(m.symbol), "' never occurs in the derivation: rule '", r.text,
+                            "' can never match")});
         else if (m.symbol < g.ignored.size() && g.ignored[m.symbol])
-          found.push_back({m.where, cat("context '", g.name(m.symbol), "' is in 'ignore:', so matching always skips it: rule '",
-                                        r.text, "' can never match")});
+          found.push_back({m.where, cat("context '", g.name(m.symbol),
+                                        "' is in 'ignore:', so matching always skips it: rule '", r.text,
+                                        "' can never match")});
       }
   }
 
@@ -85,12 +89,13 @@ std::vector<std::string> lint(const Grammar& g) {
     }
   for (const auto& [key, w] : weights)
     if (std::fabs(w.first - 1.0) > 1e-9)
-      found.push_back({w.second, cat("the weights of '", g.name(std::get<1>(key)), "' sum to ", shortest(w.first),
-                                     ", not 1 (they are normalised)")});
+      found.push_back({w.second, cat("the weights of '", g.name(std::get<1>(key)), "' sum to ",
+                                     shortest(w.first), ", not 1 (they are normalised)")});
 
   for (SymbolId s = 0; s < n; ++s)
     if (occurs[s] && !rewritten[s] && !g.symbols[s].turtle)
-      found.push_back({g.symbols[s].firstUse, cat("'", g.name(s), "' occurs but nothing rewrites, interprets or draws it")});
+      found.push_back({g.symbols[s].firstUse,
+                       cat("'", g.name(s), "' occurs but nothing rewrites, interprets or draws it")});
 
   std::stable_sort(found.begin(), found.end(), [](const Finding& a, const Finding& b) {
     return a.where.line != b.where.line ? a.where.line < b.where.line : a.where.column < b.where.column;

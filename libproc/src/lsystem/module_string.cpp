@@ -39,7 +39,8 @@ void* mapAligned(std::size_t rounded) {
   void* raw = ::mmap(nullptr, rounded + kHuge, PROT_READ | PROT_WRITE, MAP_PRIVATE | MAP_ANONYMOUS, -1, 0);
   if (raw == MAP_FAILED) throw std::bad_alloc();
   auto* base = static_cast<char*>(raw);
-  char* aligned = reinterpret_cast<char*>((reinterpret_cast<std::uintptr_t>(base) + kHuge - 1) & ~(kHuge - 1));
+  char* aligned =
+      reinterpret_cast<char*>((reinterpret_cast<std::uintptr_t>(base) + kHuge - 1) & ~(kHuge - 1));
   if (aligned > base) ::munmap(base, std::size_t(aligned - base));
   const std::size_t tail = std::size_t(base + rounded + kHuge - (aligned + rounded));
   if (tail) ::munmap(aligned + rounded, tail);

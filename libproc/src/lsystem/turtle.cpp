@@ -17,35 +17,74 @@ namespace {
 constexpr double kDegree = 0.017453292519943295;
 
 enum class Action : std::uint8_t {
-  kNone, kForward, kMove, kForwardNoVertex, kMoveNoVertex, kYawLeft, kYawRight, kPitchDown, kPitchUp, kRollLeft,
-  kRollRight, kTurnAround, kVertical, kPush, kPop, kPolygonBegin, kPolygonVertex, kPolygonEnd, kWidth, kColor,
+  kNone,
+  kForward,
+  kMove,
+  kForwardNoVertex,
+  kMoveNoVertex,
+  kYawLeft,
+  kYawRight,
+  kPitchDown,
+  kPitchUp,
+  kRollLeft,
+  kRollRight,
+  kTurnAround,
+  kVertical,
+  kPush,
+  kPop,
+  kPolygonBegin,
+  kPolygonVertex,
+  kPolygonEnd,
+  kWidth,
+  kColor,
   kSurface,
 };
 
 Action actionOf(const std::string& name) {
   if (name.size() != 1) return Action::kNone;
   switch (name[0]) {
-    case 'F': return Action::kForward;
-    case 'f': return Action::kMove;
-    case 'G': return Action::kForwardNoVertex;
-    case 'g': return Action::kMoveNoVertex;
-    case '+': return Action::kYawLeft;
-    case '-': return Action::kYawRight;
-    case '&': return Action::kPitchDown;
-    case '^': return Action::kPitchUp;
-    case '\\': return Action::kRollLeft;
-    case '/': return Action::kRollRight;
-    case '|': return Action::kTurnAround;
-    case '$': return Action::kVertical;
-    case '[': return Action::kPush;
-    case ']': return Action::kPop;
-    case '{': return Action::kPolygonBegin;
-    case '.': return Action::kPolygonVertex;
-    case '}': return Action::kPolygonEnd;
-    case '!': return Action::kWidth;
-    case '\'': return Action::kColor;
-    case '~': return Action::kSurface;
-    default: return Action::kNone;
+    case 'F':
+      return Action::kForward;
+    case 'f':
+      return Action::kMove;
+    case 'G':
+      return Action::kForwardNoVertex;
+    case 'g':
+      return Action::kMoveNoVertex;
+    case '+':
+      return Action::kYawLeft;
+    case '-':
+      return Action::kYawRight;
+    case '&':
+      return Action::kPitchDown;
+    case '^':
+      return Action::kPitchUp;
+    case '\\':
+      return Action::kRollLeft;
+    case '/':
+      return Action::kRollRight;
+    case '|':
+      return Action::kTurnAround;
+    case '$':
+      return Action::kVertical;
+    case '[':
+      return Action::kPush;
+    case ']':
+      return Action::kPop;
+    case '{':
+      return Action::kPolygonBegin;
+    case '.':
+      return Action::kPolygonVertex;
+    case '}':
+      return Action::kPolygonEnd;
+    case '!':
+      return Action::kWidth;
+    case '\'':
+      return Action::kColor;
+    case '~':
+      return Action::kSurface;
+    default:
+      return Action::kNone;
   }
 }
 
@@ -98,13 +137,15 @@ TurtleSettings TurtleSettings::from(const Grammar& g) {
   if (!(sides >= 3 && sides <= 256 && sides == std::floor(sides)))
     throw Error(ErrorKind::kInput, g.settings.at("sides").second, "'sides:' must be an integer 3 … 256");
   s.sides = int(sides);
-  for (auto it = g.settings.lower_bound("color "); it != g.settings.end() && it->first.rfind("color ", 0) == 0;
-       ++it) {
+  for (auto it = g.settings.lower_bound("color ");
+       it != g.settings.end() && it->first.rfind("color ", 0) == 0; ++it) {
     std::istringstream in(it->second.first);
     vec3 c;
     std::string rest;
-    if (!(in >> c.r >> c.g >> c.b) || (in >> rest) || !(c.r >= 0 && c.r <= 1 && c.g >= 0 && c.g <= 1 && c.b >= 0 && c.b <= 1))
-      throw Error(ErrorKind::kInput, it->second.second, "'color:' expects INDEX R G B with R G B in 0 … 1 (sRGB)");
+    if (!(in >> c.r >> c.g >> c.b) || (in >> rest) ||
+        !(c.r >= 0 && c.r <= 1 && c.g >= 0 && c.g <= 1 && c.b >= 0 && c.b <= 1))
+      throw Error(ErrorKind::kInput, it->second.second,
+                  "'color:' expects INDEX R G B with R G B in 0 … 1 (sRGB)");
     s.colors.emplace_back(std::stoi(it->first.substr(6)), c);
   }
   return s;
@@ -171,13 +212,15 @@ double orthonormalityError(const TurtleState& t) {
   const dvec3 v[3] = {t.heading, t.left, t.up};
   double worst = 0;
   for (int i = 0; i < 3; ++i)
-    for (int j = 0; j < 3; ++j) worst = std::max(worst, std::fabs(glm::dot(v[i], v[j]) - (i == j ? 1.0 : 0.0)));
+    for (int j = 0; j < 3; ++j)
+      worst = std::max(worst, std::fabs(glm::dot(v[i], v[j]) - (i == j ? 1.0 : 0.0)));
   // Right-handedness: H × L = U.
   const dvec3 d = glm::cross(t.heading, t.left) - t.up;
   return std::max({worst, std::fabs(d.x), std::fabs(d.y), std::fabs(d.z)});
 }
 
-TurtleResult interpretTurtle(const Grammar& g, const ModuleString& s, const TurtleSettings& settings, Stats* stats) {
+TurtleResult interpretTurtle(const Grammar& g, const ModuleString& s, const TurtleSettings& settings,
+                             Stats* stats) {
   StageTimer timer(stats, "turtle");
   std::vector<Action> actions(g.symbols.size());
   for (SymbolId id = 0; id < g.symbols.size(); ++id) actions[id] = actionOf(g.name(id));
@@ -326,13 +369,27 @@ TurtleResult interpretTurtle(const Grammar& g, const ModuleString& s, const Turt
         }
         break;
       }
-      case Action::kYawLeft: turn(i, 'U', 1.0); break;
-      case Action::kYawRight: turn(i, 'U', -1.0); break;
-      case Action::kPitchDown: turn(i, 'L', 1.0); break;
-      case Action::kPitchUp: turn(i, 'L', -1.0); break;
-      case Action::kRollLeft: turn(i, 'H', 1.0); break;
-      case Action::kRollRight: turn(i, 'H', -1.0); break;
-      case Action::kTurnAround: rotateCS(t, 'U', -1.0, 0.0); break;
+      case Action::kYawLeft:
+        turn(i, 'U', 1.0);
+        break;
+      case Action::kYawRight:
+        turn(i, 'U', -1.0);
+        break;
+      case Action::kPitchDown:
+        turn(i, 'L', 1.0);
+        break;
+      case Action::kPitchUp:
+        turn(i, 'L', -1.0);
+        break;
+      case Action::kRollLeft:
+        turn(i, 'H', 1.0);
+        break;
+      case Action::kRollRight:
+        turn(i, 'H', -1.0);
+        break;
+      case Action::kTurnAround:
+        rotateCS(t, 'U', -1.0, 0.0);
+        break;
       case Action::kVertical: {
         const dvec3 l = glm::cross(vertical, t.heading);
         const double len = glm::length(l);
@@ -398,7 +455,8 @@ TurtleResult interpretTurtle(const Grammar& g, const ModuleString& s, const Turt
         break;
     }
   }
-  if (!openPolygons.empty()) out.warnings.push_back(cat(openPolygons.size(), " polygon(s) not closed by '}': dropped"));
+  if (!openPolygons.empty())
+    out.warnings.push_back(cat(openPolygons.size(), " polygon(s) not closed by '}': dropped"));
   if (!stack.empty()) out.warnings.push_back(cat(stack.size(), " '[' without ']' at the end of the string"));
   out.boundsMin = lo;
   out.boundsMax = hi;

@@ -2,9 +2,9 @@
 
 #include <algorithm>
 #include <bit>
-#include <unordered_map>
 #include <cmath>
 #include <limits>
+#include <unordered_map>
 
 #include <glm/geometric.hpp>
 
@@ -41,8 +41,8 @@ struct JointHash {
 };
 JointKey keyOf(const CurveSet& c, std::uint32_t point) {
   const vec3 p = c.points[point] + vec3(0.0f);  // + 0 folds −0 into +0
-  return {std::bit_cast<std::uint32_t>(p.x), std::bit_cast<std::uint32_t>(p.y), std::bit_cast<std::uint32_t>(p.z),
-          std::bit_cast<std::uint32_t>(c.radii[point])};
+  return {std::bit_cast<std::uint32_t>(p.x), std::bit_cast<std::uint32_t>(p.y),
+          std::bit_cast<std::uint32_t>(p.z), std::bit_cast<std::uint32_t>(c.radii[point])};
 }
 
 // Tubes as chains of segment indices: next[s] continues s, kNone ends it.
@@ -50,7 +50,7 @@ struct Chains {
   std::vector<std::uint32_t> next;
   std::vector<std::uint32_t> heads;  // first segment of every tube
   std::int64_t skipped = 0;
-  std::uint64_t rings = 0;           // points over all tubes
+  std::uint64_t rings = 0;  // points over all tubes
 };
 
 Chains chainsOf(const CurveSet& c) {
@@ -69,7 +69,8 @@ Chains chainsOf(const CurveSet& c) {
   // the joint), or else the first segment ending at its start's position and
   // radius.
   const bool recorded = c.parents.size() == n;
-  if (!c.parents.empty() && !recorded) throwInternal("CurveSet: ", c.parents.size(), " parents for ", n, " segments");
+  if (!c.parents.empty() && !recorded)
+    throwInternal("CurveSet: ", c.parents.size(), " parents for ", n, " segments");
   std::unordered_map<JointKey, std::uint32_t, JointHash> ends;
   if (!recorded) {
     ends.reserve(n);
@@ -149,7 +150,8 @@ TriMesh branchMesh(const CurveSet& c, const BranchMeshOptions& o, Stats* stats,
   const int n = o.sides;
   const std::uint64_t vertices = vertexCount(ch.rings, n);
   if (vertices > std::numeric_limits<std::uint32_t>::max())
-    throwInput("the branch mesh would have ", vertices, " vertices, more than 32-bit indices address; lower --sides");
+    throwInput("the branch mesh would have ", vertices,
+               " vertices, more than 32-bit indices address; lower --sides");
   const std::uint64_t triangles = mulSat(ch.rings - ch.heads.size(), 2 * std::uint64_t(n));
   checkMemory(meshBytes(vertices, triangles, true, true, false, true), "the branch mesh");
 
@@ -255,9 +257,11 @@ TriMesh branchMesh(const CurveSet& c, const BranchMeshOptions& o, Stats* stats,
   return m;
 }
 
-double cylinderError(const CurveSet& c, const TriMesh& tubes, const std::vector<std::uint32_t>& triangleSegment) {
+double cylinderError(const CurveSet& c, const TriMesh& tubes,
+                     const std::vector<std::uint32_t>& triangleSegment) {
   if (triangleSegment.size() != tubes.triangleCount())
-    throwInternal("cylinderError: ", triangleSegment.size(), " segment ids for ", tubes.triangleCount(), " triangles");
+    throwInternal("cylinderError: ", triangleSegment.size(), " segment ids for ", tubes.triangleCount(),
+                  " triangles");
   double worst = 0;
   for (std::size_t t = 0; t < tubes.triangleCount(); ++t) {
     const dvec3 a(tubes.positions[tubes.indices[3 * t]]), b(tubes.positions[tubes.indices[3 * t + 1]]),

@@ -63,9 +63,7 @@ class ModVerticalT : public OpenMesh::Decimater::ModBaseT<MeshT> {
   DECIMATING_MODULE(ModVerticalT, MeshT, VerticalError);
   using Points = std::vector<Point>;
 
-  explicit ModVerticalT(MeshT& mesh) : Base(mesh, true), mesh_(Base::mesh()) {
-    mesh_.add_property(points_);
-  }
+  explicit ModVerticalT(MeshT& mesh) : Base(mesh, true), mesh_(Base::mesh()) { mesh_.add_property(points_); }
   ~ModVerticalT() override { mesh_.remove_property(points_); }
 
   void setTolerance(double tolerance) { tolerance_ = tolerance; }
@@ -285,9 +283,11 @@ VerticalError measureVerticalError(const Grid<float>& h, double heightScale, con
     const double area2 = planArea2(a, b, c);
     if (!(area2 > 0)) continue;
     const auto x0 = std::max<std::int64_t>(0, std::int64_t(std::floor(std::min({a[0], b[0], c[0]}))));
-    const auto x1 = std::min<std::int64_t>(h.width() - 1, std::int64_t(std::ceil(std::max({a[0], b[0], c[0]}))));
+    const auto x1 =
+        std::min<std::int64_t>(h.width() - 1, std::int64_t(std::ceil(std::max({a[0], b[0], c[0]}))));
     const auto y0 = std::max<std::int64_t>(0, std::int64_t(std::floor(std::min({a[2], b[2], c[2]}))));
-    const auto y1 = std::min<std::int64_t>(h.height() - 1, std::int64_t(std::ceil(std::max({a[2], b[2], c[2]}))));
+    const auto y1 =
+        std::min<std::int64_t>(h.height() - 1, std::int64_t(std::ceil(std::max({a[2], b[2], c[2]}))));
     for (std::int64_t y = y0; y <= y1; ++y)
       for (std::int64_t x = x0; x <= x1; ++x) {
         std::uint8_t& mark = seen[static_cast<std::size_t>(y * h.width() + x)];

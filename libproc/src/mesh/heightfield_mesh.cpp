@@ -13,8 +13,7 @@ namespace proc::mesh {
 
 using std::int64_t;
 
-std::uint64_t heightfieldMeshBytes(int64_t width, int64_t height,
-                                   const HeightfieldMeshOptions& options) {
+std::uint64_t heightfieldMeshBytes(int64_t width, int64_t height, const HeightfieldMeshOptions& options) {
   const std::uint64_t vertices = mulSat(std::uint64_t(width), std::uint64_t(height));
   if (vertices > std::numeric_limits<std::uint32_t>::max())
     throwInput("a ", width, "x", height, " mesh has ", vertices,
@@ -25,8 +24,7 @@ std::uint64_t heightfieldMeshBytes(int64_t width, int64_t height,
   return meshBytes(vertices, triangles, options.normals, options.uvs, false, false);
 }
 
-TriMesh heightfieldToMesh(const Grid<float>& h, const HeightfieldMeshOptions& options,
-                          Stats* stats) {
+TriMesh heightfieldToMesh(const Grid<float>& h, const HeightfieldMeshOptions& options, Stats* stats) {
   checkMemory(heightfieldMeshBytes(h.width(), h.height(), options),
               cat("a ", h.width(), "x", h.height(), " mesh"));
   StageTimer timer(stats, "mesh");
@@ -45,8 +43,8 @@ TriMesh heightfieldToMesh(const Grid<float>& h, const HeightfieldMeshOptions& op
       const float* row = h.row(y);
       for (int64_t x = 0; x < w; ++x) {
         const std::size_t i = static_cast<std::size_t>(y * w + x);
-        mesh.positions[i] = vec3(float(double(x) * s), float(double(row[x]) * options.heightScale),
-                                 float(double(y) * s));
+        mesh.positions[i] =
+            vec3(float(double(x) * s), float(double(row[x]) * options.heightScale), float(double(y) * s));
         if (options.normals) {
           const HeightGradient g = centralGradient(h, x, y, options.heightScale, false);
           // Y up, rows along +Z: n ∝ (−∂h/∂x, 1, −∂h/∂z).

@@ -28,10 +28,12 @@ std::vector<std::uint32_t> triangulatePolygon(const std::vector<dvec3>& v) {
   const double len = glm::length(n);
   if (!(len > 1e-12 * extent * extent)) return out;
   n /= len;
-  const dvec3 e1 = glm::normalize(std::fabs(n.x) < 0.9 ? glm::cross(n, dvec3(1, 0, 0)) : glm::cross(n, dvec3(0, 1, 0)));
+  const dvec3 e1 =
+      glm::normalize(std::fabs(n.x) < 0.9 ? glm::cross(n, dvec3(1, 0, 0)) : glm::cross(n, dvec3(0, 1, 0)));
   const dvec3 e2 = glm::cross(n, e1);  // (e1, e2, n) right-handed: polygon counter-clockwise in (e1, e2)
   std::vector<dvec2> p(v.size());
-  for (std::size_t i = 0; i < v.size(); ++i) p[i] = dvec2(glm::dot(v[i] - v[0], e1), glm::dot(v[i] - v[0], e2));
+  for (std::size_t i = 0; i < v.size(); ++i)
+    p[i] = dvec2(glm::dot(v[i] - v[0], e1), glm::dot(v[i] - v[0], e2));
   const double eps = 1e-12 * extent * extent;
   std::vector<std::uint32_t> ring(v.size());
   for (std::size_t i = 0; i < v.size(); ++i) ring[i] = std::uint32_t(i);
@@ -81,8 +83,7 @@ std::vector<std::uint32_t> triangulatePolygon(const std::vector<dvec3>& v) {
         const double a = signedArea2(p[ring[(i + m - 1) % m]], p[ring[i]], p[ring[(i + 1) % m]]);
         if (a > best) best = a, bestI = i;
       }
-      if (best > eps)
-        out.insert(out.end(), {ring[(bestI + m - 1) % m], ring[bestI], ring[(bestI + 1) % m]});
+      if (best > eps) out.insert(out.end(), {ring[(bestI + m - 1) % m], ring[bestI], ring[(bestI + 1) % m]});
       ring.erase(ring.begin() + std::ptrdiff_t(bestI));
     }
   }
@@ -106,7 +107,9 @@ TriMesh extrudePolygon(const std::vector<dvec2>& outline, double height) {
   const bool ccw = area2 > 0;
   const auto n = std::uint32_t(ring.size());
   // Y up: the outline lies in XZ (x, −y), extruded along +Y.
-  auto put = [&](const dvec2& p, double y) { m.positions.push_back(vec3(float(p.x), float(y), float(-p.y))); };
+  auto put = [&](const dvec2& p, double y) {
+    m.positions.push_back(vec3(float(p.x), float(y), float(-p.y)));
+  };
   for (const dvec2& p : ring) put(p, 0.0);
   for (const dvec2& p : ring) put(p, height);
   for (std::size_t t = 0; t < cap.size(); t += 3) {

@@ -9,10 +9,10 @@
 
 namespace proc::mesh {
 
-std::uint64_t meshBytes(std::uint64_t vertices, std::uint64_t triangles, bool normals, bool uvs,
-                        bool colors, bool materials) {
-  std::uint64_t perVertex = sizeof(vec3) + (normals ? sizeof(vec3) : 0) + (uvs ? sizeof(vec2) : 0) +
-                            (colors ? sizeof(u8vec4) : 0);
+std::uint64_t meshBytes(std::uint64_t vertices, std::uint64_t triangles, bool normals, bool uvs, bool colors,
+                        bool materials) {
+  std::uint64_t perVertex =
+      sizeof(vec3) + (normals ? sizeof(vec3) : 0) + (uvs ? sizeof(vec2) : 0) + (colors ? sizeof(u8vec4) : 0);
   std::uint64_t perTriangle = 3 * sizeof(std::uint32_t) + (materials ? sizeof(std::uint32_t) : 0);
   return addSat(mulSat(vertices, perVertex), mulSat(triangles, perTriangle));
 }
@@ -20,8 +20,7 @@ std::uint64_t meshBytes(std::uint64_t vertices, std::uint64_t triangles, bool no
 void computeVertexNormals(TriMesh& mesh) {
   std::vector<dvec3> sum(mesh.positions.size(), dvec3(0.0));
   for (std::size_t t = 0; t < mesh.triangleCount(); ++t) {
-    const std::uint32_t a = mesh.indices[3 * t], b = mesh.indices[3 * t + 1],
-                        c = mesh.indices[3 * t + 2];
+    const std::uint32_t a = mesh.indices[3 * t], b = mesh.indices[3 * t + 1], c = mesh.indices[3 * t + 2];
     const dvec3 pa(mesh.positions[a]), pb(mesh.positions[b]), pc(mesh.positions[c]);
     const dvec3 n = glm::cross(pb - pa, pc - pa);  // length = 2 · area: area weighting
     sum[a] += n;

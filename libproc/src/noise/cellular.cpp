@@ -11,7 +11,7 @@ namespace proc::noise {
 namespace {
 
 constexpr std::uint64_t kCellLevel = 0x43454C4C;  // "CELL"
-constexpr double kMaxCell = 0x1p52;              // beyond this a double is an integer anyway
+constexpr double kMaxCell = 0x1p52;               // beyond this a double is an integer anyway
 
 // Cell index of x, reduced so that it fits an int64 (exact: fmod).
 std::int64_t cellIndex(double fl, std::int64_t period) {
@@ -91,7 +91,8 @@ Cellular search(std::uint64_t seed, const double* x, Distance metric, const std:
       std::int64_t c[N];
       for (int i = 0; i < N; ++i) c[i] = wrapCell(cell[i] + off[i], period[i]);
       const std::uint64_t h =
-          rng::hash(seed, c[0], N > 1 ? c[1] : 0, kCellLevel + (N > 2 ? std::uint64_t(c[2]) * 0x9E3779B97F4A7C15ull : 0));
+          rng::hash(seed, c[0], N > 1 ? c[1] : 0,
+                    kCellLevel + (N > 2 ? std::uint64_t(c[2]) * 0x9E3779B97F4A7C15ull : 0));
       double d[N];
       for (int i = 0; i < N; ++i) {
         const double jitter = rng::toUniform(rng::mix64(h + std::uint64_t(i) * rng::kGolden));
@@ -122,16 +123,21 @@ Cellular search(std::uint64_t seed, const double* x, Distance metric, const std:
 }  // namespace
 
 namespace {
-constexpr auto kDistanceNames = enumNames<Distance>({{Distance::kEuclidean, "euclidean"}, {Distance::kManhattan, "manhattan"}, {Distance::kChebyshev, "chebyshev"}});
+constexpr auto kDistanceNames = enumNames<Distance>({{Distance::kEuclidean, "euclidean"},
+                                                     {Distance::kManhattan, "manhattan"},
+                                                     {Distance::kChebyshev, "chebyshev"}});
 }  // namespace
 
 std::optional<Distance> parseDistance(std::string_view name) { return kDistanceNames.parse(name); }
 
 namespace {
-constexpr auto kCellularReturnNames = enumNames<CellularReturn>({{CellularReturn::kF1, "f1"}, {CellularReturn::kF2, "f2"}, {CellularReturn::kF2MinusF1, "f2-f1"}});
+constexpr auto kCellularReturnNames = enumNames<CellularReturn>(
+    {{CellularReturn::kF1, "f1"}, {CellularReturn::kF2, "f2"}, {CellularReturn::kF2MinusF1, "f2-f1"}});
 }  // namespace
 
-std::optional<CellularReturn> parseCellularReturn(std::string_view name) { return kCellularReturnNames.parse(name); }
+std::optional<CellularReturn> parseCellularReturn(std::string_view name) {
+  return kCellularReturnNames.parse(name);
+}
 
 Cellular cellular2(std::uint64_t seed, double x, double y, Distance metric, const Period& period) {
   const double p[2] = {x, y};

@@ -24,14 +24,15 @@ using std::int64_t;
 
 constexpr int64_t kRowGrain = 8;
 constexpr int64_t kCheckStride = 509;  // SIMD self-check: one sample in 509 (prime: no pattern)
-constexpr double kMaxSimdStep = 1e5;  // cells per sample; beyond it the float offsets lose the lattice
+constexpr double kMaxSimdStep = 1e5;   // cells per sample; beyond it the float offsets lose the lattice
 
 template <class F>
 void forRows(int64_t height, Progress& progress, int64_t width, F&& f) {
-  tbb::parallel_for(tbb::blocked_range<int64_t>(0, height, kRowGrain), [&](const tbb::blocked_range<int64_t>& r) {
-    for (int64_t j = r.begin(); j < r.end(); ++j) f(j);
-    progress.advance((r.end() - r.begin()) * width);
-  });
+  tbb::parallel_for(tbb::blocked_range<int64_t>(0, height, kRowGrain),
+                    [&](const tbb::blocked_range<int64_t>& r) {
+                      for (int64_t j = r.begin(); j < r.end(); ++j) f(j);
+                      progress.advance((r.end() - r.begin()) * width);
+                    });
 }
 
 // Lattice split of one coordinate on one octave, in double (as perlin.cpp).
@@ -119,7 +120,8 @@ bool rowKernelApplies(const FractalParams& p) {
 }
 
 // One octave's term from its noise value (as Fractal::unwarpedValue).
-inline double term(FractalType type, double n, double ridgeOffset, double ridgeGain, std::size_t k, double& signal) {
+inline double term(FractalType type, double n, double ridgeOffset, double ridgeGain, std::size_t k,
+                   double& signal) {
   switch (type) {
     case FractalType::kTurbulence:
       return std::fabs(n);
@@ -207,18 +209,24 @@ void scalarRow(const Fractal& f, const Sampling& s, int64_t j, float* out, std::
         const detail::Axis ax = detail::split(X, o.period.x);
         const double fx = ax.f, fx1 = ax.f - 1, u = fade(fx);
         const int x0 = ax.i0, x1 = ax.i1;
-        const double c000 = t.gx[0][0][x0] * fx + t.yz[0][0][x0], c100 = t.gx[0][0][x1] * fx1 + t.yz[0][0][x1];
-        const double c010 = t.gx[1][0][x0] * fx + t.yz[1][0][x0], c110 = t.gx[1][0][x1] * fx1 + t.yz[1][0][x1];
+        const double c000 = t.gx[0][0][x0] * fx + t.yz[0][0][x0],
+                     c100 = t.gx[0][0][x1] * fx1 + t.yz[0][0][x1];
+        const double c010 = t.gx[1][0][x0] * fx + t.yz[1][0][x0],
+                     c110 = t.gx[1][0][x1] * fx1 + t.yz[1][0][x1];
         const double layer0 = detail::lerp(v, detail::lerp(u, c000, c100), detail::lerp(u, c010, c110));
         if (threeD) {
-          const double c001 = t.gx[0][1][x0] * fx + t.yz[0][1][x0], c101 = t.gx[0][1][x1] * fx1 + t.yz[0][1][x1];
-          const double c011 = t.gx[1][1][x0] * fx + t.yz[1][1][x0], c111 = t.gx[1][1][x1] * fx1 + t.yz[1][1][x1];
-          n = detail::lerp(w, layer0, detail::lerp(v, detail::lerp(u, c001, c101), detail::lerp(u, c011, c111)));
+          const double c001 = t.gx[0][1][x0] * fx + t.yz[0][1][x0],
+                       c101 = t.gx[0][1][x1] * fx1 + t.yz[0][1][x1];
+          const double c011 = t.gx[1][1][x0] * fx + t.yz[1][1][x0],
+                       c111 = t.gx[1][1][x1] * fx1 + t.yz[1][1][x1];
+          n = detail::lerp(w, layer0,
+                           detail::lerp(v, detail::lerp(u, c001, c101), detail::lerp(u, c011, c111)));
         } else {
           n = layer0;
         }
       }
-      acc[std::size_t(i)] += o.amplitude * term(p.type, n, p.ridgeOffset, p.ridgeGain, k, signal[std::size_t(i)]);
+      acc[std::size_t(i)] +=
+          o.amplitude * term(p.type, n, p.ridgeOffset, p.ridgeGain, k, signal[std::size_t(i)]);
     }
   }
   for (int64_t i = 0; i < width; ++i) out[i] = float(acc[std::size_t(i)]);
@@ -277,7 +285,8 @@ void fill(const Fractal& f, const Sampling& s, GridView<float> out, Stats* stats
         const Fractal::Octave& o = octs[k];
         const Split sz = splitCoord(p.dimensions == 3 ? s.z * o.scale[2] + o.offset[2] : 0.0);
         const int64_t zi = reduce(sz.cell, p.dimensions == 3 ? o.period.z : 0);
-        const int64_t zs[2] = {zi & 255, ((p.dimensions == 3 && o.period.z > 0) ? (zi + 1) % o.period.z : zi + 1) & 255};
+        const int64_t zs[2] = {
+            zi & 255, ((p.dimensions == 3 && o.period.z > 0) ? (zi + 1) % o.period.z : zi + 1) & 255};
         const Permutation& perm = f.permutation();
         auto& plane = planes[k];
         plane.resize(256 * 256);
@@ -297,7 +306,8 @@ void fill(const Fractal& f, const Sampling& s, GridView<float> out, Stats* stats
       rs.signal.resize(std::size_t(width));
       float* dst = out.row(j);
       // A single plain octave goes straight to the output row.
-      const bool direct = f.octaves().size() == 1 && (p.type == FractalType::kPerlin || p.type == FractalType::kFbm);
+      const bool direct =
+          f.octaves().size() == 1 && (p.type == FractalType::kPerlin || p.type == FractalType::kFbm);
       const double y = s.y0 + double(j) * s.dy;
       const auto& octaves = f.octaves();
       for (std::size_t k = 0; k < octaves.size(); ++k) {
@@ -308,7 +318,8 @@ void fill(const Fractal& f, const Sampling& s, GridView<float> out, Stats* stats
         const Split sz = splitCoord(p.dimensions == 3 ? s.z * scale[2] + o.offset[2] : 0.0);
         const int64_t yi = reduce(sy.cell, per[1]), zi = reduce(sz.cell, p.dimensions == 3 ? per[2] : 0);
         const int64_t ys[2] = {yi & 255, (per[1] > 0 ? (yi + 1) % per[1] : yi + 1) & 255};
-        const int64_t zs[2] = {zi & 255, ((p.dimensions == 3 && per[2] > 0) ? (zi + 1) % per[2] : zi + 1) & 255};
+        const int64_t zs[2] = {zi & 255,
+                               ((p.dimensions == 3 && per[2] > 0) ? (zi + 1) % per[2] : zi + 1) & 255};
 
         // The row's x lattice: start cell, and the table layout.
         const double xs = scale[0] * s.dx;
@@ -327,7 +338,8 @@ void fill(const Fractal& f, const Sampling& s, GridView<float> out, Stats* stats
         for (int b = 0; b < 2; ++b)
           for (int c = 0; c < 2; ++c)
             for (int h = 0; h < 16; ++h)
-              packedOf[b][c][h] = detail::packCorner(detail::gradX(h), detail::gradYZ(h, dy[b], p.dimensions == 3 ? dz[c] : 0.0));
+              packedOf[b][c][h] = detail::packCorner(
+                  detail::gradX(h), detail::gradYZ(h, dy[b], p.dimensions == 3 ? dz[c] : 0.0));
         // Busy octaves (a vector spans more than 30 cells) take the coded layout
         // where the target has it; the others take per-corner tables, padded so
         // a chunk's contiguous reads never wrap.
@@ -343,7 +355,8 @@ void fill(const Fractal& f, const Sampling& s, GridView<float> out, Stats* stats
             for (int c = 0; c < 2; ++c) rs.tables[b][c].resize(std::size_t(entries));
         }
         // Masked rows visit only the 8-bit indices they touch (all for busy rows).
-        const int64_t visits = masked ? std::min<int64_t>(cellsInRow + detail::kTablePadding, 256) : tableSize;
+        const int64_t visits =
+            masked ? std::min<int64_t>(cellsInRow + detail::kTablePadding, 256) : tableSize;
         const std::uint16_t* plane = coded && !planes.empty() ? planes[k].data() : nullptr;
         for (int64_t t = 0; t < visits; ++t) {
           const int64_t xi = masked ? (x0i + t) & 255 : (x0i + t) % per[0];
@@ -407,7 +420,8 @@ void fill(const Fractal& f, const Sampling& s, GridView<float> out, Stats* stats
         if (direct) {
           detail::perlinRow(row, rs.chunks.data(), int(rs.chunks.size()), dst);
         } else {
-          detail::perlinRow(row, rs.chunks.data(), int(rs.chunks.size()), k == 0 ? rs.acc.data() : rs.octave.data());
+          detail::perlinRow(row, rs.chunks.data(), int(rs.chunks.size()),
+                            k == 0 ? rs.acc.data() : rs.octave.data());
           if (k == 0)
             firstOctave(p.type, p, rs.acc.data(), rs.signal.data(), width);
           else
@@ -435,11 +449,14 @@ void fill(const Fractal& f, const Sampling& s, GridView<float> out, Stats* stats
         [&](const tbb::blocked_range<int64_t>& r, MinMax m) {
           for (int64_t j = r.begin(); j < r.end(); ++j) {
             const float* row = out.row(j);
-            for (int64_t i = 0; i < width; ++i) m.first = std::min(m.first, row[i]), m.second = std::max(m.second, row[i]);
+            for (int64_t i = 0; i < width; ++i)
+              m.first = std::min(m.first, row[i]), m.second = std::max(m.second, row[i]);
           }
           return m;
         },
-        [](MinMax a, MinMax b) { return MinMax{std::min(a.first, b.first), std::max(a.second, b.second)}; });
+        [](MinMax a, MinMax b) {
+          return MinMax{std::min(a.first, b.first), std::max(a.second, b.second)};
+        });
     const double lo = range.first, hi = range.second;
     stats->setCount("samples", width * out.height());
     stats->setCount("octaves", f.octavesUsed());

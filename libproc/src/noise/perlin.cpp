@@ -94,7 +94,8 @@ inline Axis shifted(const Permutation& p, const Axis& ax, int w) {
 double perlin3(const Permutation& p, double x, double y, double z, const Period& period) {
   // The fast split's range test also rejects NaN; infinities are checked
   // only off the fast path.
-  if (!(std::fabs(x) < 0x1p52 && std::fabs(y) < 0x1p52 && std::fabs(z) < 0x1p52) && !finite(x, y, z)) return 0.0;
+  if (!(std::fabs(x) < 0x1p52 && std::fabs(y) < 0x1p52 && std::fabs(z) < 0x1p52) && !finite(x, y, z))
+    return 0.0;
   return perlin3Cell(p, split(x, period.x), split(y, period.y), split(z, period.z));
 }
 
@@ -105,7 +106,8 @@ double perlin2(const Permutation& p, double x, double y, const Period& period) {
 
 double perlin4(const Permutation& p, double x, double y, double z, double w, const Period& period) {
   if (!finite(x, y, z, w)) return 0.0;
-  const Axis ax = split(x, period.x), ay = split(y, period.y), az = split(z, period.z), aw = split(w, period.w);
+  const Axis ax = split(x, period.x), ay = split(y, period.y), az = split(z, period.z),
+             aw = split(w, period.w);
   Cell3 lo, hi;
   corners3(p, shifted(p, ax, aw.i0), ay, az, aw.f, 1, lo);
   corners3(p, shifted(p, ax, aw.i1), ay, az, aw.f - 1, 1, hi);
@@ -130,7 +132,8 @@ Noise2 perlin2Grad(const Permutation& p, double x, double y, const Period& perio
 
 Noise4 perlin4Grad(const Permutation& p, double x, double y, double z, double w, const Period& period) {
   if (!finite(x, y, z, w)) return {0, 0, 0, 0, 0};
-  const Axis ax = split(x, period.x), ay = split(y, period.y), az = split(z, period.z), aw = split(w, period.w);
+  const Axis ax = split(x, period.x), ay = split(y, period.y), az = split(z, period.z),
+             aw = split(w, period.w);
   Cell3 lo, hi;
   corners3(p, shifted(p, ax, aw.i0), ay, az, aw.f, 1, lo);
   corners3(p, shifted(p, ax, aw.i1), ay, az, aw.f - 1, 1, hi);

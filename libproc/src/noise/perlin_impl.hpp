@@ -36,8 +36,6 @@ inline constexpr GradTable kGradTable = makeGradTable();
 inline constexpr auto& kGrad3 = kGradTable.g;
 static_assert(kGrad3[13][0] == 0 && kGrad3[13][1] == -1 && kGrad3[13][2] == 1);
 
-
-
 // One axis of the lattice split: the cell's two corner indices (already
 // reduced mod the period and to the 256-entry table) and the fraction.
 struct Axis {
@@ -93,7 +91,6 @@ inline double gradYZ(int h, double y, double z) {
 inline double gradX(int h) { return kGradD.g[h & 15][0]; }
 inline double gradDot(int h, double x, double y, double z) { return gradX(h) * x + gradYZ(h, y, z); }
 
-
 inline double lerp(double t, double a, double b) { return a + t * (b - a); }
 
 // The 3D cell evaluation, straight-line as Perlin's reference.
@@ -104,10 +101,14 @@ inline double perlin3Cell(const Permutation& p, const Axis& ax, const Axis& ay, 
   const int a0 = p[px0 + ay.i0], a1 = p[px0 + ay.i1];  // x0: y0, y1
   const int b0 = p[px1 + ay.i0], b1 = p[px1 + ay.i1];  // x1: y0, y1
   const double c000 = gradDot(p[a0 + az.i0], fx, fy, fz), c100 = gradDot(p[b0 + az.i0], fx - 1, fy, fz);
-  const double c010 = gradDot(p[a1 + az.i0], fx, fy - 1, fz), c110 = gradDot(p[b1 + az.i0], fx - 1, fy - 1, fz);
-  const double c001 = gradDot(p[a0 + az.i1], fx, fy, fz - 1), c101 = gradDot(p[b0 + az.i1], fx - 1, fy, fz - 1);
-  const double c011 = gradDot(p[a1 + az.i1], fx, fy - 1, fz - 1), c111 = gradDot(p[b1 + az.i1], fx - 1, fy - 1, fz - 1);
-  return lerp(w, lerp(v, lerp(u, c000, c100), lerp(u, c010, c110)), lerp(v, lerp(u, c001, c101), lerp(u, c011, c111)));
+  const double c010 = gradDot(p[a1 + az.i0], fx, fy - 1, fz),
+               c110 = gradDot(p[b1 + az.i0], fx - 1, fy - 1, fz);
+  const double c001 = gradDot(p[a0 + az.i1], fx, fy, fz - 1),
+               c101 = gradDot(p[b0 + az.i1], fx - 1, fy, fz - 1);
+  const double c011 = gradDot(p[a1 + az.i1], fx, fy - 1, fz - 1),
+               c111 = gradDot(p[b1 + az.i1], fx - 1, fy - 1, fz - 1);
+  return lerp(w, lerp(v, lerp(u, c000, c100), lerp(u, c010, c110)),
+              lerp(v, lerp(u, c001, c101), lerp(u, c011, c111)));
 }
 
 // The 2D cell (the z = 0 slice of 3D).
@@ -115,8 +116,10 @@ inline double perlin2Cell(const Permutation& p, const Axis& ax, const Axis& ay) 
   const double fx = ax.f, fy = ay.f;
   const double u = fade(fx), v = fade(fy);
   const int px0 = p[ax.i0], px1 = p[ax.i1];
-  const double c00 = gradDot(p[p[px0 + ay.i0]], fx, fy, 0.0), c10 = gradDot(p[p[px1 + ay.i0]], fx - 1, fy, 0.0);
-  const double c01 = gradDot(p[p[px0 + ay.i1]], fx, fy - 1, 0.0), c11 = gradDot(p[p[px1 + ay.i1]], fx - 1, fy - 1, 0.0);
+  const double c00 = gradDot(p[p[px0 + ay.i0]], fx, fy, 0.0),
+               c10 = gradDot(p[p[px1 + ay.i0]], fx - 1, fy, 0.0);
+  const double c01 = gradDot(p[p[px0 + ay.i1]], fx, fy - 1, 0.0),
+               c11 = gradDot(p[p[px1 + ay.i1]], fx - 1, fy - 1, 0.0);
   return lerp(v, lerp(u, c00, c10), lerp(u, c01, c11));
 }
 

@@ -32,7 +32,8 @@ template <class DF, class VU>
 HWY_INLINE hn::Vec<DF> Corner(DF df, VU packed, hn::Vec<DF> fx) {
   const hn::RebindToUnsigned<DF> du;
   const hn::RebindToSigned<DF> di;
-  const auto gx = hn::Sub(hn::ConvertTo(df, hn::BitCast(di, hn::And(packed, hn::Set(du, 3u)))), hn::Set(df, 1.0f));
+  const auto gx =
+      hn::Sub(hn::ConvertTo(df, hn::BitCast(di, hn::And(packed, hn::Set(du, 3u)))), hn::Set(df, 1.0f));
   const auto yz = hn::BitCast(df, hn::And(packed, hn::Set(du, ~3u)));
   return hn::MulAdd(gx, fx, yz);
 }
@@ -87,7 +88,8 @@ void PerlinRowImpl(const PerlinRow& row, const Chunk* chunks, int chunkCount, fl
           const std::uint32_t base = std::uint32_t(ch.base) & row.indexMask;
           const auto lo = hn::LoadU(du, table + base), hi = hn::LoadU(du, table + base + 16);
           c0 = hn::Vec<decltype(du)>{_mm512_permutex2var_epi32(lo.raw, k.raw, hi.raw)};
-          c1 = hn::Vec<decltype(du)>{_mm512_permutex2var_epi32(lo.raw, hn::Add(k, hn::Set(di, 1)).raw, hi.raw)};
+          c1 = hn::Vec<decltype(du)>{
+              _mm512_permutex2var_epi32(lo.raw, hn::Add(k, hn::Set(di, 1)).raw, hi.raw)};
           return;
         }
 #endif

@@ -36,18 +36,26 @@ std::optional<Ramp> Ramp::named(std::string_view name) {
   if (name == "marble") return fromStops({{0, 0x2b2b30}, {0.35, 0x8e8a86}, {0.6, 0xe8e4dc}, {1, 0xfbfaf7}});
   if (name == "wood") return fromStops({{0, 0x5a3518}, {0.45, 0x8a5a2b}, {0.8, 0xc08a4e}, {1, 0xd9a566}});
   if (name == "clouds") return fromStops({{0, 0x3a6ea5}, {0.45, 0x87aee0}, {0.7, 0xe9eef5}, {1, 0xffffff}});
-  if (name == "granite") return fromStops({{0, 0x1c1a1a}, {0.3, 0x6d6260}, {0.6, 0xb3a29b}, {0.85, 0xd8c6bd}, {1, 0xf4ece6}});
+  if (name == "granite")
+    return fromStops({{0, 0x1c1a1a}, {0.3, 0x6d6260}, {0.6, 0xb3a29b}, {0.85, 0xd8c6bd}, {1, 0xf4ece6}});
   if (name == "terrain")
-    return fromStops({{0, 0x1b3c73}, {0.3, 0x3f7cbf}, {0.33, 0xd8cf94}, {0.45, 0x4f8a3a}, {0.7, 0x6e5a3c}, {0.85, 0x9a9389}, {1, 0xffffff}});
-  if (name == "fire") return fromStops({{0, 0x000000}, {0.35, 0x8b0000}, {0.6, 0xff6a00}, {0.85, 0xffd700}, {1, 0xffffe0}});
+    return fromStops({{0, 0x1b3c73},
+                      {0.3, 0x3f7cbf},
+                      {0.33, 0xd8cf94},
+                      {0.45, 0x4f8a3a},
+                      {0.7, 0x6e5a3c},
+                      {0.85, 0x9a9389},
+                      {1, 0xffffff}});
+  if (name == "fire")
+    return fromStops({{0, 0x000000}, {0.35, 0x8b0000}, {0.6, 0xff6a00}, {0.85, 0xffd700}, {1, 0xffffe0}});
   return std::nullopt;
 }
 
 Ramp Ramp::fromText(std::string_view text) {
   if (std::optional<Ramp> ramp = named(text)) return *ramp;
   if (text.find(':') != std::string_view::npos) return parse(text);
-  throw Error(ErrorKind::kUsage,
-              cat("--ramp: unknown ramp '", text, "' (named: ", names(), "; or stops like 0:#000000,1:#ffffff)"));
+  throw Error(ErrorKind::kUsage, cat("--ramp: unknown ramp '", text, "' (named: ", names(),
+                                     "; or stops like 0:#000000,1:#ffffff)"));
 }
 
 Ramp Ramp::parse(std::string_view text) {
@@ -56,7 +64,8 @@ Ramp Ramp::parse(std::string_view text) {
   int index = 0;
   for (;;) {
     const std::size_t comma = text.find(',', start);
-    const std::string stop(text.substr(start, comma == std::string_view::npos ? std::string_view::npos : comma - start));
+    const std::string stop(
+        text.substr(start, comma == std::string_view::npos ? std::string_view::npos : comma - start));
     ++index;
     auto bad = [&](const char* why) {
       throw Error(ErrorKind::kUsage, cat("--ramp: stop ", index, " '", stop, "': ", why,
@@ -67,7 +76,8 @@ Ramp Ramp::parse(std::string_view text) {
     char* end = nullptr;
     const std::string posText = stop.substr(0, colon);
     const double pos = std::strtod(posText.c_str(), &end);
-    if (posText.empty() || *end != '\0' || !(pos >= 0 && pos <= 1)) bad("position must be a number in [0, 1]");
+    if (posText.empty() || *end != '\0' || !(pos >= 0 && pos <= 1))
+      bad("position must be a number in [0, 1]");
     if (!ramp.stops_.empty() && pos < ramp.stops_.back().position) bad("positions must not decrease");
     std::string colour = stop.substr(colon + 1);
     if (!colour.empty() && colour[0] == '#') colour.erase(0, 1);
@@ -97,7 +107,10 @@ vec3 Ramp::at(double t) const {
 }
 
 namespace {
-constexpr auto kPresetNames = enumNames<Preset>({{Preset::kMarble, "marble"}, {Preset::kWood, "wood"}, {Preset::kClouds, "clouds"}, {Preset::kGranite, "granite"}});
+constexpr auto kPresetNames = enumNames<Preset>({{Preset::kMarble, "marble"},
+                                                 {Preset::kWood, "wood"},
+                                                 {Preset::kClouds, "clouds"},
+                                                 {Preset::kGranite, "granite"}});
 }  // namespace
 
 std::optional<Preset> parsePreset(std::string_view name) { return kPresetNames.parse(name); }

@@ -48,7 +48,8 @@ void checkTransform(const dmat4& m) {
   for (int i = 0; i < 4; ++i)
     for (int j = 0; j < 4; ++j)
       if (!std::isfinite(m[i][j])) throwInput("object transform is not finite");
-  if (!(std::abs(glm::determinant(glm::dmat3(m))) > 0)) throwInput("object transform is singular (a zero scale?)");
+  if (!(std::abs(glm::determinant(glm::dmat3(m))) > 0))
+    throwInput("object transform is singular (a zero scale?)");
 }
 
 void embreeError(void*, RTCError code, const char* message) {
@@ -115,11 +116,13 @@ int Scene::addMesh(mesh::TriMesh m, const dmat4& transform, std::vector<Material
   return impl_->add(std::move(g));
 }
 
-int Scene::addHeightfield(Grid<float> heights, double heightScale, const dmat4& transform, Material material) {
+int Scene::addHeightfield(Grid<float> heights, double heightScale, const dmat4& transform,
+                          Material material) {
   checkTransform(transform);
   if (heights.width() < 2 || heights.height() < 2)
     throwInput("a height field needs at least 2×2 samples, got ", heights.width(), "×", heights.height());
-  if (heights.size() > (std::int64_t(1) << 31)) throwInput("height field of ", heights.size(), " samples is too large");
+  if (heights.size() > (std::int64_t(1) << 31))
+    throwInput("height field of ", heights.size(), " samples is too large");
   if (!std::isfinite(heightScale)) throwInput("height scale must be finite");
   Geom g;
   g.kind = Kind::kGrid;
@@ -127,7 +130,8 @@ int Scene::addHeightfield(Grid<float> heights, double heightScale, const dmat4& 
   float lo = std::numeric_limits<float>::infinity(), hi = -lo;
   for (std::int64_t i = 0; i < heights.size(); ++i) {
     const float h = heights.data()[i];
-    if (!std::isfinite(h)) throwInput("height field sample ", i % heights.width(), ",", i / heights.width(), " is not finite");
+    if (!std::isfinite(h))
+      throwInput("height field sample ", i % heights.width(), ",", i / heights.width(), " is not finite");
     lo = std::min(lo, h);
     hi = std::max(hi, h);
   }
@@ -135,7 +139,8 @@ int Scene::addHeightfield(Grid<float> heights, double heightScale, const dmat4& 
   const dvec2 o = heights.origin();
   const double x1 = double(heights.width() - 1) * s, z1 = double(heights.height() - 1) * s;
   for (int c = 0; c < 8; ++c) {
-    const dvec3 local(o.x + ((c & 1) ? x1 : 0.0), ((c & 2) ? hi : lo) * heightScale, o.y + ((c & 4) ? z1 : 0.0));
+    const dvec3 local(o.x + ((c & 1) ? x1 : 0.0), ((c & 2) ? hi : lo) * heightScale,
+                      o.y + ((c & 4) ? z1 : 0.0));
     grow(g.bounds, apply(transform, local));
   }
   g.grid = std::move(heights);
@@ -146,11 +151,13 @@ int Scene::addHeightfield(Grid<float> heights, double heightScale, const dmat4& 
 
 int Scene::addCurves(mesh::CurveSet c, const dmat4& transform, std::vector<Material> materials) {
   checkTransform(transform);
-  if (c.radii.size() != c.points.size()) throwInternal("curve set: ", c.radii.size(), " radii for ", c.points.size(), " points");
+  if (c.radii.size() != c.points.size())
+    throwInternal("curve set: ", c.radii.size(), " radii for ", c.points.size(), " points");
   const double rs = radiusScale(transform);
   for (std::size_t i = 0; i < c.points.size(); ++i) {
     const dvec3 p = apply(transform, c.origin + dvec3(c.points[i]));
-    if (!finite3(p) || !std::isfinite(c.radii[i]) || c.radii[i] < 0) throwInput("curve point ", i, " is not finite");
+    if (!finite3(p) || !std::isfinite(c.radii[i]) || c.radii[i] < 0)
+      throwInput("curve point ", i, " is not finite");
   }
   Geom g;
   g.kind = Kind::kCurves;
@@ -183,7 +190,8 @@ int Scene::addSpheres(std::vector<glm::dvec4> spheres, const dmat4& transform, M
   const double rs = radiusScale(transform);
   for (const glm::dvec4& s : spheres) {
     const dvec3 p = apply(transform, dvec3(s));
-    if (!finite3(p) || !std::isfinite(s.w) || s.w <= 0) throwInput("sphere centre and radius must be finite, radius > 0");
+    if (!finite3(p) || !std::isfinite(s.w) || s.w <= 0)
+      throwInput("sphere centre and radius must be finite, radius > 0");
     grow(g.bounds, p - dvec3(s.w * rs));
     grow(g.bounds, p + dvec3(s.w * rs));
   }
@@ -195,7 +203,7 @@ int Scene::addSpheres(std::vector<glm::dvec4> spheres, const dmat4& transform, M
 namespace {
 
 RTCBuildQuality toEmbree(BuildQuality q) {
-  return q == BuildQuality::kLow ? RTC_BUILD_QUALITY_LOW
+  return q == BuildQuality::kLow    ? RTC_BUILD_QUALITY_LOW
          : q == BuildQuality::kHigh ? RTC_BUILD_QUALITY_HIGH
                                     : RTC_BUILD_QUALITY_MEDIUM;
 }
@@ -226,15 +234,16 @@ void Scene::Impl::build(Geom& g, BuildQuality quality) {
       g.nrm.resize(n);
       const dmat4 TM = T * glm::translate(dmat4(1.0), m.origin);
       std::atomic<std::int64_t> invalid{0};
-      tbb::parallel_for(tbb::blocked_range<std::size_t>(0, n, 4096), [&](const tbb::blocked_range<std::size_t>& r) {
-        std::int64_t bad = 0;
-        for (std::size_t i = r.begin(); i < r.end(); ++i) {
-          g.pos[i] = vec3(apply(TM, dvec3(m.positions[i])));
-          g.nrm[i] = finite3(m.normals[i]) ? transformNormal(normalMatrix, m.normals[i]) : vec3(0.0f);
-          if (g.nrm[i] == vec3(0.0f)) ++bad;
-        }
-        invalid += bad;
-      });
+      tbb::parallel_for(
+          tbb::blocked_range<std::size_t>(0, n, 4096), [&](const tbb::blocked_range<std::size_t>& r) {
+            std::int64_t bad = 0;
+            for (std::size_t i = r.begin(); i < r.end(); ++i) {
+              g.pos[i] = vec3(apply(TM, dvec3(m.positions[i])));
+              g.nrm[i] = finite3(m.normals[i]) ? transformNormal(normalMatrix, m.normals[i]) : vec3(0.0f);
+              if (g.nrm[i] == vec3(0.0f)) ++bad;
+            }
+            invalid += bad;
+          });
       invalidNormals += invalid.load();
       g.pos[n] = vec3(0.0f);
       if (!m.colors.empty()) {
@@ -250,7 +259,8 @@ void Scene::Impl::build(Geom& g, BuildQuality quality) {
       g.mat = std::move(m.materialIds);
       m = mesh::TriMesh{};
       geom = rtcNewGeometry(device, RTC_GEOMETRY_TYPE_TRIANGLE);
-      rtcSetSharedGeometryBuffer(geom, RTC_BUFFER_TYPE_VERTEX, 0, RTC_FORMAT_FLOAT3, g.pos.data(), 0, sizeof(vec3), n);
+      rtcSetSharedGeometryBuffer(geom, RTC_BUFFER_TYPE_VERTEX, 0, RTC_FORMAT_FLOAT3, g.pos.data(), 0,
+                                 sizeof(vec3), n);
       rtcSetSharedGeometryBuffer(geom, RTC_BUFFER_TYPE_INDEX, 0, RTC_FORMAT_UINT3, g.idx.data(), 0,
                                  3 * sizeof(std::uint32_t), std::size_t(g.primitives));
       break;
@@ -264,22 +274,26 @@ void Scene::Impl::build(Geom& g, BuildQuality quality) {
       g.gridHeight = std::uint32_t(H);
       g.pos.resize(std::size_t(W * H) + 1);
       g.nrm.resize(std::size_t(W * H));
-      tbb::parallel_for(tbb::blocked_range<std::int64_t>(0, H, 8), [&](const tbb::blocked_range<std::int64_t>& r) {
-        for (std::int64_t y = r.begin(); y < r.end(); ++y) {
-          const float* row = h.data() + y * W;
-          const float* up = h.data() + std::max<std::int64_t>(y - 1, 0) * W;
-          const float* dn = h.data() + std::min<std::int64_t>(y + 1, H - 1) * W;
-          const double dz = double(std::min<std::int64_t>(y + 1, H - 1) - std::max<std::int64_t>(y - 1, 0)) * s;
-          for (std::int64_t x = 0; x < W; ++x) {
-            const std::size_t i = std::size_t(y * W + x);
-            g.pos[i] = vec3(apply(T, dvec3(o.x + double(x) * s, double(row[x]) * hs, o.y + double(y) * s)));
-            const std::int64_t xl = std::max<std::int64_t>(x - 1, 0), xr = std::min<std::int64_t>(x + 1, W - 1);
-            const double gx = (double(row[xr]) - double(row[xl])) * hs / (double(xr - xl) * s);
-            const double gz = (double(dn[x]) - double(up[x])) * hs / dz;
-            g.nrm[i] = transformNormal(normalMatrix, vec3(glm::normalize(dvec3(-gx, 1.0, -gz))));
-          }
-        }
-      });
+      tbb::parallel_for(
+          tbb::blocked_range<std::int64_t>(0, H, 8), [&](const tbb::blocked_range<std::int64_t>& r) {
+            for (std::int64_t y = r.begin(); y < r.end(); ++y) {
+              const float* row = h.data() + y * W;
+              const float* up = h.data() + std::max<std::int64_t>(y - 1, 0) * W;
+              const float* dn = h.data() + std::min<std::int64_t>(y + 1, H - 1) * W;
+              const double dz =
+                  double(std::min<std::int64_t>(y + 1, H - 1) - std::max<std::int64_t>(y - 1, 0)) * s;
+              for (std::int64_t x = 0; x < W; ++x) {
+                const std::size_t i = std::size_t(y * W + x);
+                g.pos[i] =
+                    vec3(apply(T, dvec3(o.x + double(x) * s, double(row[x]) * hs, o.y + double(y) * s)));
+                const std::int64_t xl = std::max<std::int64_t>(x - 1, 0),
+                                   xr = std::min<std::int64_t>(x + 1, W - 1);
+                const double gx = (double(row[xr]) - double(row[xl])) * hs / (double(xr - xl) * s);
+                const double gz = (double(dn[x]) - double(up[x])) * hs / dz;
+                g.nrm[i] = transformNormal(normalMatrix, vec3(glm::normalize(dvec3(-gx, 1.0, -gz))));
+              }
+            }
+          });
       g.pos.back() = vec3(0.0f);
       g.grid = Grid<float>();
       // Embree grids are at most 32767 vertices a side: tile larger fields,
@@ -291,10 +305,10 @@ void Scene::Impl::build(Geom& g, BuildQuality quality) {
                                 std::uint32_t(std::min(kMax, H - y0))});
       g.primitives = (W - 1) * (H - 1);
       geom = rtcNewGeometry(device, RTC_GEOMETRY_TYPE_GRID);
-      rtcSetSharedGeometryBuffer(geom, RTC_BUFFER_TYPE_VERTEX, 0, RTC_FORMAT_FLOAT3, g.pos.data(), 0, sizeof(vec3),
-                                 std::size_t(W * H));
-      auto* grids = static_cast<RTCGrid*>(rtcSetNewGeometryBuffer(geom, RTC_BUFFER_TYPE_GRID, 0, RTC_FORMAT_GRID,
-                                                                  sizeof(RTCGrid), g.subgrids.size()));
+      rtcSetSharedGeometryBuffer(geom, RTC_BUFFER_TYPE_VERTEX, 0, RTC_FORMAT_FLOAT3, g.pos.data(), 0,
+                                 sizeof(vec3), std::size_t(W * H));
+      auto* grids = static_cast<RTCGrid*>(rtcSetNewGeometryBuffer(
+          geom, RTC_BUFFER_TYPE_GRID, 0, RTC_FORMAT_GRID, sizeof(RTCGrid), g.subgrids.size()));
       checkDevice(device, "grid buffer");
       for (std::size_t i = 0; i < g.subgrids.size(); ++i) {
         const SubGrid& sg = g.subgrids[i];
@@ -319,8 +333,8 @@ void Scene::Impl::build(Geom& g, BuildQuality quality) {
       g.mat = std::move(c.materialIds);
       c = mesh::CurveSet{};
       geom = rtcNewGeometry(device, RTC_GEOMETRY_TYPE_ROUND_LINEAR_CURVE);
-      rtcSetSharedGeometryBuffer(geom, RTC_BUFFER_TYPE_VERTEX, 0, RTC_FORMAT_FLOAT4, g.pts.data(), 0, sizeof(vec4),
-                                 g.pts.size() - 1);
+      rtcSetSharedGeometryBuffer(geom, RTC_BUFFER_TYPE_VERTEX, 0, RTC_FORMAT_FLOAT4, g.pts.data(), 0,
+                                 sizeof(vec4), g.pts.size() - 1);
       rtcSetSharedGeometryBuffer(geom, RTC_BUFFER_TYPE_INDEX, 0, RTC_FORMAT_UINT, g.seg.data(), 0,
                                  sizeof(std::uint32_t), std::size_t(g.primitives));
       break;
@@ -334,8 +348,8 @@ void Scene::Impl::build(Geom& g, BuildQuality quality) {
       g.primitives = std::int64_t(g.spheres.size());
       g.spheres.clear();
       geom = rtcNewGeometry(device, RTC_GEOMETRY_TYPE_SPHERE_POINT);
-      rtcSetSharedGeometryBuffer(geom, RTC_BUFFER_TYPE_VERTEX, 0, RTC_FORMAT_FLOAT4, g.pts.data(), 0, sizeof(vec4),
-                                 g.pts.size() - 1);
+      rtcSetSharedGeometryBuffer(geom, RTC_BUFFER_TYPE_VERTEX, 0, RTC_FORMAT_FLOAT4, g.pts.data(), 0,
+                                 sizeof(vec4), g.pts.size() - 1);
       break;
     }
   }

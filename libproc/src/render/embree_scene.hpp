@@ -30,14 +30,14 @@ struct Geom {
   std::vector<glm::dvec4> spheres;
   std::vector<Material> materials;
   // Built, re-centred float data.
-  std::vector<vec3> pos;   // mesh and grid vertices (+ padding)
-  std::vector<vec3> nrm;   // vertex normals; (0,0,0) = invalid
-  std::vector<vec3> col;   // linear vertex colours (mesh), empty if none
-  std::vector<vec2> uv;    // mesh UVs, empty if none
-  dmat4 toObject{1.0};     // re-centred world → object space
+  std::vector<vec3> pos;           // mesh and grid vertices (+ padding)
+  std::vector<vec3> nrm;           // vertex normals; (0,0,0) = invalid
+  std::vector<vec3> col;           // linear vertex colours (mesh), empty if none
+  std::vector<vec2> uv;            // mesh UVs, empty if none
+  dmat4 toObject{1.0};             // re-centred world → object space
   std::vector<std::uint32_t> idx;  // mesh indices (+ padding)
   std::vector<std::uint32_t> mat;  // per primitive material, empty: 0
-  std::vector<vec4> pts;   // curve points / sphere centres with radius (+ padding)
+  std::vector<vec4> pts;           // curve points / sphere centres with radius (+ padding)
   std::vector<std::uint32_t> seg;  // curve segment starts
   std::vector<SubGrid> subgrids;
   std::uint32_t gridWidth = 0, gridHeight = 0;

@@ -36,7 +36,8 @@ namespace {
 vec3 environment(const Ctx& ctx, const vec3& dir) {
   const Environment& e = ctx.settings->environment;
   switch (e.type) {
-    case Environment::Type::kBackground: return ctx.settings->background;
+    case Environment::Type::kBackground:
+      return ctx.settings->background;
     case Environment::Type::kSky: {
       if (glm::dot(dir, ctx.sunDir) >= ctx.cosSun) return e.sunColor * e.intensity;
       if (dir.y < 0) return e.ground * e.intensity;
@@ -78,11 +79,13 @@ vec3 shade(const Ctx& ctx, Surface& s, const vec3& dir, const vec3& v, int depth
     c = vec3(0.0f);
     for (int i = 0; i < 3; ++i) {
       const vec3 vi = viewDir(ctx, s.tri.v[i]);
-      c += s.tri.b[i] * light(ctx, s.tri.v[i], s.tri.n[i], vi, m, s.tri.c[i] * s.texTint, s.tri.v[i], s.ng, k);
+      c +=
+          s.tri.b[i] * light(ctx, s.tri.v[i], s.tri.n[i], vi, m, s.tri.c[i] * s.texTint, s.tri.v[i], s.ng, k);
     }
   } else {
     vec3 from = s.p;
-    if (s.mode == Shading::kPhong && s.hasTri && ctx.settings->terminatorFix) from = terminatorOrigin(s.tri, s.p);
+    if (s.mode == Shading::kPhong && s.hasTri && ctx.settings->terminatorFix)
+      from = terminatorOrigin(s.tri, s.p);
     c = light(ctx, s.p, s.ns, v, m, s.tint, from, s.ng, k);
   }
   const bool specular = m.reflective != vec3(0.0f) || m.transmissive != vec3(0.0f);
@@ -119,8 +122,9 @@ vec3 shade(const Ctx& ctx, Surface& s, const vec3& dir, const vec3& v, int depth
   return result;
 }
 
-Sample shadeHit(const Ctx& ctx, unsigned geomID, unsigned primID, float u, float v, const vec3& Ng, const vec3& org,
-                const vec3& dir, float t, int depth, float weight, const Differential* diff, Counters& k) {
+Sample shadeHit(const Ctx& ctx, unsigned geomID, unsigned primID, float u, float v, const vec3& Ng,
+                const vec3& org, const vec3& dir, float t, int depth, float weight, const Differential* diff,
+                Counters& k) {
   if (geomID == RTC_INVALID_GEOMETRY_ID) {
     const vec3 env = (depth == 0 && ctx.settings->environment.type == Environment::Type::kBackground)
                          ? ctx.settings->background
@@ -141,12 +145,14 @@ vec3 traceRay(const Ctx& ctx, const vec3& org, const vec3& dir, int depth, float
   rtcInitIntersectContext(&ic);
   RTCRayHit rh = rayHit(org, dir);
   rtcIntersect1(ctx.s->scene, &ic, &rh);
-  return shadeHit(ctx, rh.hit.geomID, rh.hit.primID, rh.hit.u, rh.hit.v, vec3(rh.hit.Ng_x, rh.hit.Ng_y, rh.hit.Ng_z),
-                  org, dir, rh.ray.tfar, depth, weight, nullptr, k)
+  return shadeHit(ctx, rh.hit.geomID, rh.hit.primID, rh.hit.u, rh.hit.v,
+                  vec3(rh.hit.Ng_x, rh.hit.Ng_y, rh.hit.Ng_z), org, dir, rh.ray.tfar, depth, weight, nullptr,
+                  k)
       .color;
 }
 
-Ctx makeContext(const Scene::Impl& s, const Camera& camera, const std::vector<Light>& lights, const Settings& st) {
+Ctx makeContext(const Scene::Impl& s, const Camera& camera, const std::vector<Light>& lights,
+                const Settings& st) {
   Ctx ctx{};
   ctx.s = &s;
   ctx.settings = &st;
@@ -271,7 +277,8 @@ Frame Scene::render(const Camera& camera, const std::vector<Light>& lights, cons
       if (sample == 0) {
         const std::size_t pi = std::size_t(py) * std::size_t(W) + std::size_t(px);
         if (st.aovDepth) f.depth[pi] = r.depth;
-        if (st.aovNormal) f.normal[3 * pi] = r.normal.x, f.normal[3 * pi + 1] = r.normal.y, f.normal[3 * pi + 2] = r.normal.z;
+        if (st.aovNormal)
+          f.normal[3 * pi] = r.normal.x, f.normal[3 * pi + 1] = r.normal.y, f.normal[3 * pi + 2] = r.normal.z;
         if (st.aovId) f.id[pi] = r.id;
       }
     };
@@ -321,8 +328,8 @@ Frame Scene::render(const Camera& camera, const std::vector<Light>& lights, cons
               if (!valid[i]) continue;
               const Differential diff{sxs[i], sys[i]};
               const Sample r = shadeHit(ctx, rh.hit.geomID[i], rh.hit.primID[i], rh.hit.u[i], rh.hit.v[i],
-                                        vec3(rh.hit.Ng_x[i], rh.hit.Ng_y[i], rh.hit.Ng_z[i]), orgs[i], dirs[i],
-                                        rh.ray.tfar[i], 0, 1.0f, &diff, k);
+                                        vec3(rh.hit.Ng_x[i], rh.hit.Ng_y[i], rh.hit.Ng_z[i]), orgs[i],
+                                        dirs[i], rh.ray.tfar[i], 0, 1.0f, &diff, k);
               record(bx + (i & 3), by + (i >> 2), sample, r);
             }
           } else {
@@ -338,8 +345,8 @@ Frame Scene::render(const Camera& camera, const std::vector<Light>& lights, cons
               rtcIntersect1(s.scene, &ic, &rh);
               const Differential diff{sx, sy};
               const Sample r = shadeHit(ctx, rh.hit.geomID, rh.hit.primID, rh.hit.u, rh.hit.v,
-                                        vec3(rh.hit.Ng_x, rh.hit.Ng_y, rh.hit.Ng_z), org, dir, rh.ray.tfar, 0, 1.0f,
-                                        &diff, k);
+                                        vec3(rh.hit.Ng_x, rh.hit.Ng_y, rh.hit.Ng_z), org, dir, rh.ray.tfar, 0,
+                                        1.0f, &diff, k);
               record(px, py, sample, r);
             }
           }

@@ -39,7 +39,8 @@ vec2 stratum(int k, int n, std::uint64_t seed) {
 
 std::uint64_t pointSeed(const vec3& p) {
   return rng::mix64((std::uint64_t(std::bit_cast<std::uint32_t>(p.x)) << 32) ^
-                    (std::uint64_t(std::bit_cast<std::uint32_t>(p.y)) << 16) ^ std::bit_cast<std::uint32_t>(p.z));
+                    (std::uint64_t(std::bit_cast<std::uint32_t>(p.y)) << 16) ^
+                    std::bit_cast<std::uint32_t>(p.z));
 }
 
 }  // namespace
@@ -127,9 +128,12 @@ vec3 light(const Ctx& ctx, const vec3& p, const vec3& n, const vec3& v, const Ma
         // Concentric map of the square onto the disk (Shirley & Chiu 1997).
         const float sx = 2 * u.x - 1, sy = 2 * u.y - 1;
         float r, phi;
-        if (sx == 0 && sy == 0) r = 0, phi = 0;
-        else if (std::abs(sx) > std::abs(sy)) r = sx, phi = (kTwoPi / 8) * (sy / sx);
-        else r = sy, phi = (kTwoPi / 4) - (kTwoPi / 8) * (sx / sy);
+        if (sx == 0 && sy == 0)
+          r = 0, phi = 0;
+        else if (std::abs(sx) > std::abs(sy))
+          r = sx, phi = (kTwoPi / 8) * (sy / sx);
+        else
+          r = sy, phi = (kTwoPi / 4) - (kTwoPi / 8) * (sx / sy);
         q = L.pos + L.radius * r * (std::cos(phi) * a + std::sin(phi) * bvec);
       }
       const vec3 d = q - p;

@@ -47,9 +47,9 @@ struct LightRT {
   vec3 ambient, diffuse, specular;
   float kc, kl, kq;
   bool shadows;
-  float radius;      // sphere light
-  vec3 edgeU, edgeV; // rect light
-  int samples, n;    // area lights: n × n strata
+  float radius;       // sphere light
+  vec3 edgeU, edgeV;  // rect light
+  int samples, n;     // area lights: n × n strata
 };
 
 struct Counters {

@@ -15,11 +15,21 @@ namespace proc::render {
 
 namespace {
 
-constexpr auto kShadingNames = enumNames<Shading>({{Shading::kFlat, "flat"}, {Shading::kGouraud, "gouraud"}, {Shading::kPhong, "phong"}});
-constexpr auto kHighlightNames = enumNames<Highlight>({{Highlight::kPhong, "phong"}, {Highlight::kBlinn, "blinn"}});
-constexpr auto kLightTypeNames = enumNames<LightType>({{LightType::kDirectional, "directional"}, {LightType::kPoint, "point"}, {LightType::kSpot, "spot"}, {LightType::kSphere, "sphere"}, {LightType::kRect, "rect"}});
-constexpr auto kMappingNames = enumNames<Mapping>({{Mapping::kUv, "uv"}, {Mapping::kPlanar, "planar"}, {Mapping::kSpherical, "spherical"}, {Mapping::kCylindrical, "cylindrical"}});
-constexpr auto kBuildQualityNames = enumNames<BuildQuality>({{BuildQuality::kLow, "low"}, {BuildQuality::kMedium, "medium"}, {BuildQuality::kHigh, "high"}});
+constexpr auto kShadingNames = enumNames<Shading>(
+    {{Shading::kFlat, "flat"}, {Shading::kGouraud, "gouraud"}, {Shading::kPhong, "phong"}});
+constexpr auto kHighlightNames =
+    enumNames<Highlight>({{Highlight::kPhong, "phong"}, {Highlight::kBlinn, "blinn"}});
+constexpr auto kLightTypeNames = enumNames<LightType>({{LightType::kDirectional, "directional"},
+                                                       {LightType::kPoint, "point"},
+                                                       {LightType::kSpot, "spot"},
+                                                       {LightType::kSphere, "sphere"},
+                                                       {LightType::kRect, "rect"}});
+constexpr auto kMappingNames = enumNames<Mapping>({{Mapping::kUv, "uv"},
+                                                   {Mapping::kPlanar, "planar"},
+                                                   {Mapping::kSpherical, "spherical"},
+                                                   {Mapping::kCylindrical, "cylindrical"}});
+constexpr auto kBuildQualityNames = enumNames<BuildQuality>(
+    {{BuildQuality::kLow, "low"}, {BuildQuality::kMedium, "medium"}, {BuildQuality::kHigh, "high"}});
 
 }  // namespace
 
@@ -31,7 +41,9 @@ std::optional<LightType> parseLightType(std::string_view name) { return kLightTy
 std::string_view lightTypeName(LightType value) { return kLightTypeNames.name(value); }
 std::optional<Mapping> parseMapping(std::string_view name) { return kMappingNames.parse(name); }
 std::string_view mappingName(Mapping value) { return kMappingNames.name(value); }
-std::optional<BuildQuality> parseBuildQuality(std::string_view name) { return kBuildQualityNames.parse(name); }
+std::optional<BuildQuality> parseBuildQuality(std::string_view name) {
+  return kBuildQualityNames.parse(name);
+}
 std::string_view buildQualityName(BuildQuality value) { return kBuildQualityNames.name(value); }
 
 namespace {
@@ -60,7 +72,8 @@ void validate(const Settings& s) {
   checkColor(e.horizon, "sky horizon");
   checkColor(e.ground, "sky ground");
   checkColor(e.sunColor, "sun colour");
-  if (!(e.intensity >= 0 && std::isfinite(e.intensity))) throwInput("environment intensity must be finite and >= 0");
+  if (!(e.intensity >= 0 && std::isfinite(e.intensity)))
+    throwInput("environment intensity must be finite and >= 0");
   if (e.type == Environment::Type::kImage && !e.image) throwInput("an image environment needs an image");
   if (e.type == Environment::Type::kSky && (!finite3(e.sunDirection) || glm::length(e.sunDirection) <= 0))
     throwInput("sky sun_direction must be a finite non-zero vector");
@@ -76,8 +89,8 @@ void validate(const Light& l) {
   }
   if (l.type != LightType::kDirectional) {
     if (!finite3(l.position)) throwInput("light position must be finite");
-    if (!(l.constant >= 0 && l.linear >= 0 && l.quadratic >= 0) || !std::isfinite(l.constant + l.linear + l.quadratic) ||
-        l.constant + l.linear + l.quadratic <= 0)
+    if (!(l.constant >= 0 && l.linear >= 0 && l.quadratic >= 0) ||
+        !std::isfinite(l.constant + l.linear + l.quadratic) || l.constant + l.linear + l.quadratic <= 0)
       throwInput("light attenuation (", l.constant, ", ", l.linear, ", ", l.quadratic,
                  ") must be finite, non-negative and not all zero");
   }
@@ -94,7 +107,8 @@ void validate(const Light& l) {
   if (l.type == LightType::kSpot) {
     if (!((l.cutoff >= 0 && l.cutoff <= 90) || l.cutoff == 180))
       throwInput("spot cutoff ", l.cutoff, " must be in 0 … 90 degrees or 180");
-    if (!(l.exponent >= 0 && l.exponent <= 128)) throwInput("spot exponent ", l.exponent, " must be in 0 … 128");
+    if (!(l.exponent >= 0 && l.exponent <= 128))
+      throwInput("spot exponent ", l.exponent, " must be in 0 … 128");
   }
 }
 
@@ -113,12 +127,14 @@ void validate(const Material& m) {
 }
 
 void validate(const Camera& c) {
-  if (!finite3(c.position) || !finite3(c.lookAt) || !finite3(c.up)) throwInput("camera vectors must be finite");
+  if (!finite3(c.position) || !finite3(c.lookAt) || !finite3(c.up))
+    throwInput("camera vectors must be finite");
   const dvec3 w = c.position - c.lookAt;
   if (glm::length(w) <= 0) throwInput("camera position and look_at coincide");
   if (glm::length(glm::cross(glm::normalize(w), c.up)) < 1e-9)
     throwInput("camera up is parallel to the view direction (or zero)");
-  if (!c.orthographic && !(c.fov > 0 && c.fov < 180)) throwInput("camera fov ", c.fov, " must be in (0, 180) degrees");
+  if (!c.orthographic && !(c.fov > 0 && c.fov < 180))
+    throwInput("camera fov ", c.fov, " must be in (0, 180) degrees");
   if (c.orthographic && !(c.height > 0 && std::isfinite(c.height)))
     throwInput("orthographic camera height ", c.height, " must be positive");
 }
@@ -138,7 +154,8 @@ Camera frameBounds(const Bounds& b, double aspect, double fov) {
   dvec3 half = b.empty ? dvec3(1) : 0.5 * (b.hi - b.lo);
   if (!(glm::length(half) > 0)) half = dvec3(1);
   const double az = glm::radians(35.0), el = glm::radians(25.0);
-  const dvec3 w(std::sin(az) * std::cos(el), std::sin(el), std::cos(az) * std::cos(el));  // towards the camera
+  const dvec3 w(std::sin(az) * std::cos(el), std::sin(el),
+                std::cos(az) * std::cos(el));  // towards the camera
   const dvec3 u = glm::normalize(glm::cross(c.up, w)), v = glm::cross(w, u);
   const double tanH = std::tan(glm::radians(fov) / 2), tanW = tanH * aspect;
   // The nearest distance at which every corner of the box projects inside

@@ -34,7 +34,9 @@ dvec2 gridUv(const Geom& g, std::uint32_t id) {
 
 bool hasVertexUv(const Geom& g) { return g.kind == Kind::kGrid || (g.kind == Kind::kMesh && !g.uv.empty()); }
 
-dvec2 vertexUv(const Geom& g, std::uint32_t id) { return g.kind == Kind::kGrid ? gridUv(g, id) : dvec2(g.uv[id]); }
+dvec2 vertexUv(const Geom& g, std::uint32_t id) {
+  return g.kind == Kind::kGrid ? gridUv(g, id) : dvec2(g.uv[id]);
+}
 
 // The material's coordinates at point q (re-centred world) of surface s.
 dvec2 mapUv(const Surface& s, const vec3& q) {
@@ -42,28 +44,37 @@ dvec2 mapUv(const Surface& s, const vec3& q) {
   const Geom& g = *s.geom;
   dvec2 uv;
   Mapping mapping = m.mapping;
-  if (mapping == Mapping::kUv && !(s.hasTri && hasVertexUv(g))) mapping = g.kind == Kind::kSpheres ? Mapping::kSpherical : Mapping::kPlanar;
+  if (mapping == Mapping::kUv && !(s.hasTri && hasVertexUv(g)))
+    mapping = g.kind == Kind::kSpheres ? Mapping::kSpherical : Mapping::kPlanar;
   if (mapping == Mapping::kUv) {
     // Barycentrics of q in the triangle's plane (extrapolated outside it).
     const vec3 e1 = s.tri.v[1] - s.tri.v[0], e2 = s.tri.v[2] - s.tri.v[0], w = q - s.tri.v[0];
     const double d00 = glm::dot(e1, e1), d01 = glm::dot(e1, e2), d11 = glm::dot(e2, e2);
     const double d20 = glm::dot(w, e1), d21 = glm::dot(w, e2);
     const double den = d00 * d11 - d01 * d01;
-    const double b1 = den != 0 ? (d11 * d20 - d01 * d21) / den : 0, b2 = den != 0 ? (d00 * d21 - d01 * d20) / den : 0;
-    uv = (1 - b1 - b2) * vertexUv(g, s.tri.id[0]) + b1 * vertexUv(g, s.tri.id[1]) + b2 * vertexUv(g, s.tri.id[2]);
+    const double b1 = den != 0 ? (d11 * d20 - d01 * d21) / den : 0,
+                 b2 = den != 0 ? (d00 * d21 - d01 * d20) / den : 0;
+    uv = (1 - b1 - b2) * vertexUv(g, s.tri.id[0]) + b1 * vertexUv(g, s.tri.id[1]) +
+         b2 * vertexUv(g, s.tri.id[2]);
   } else {
     const dvec3 o = dvec3(g.toObject * glm::dvec4(dvec3(q), 1.0));
-    const dvec3 c = g.kind == Kind::kSpheres ? dvec3(g.toObject * glm::dvec4(dvec3(vec3(s.sphere)), 1.0)) : dvec3(0.0);
+    const dvec3 c =
+        g.kind == Kind::kSpheres ? dvec3(g.toObject * glm::dvec4(dvec3(vec3(s.sphere)), 1.0)) : dvec3(0.0);
     const dvec3 r = o - c;
     switch (mapping) {
-      case Mapping::kPlanar: uv = {o.x, -o.z}; break;
+      case Mapping::kPlanar:
+        uv = {o.x, -o.z};
+        break;
       case Mapping::kSpherical: {
         const double len = glm::length(r);
         uv = equirect(len > 0 ? r / len : dvec3(0, 1, 0));
         break;
       }
-      case Mapping::kCylindrical: uv = {0.5 + std::atan2(r.x, -r.z) / (2 * 3.14159265358979323846), r.y}; break;
-      case Mapping::kUv: break;
+      case Mapping::kCylindrical:
+        uv = {0.5 + std::atan2(r.x, -r.z) / (2 * 3.14159265358979323846), r.y};
+        break;
+      case Mapping::kUv:
+        break;
     }
   }
   return uv * dvec2(m.uvScale);
@@ -147,7 +158,8 @@ void applyTextures(const Ctx& ctx, Surface& s, const Differential* diff) {
     // No triangle to take P_u, P_v from: estimate them from the mapping at
     // two nearby points on the tangent plane (a Jacobian inverted).
     const vec3 n = s.ns;
-    const vec3 t1 = glm::normalize(std::abs(n.x) < 0.9f ? glm::cross(n, vec3(1, 0, 0)) : glm::cross(n, vec3(0, 1, 0)));
+    const vec3 t1 =
+        glm::normalize(std::abs(n.x) < 0.9f ? glm::cross(n, vec3(1, 0, 0)) : glm::cross(n, vec3(0, 1, 0)));
     const vec3 t2 = glm::cross(n, t1);
     const float e = 1e-3f * s.sphere.w;
     const dvec2 j1 = dvec2(uvDelta(mapUv(s, s.p + e * t1), tc.uv, periodic));
@@ -174,7 +186,8 @@ Surface surfaceAt(const Ctx& ctx, unsigned geomID, unsigned primID, float u, flo
   Surface s;
   s.geom = &g;
   s.mat = &materialOf(g, primID);
-  s.mode = ctx.settings->forceShading ? ctx.settings->shading : s.mat->shading.value_or(ctx.settings->shading);
+  s.mode =
+      ctx.settings->forceShading ? ctx.settings->shading : s.mat->shading.value_or(ctx.settings->shading);
   std::uint32_t* vi = s.tri.id;
   bool tri = false;
   if (g.kind == Kind::kMesh) {

@@ -13,14 +13,19 @@
 namespace proc::render {
 
 namespace {
-constexpr auto kFilterNames = enumNames<Filter>({{Filter::kNearest, "nearest"}, {Filter::kBilinear, "bilinear"}, {Filter::kBicubic, "bicubic"}, {Filter::kTrilinear, "trilinear"}, {Filter::kAnisotropic, "anisotropic"}});
+constexpr auto kFilterNames = enumNames<Filter>({{Filter::kNearest, "nearest"},
+                                                 {Filter::kBilinear, "bilinear"},
+                                                 {Filter::kBicubic, "bicubic"},
+                                                 {Filter::kTrilinear, "trilinear"},
+                                                 {Filter::kAnisotropic, "anisotropic"}});
 }  // namespace
 
 std::optional<Filter> parseFilter(std::string_view name) { return kFilterNames.parse(name); }
 
 std::string_view filterName(Filter value) { return kFilterNames.name(value); }
 
-ImageTexture::ImageTexture(std::int64_t width, std::int64_t height, int channels, std::vector<float> texels, Wrap wrap)
+ImageTexture::ImageTexture(std::int64_t width, std::int64_t height, int channels, std::vector<float> texels,
+                           Wrap wrap)
     : width_(width), height_(height), channels_(channels), wrap_(wrap) {
   if (width < 1 || height < 1) throwInput("texture size ", width, "x", height, " must be at least 1x1");
   if (channels != 1 && channels != 3) throwInput("textures have 1 or 3 channels, not ", channels);
@@ -48,8 +53,9 @@ void ImageTexture::buildMips() const {
           const std::int64_t y0 = std::min(2 * y, a.h - 1), y1 = std::min(2 * y + 1, a.h - 1);
           for (int k = 0; k < c; ++k)
             b.data[std::size_t((y * b.w + x) * c + k)] =
-                0.25f * (a.data[std::size_t((y0 * a.w + x0) * c + k)] + a.data[std::size_t((y0 * a.w + x1) * c + k)] +
-                         a.data[std::size_t((y1 * a.w + x0) * c + k)] + a.data[std::size_t((y1 * a.w + x1) * c + k)]);
+                0.25f *
+                (a.data[std::size_t((y0 * a.w + x0) * c + k)] + a.data[std::size_t((y0 * a.w + x1) * c + k)] +
+                 a.data[std::size_t((y1 * a.w + x0) * c + k)] + a.data[std::size_t((y1 * a.w + x1) * c + k)]);
         }
       levels_.push_back(std::move(b));
     }
@@ -70,7 +76,9 @@ vec3 ImageTexture::texel(const Level& l, std::int64_t x, std::int64_t y) const {
 
 namespace {
 // Texel-space position of uv on a level: texel centres at integers.
-dvec2 texelPos(dvec2 uv, std::int64_t w, std::int64_t h) { return {uv.x * double(w) - 0.5, (1.0 - uv.y) * double(h) - 0.5}; }
+dvec2 texelPos(dvec2 uv, std::int64_t w, std::int64_t h) {
+  return {uv.x * double(w) - 0.5, (1.0 - uv.y) * double(h) - 0.5};
+}
 // Texel coordinates that large are all the same to a float texture; keep
 // them finite and exact in int64 (repeat wraps them, clamp clamps them).
 double tame(double v) { return std::clamp(v, -4.0e15, 4.0e15); }
@@ -141,10 +149,13 @@ vec3 ImageTexture::eval(const TexCoord& t, Filter filter) const {
   switch (filter) {
     case Filter::kNearest: {
       const dvec2 p = texelPos(t.uv, base.w, base.h);
-      return texel(base, std::int64_t(std::floor(tame(p.x + 0.5))), std::int64_t(std::floor(tame(p.y + 0.5))));
+      return texel(base, std::int64_t(std::floor(tame(p.x + 0.5))),
+                   std::int64_t(std::floor(tame(p.y + 0.5))));
     }
-    case Filter::kBilinear: return bilinear(base, t.uv);
-    case Filter::kBicubic: return bicubic(base, t.uv);
+    case Filter::kBilinear:
+      return bilinear(base, t.uv);
+    case Filter::kBicubic:
+      return bicubic(base, t.uv);
     case Filter::kTrilinear: {
       const float lod = lodOf(t.dx, t.dy, width_, height_);
       if (lod > 0) buildMips();

@@ -31,8 +31,8 @@ SceneDesc sceneForFile(const std::string& path) {
     o.as = "grid";
     if (const auto cell = io::readHeightMap(path).cellSize) o.cell = *cell;
   } else {
-    throwInput(path, ": cannot preview this file: expected a mesh (", io::meshExtensions(), "), a height map (",
-               io::imageExtensions(), ") or a grammar (.lsys)");
+    throwInput(path, ": cannot preview this file: expected a mesh (", io::meshExtensions(),
+               "), a height map (", io::imageExtensions(), ") or a grammar (.lsys)");
   }
   std::error_code ec;
   if (!std::filesystem::is_regular_file(path, ec)) throwInput(path, ": file not found");

@@ -17,9 +17,12 @@ std::string arr(const vec3& v) { return arr(dvec3(v)); }
 std::string str(std::string_view s) {
   std::string out = "\"";
   for (char c : s) {
-    if (c == '"' || c == '\\') out += '\\', out += c;
-    else if (static_cast<unsigned char>(c) < 0x20) out += cat("\\u00", "0123456789abcdef"[(c >> 4) & 15], "0123456789abcdef"[c & 15]);
-    else out += c;
+    if (c == '"' || c == '\\')
+      out += '\\', out += c;
+    else if (static_cast<unsigned char>(c) < 0x20)
+      out += cat("\\u00", "0123456789abcdef"[(c >> 4) & 15], "0123456789abcdef"[c & 15]);
+    else
+      out += c;
   }
   return out + "\"";
 }
@@ -30,7 +33,8 @@ std::string key(std::string_view k) {
   return bare ? std::string(k) : str(k);
 }
 std::string seedValue(std::uint64_t seed) {
-  return seed > std::uint64_t(std::numeric_limits<std::int64_t>::max()) ? str(std::to_string(seed)) : std::to_string(seed);
+  return seed > std::uint64_t(std::numeric_limits<std::int64_t>::max()) ? str(std::to_string(seed))
+                                                                        : std::to_string(seed);
 }
 const char* b(bool v) { return v ? "true" : "false"; }
 
@@ -43,23 +47,26 @@ std::string saveScene(const SceneDesc& s, const render::Bounds* bounds) {
   for (std::size_t i = 0; i < s.rendered.size(); ++i) o << (i ? ", " : "") << str(s.rendered[i]);
   o << "]\n\n[render]\n";
   const render::Settings& st = s.settings;
-  o << "size = [" << st.width << ", " << st.height << "]\nspp = " << st.spp << "\nshading = "
-    << str(render::shadingName(st.shading)) << "\nforce_shading = " << b(st.forceShading)
+  o << "size = [" << st.width << ", " << st.height << "]\nspp = " << st.spp
+    << "\nshading = " << str(render::shadingName(st.shading)) << "\nforce_shading = " << b(st.forceShading)
     << "\nhighlight = " << str(render::highlightName(st.highlight)) << "\nshadows = " << b(st.shadows)
     << "\nquality = " << str(render::buildQualityName(s.quality)) << "\nambient = " << arr(st.globalAmbient)
     << "\nbackground = " << arr(st.background) << "\nterminator_fix = " << b(st.terminatorFix)
-    << "\npackets = " << b(st.packets) << "\nmax_depth = " << st.maxDepth << "\nmin_weight = " << num(st.minWeight)
-    << "\ntextures = " << b(st.textures) << "\n";
+    << "\npackets = " << b(st.packets) << "\nmax_depth = " << st.maxDepth
+    << "\nmin_weight = " << num(st.minWeight) << "\ntextures = " << b(st.textures) << "\n";
   {
     const render::Environment& e = st.environment;
     using T = render::Environment::Type;
-    o << "\n[environment]\ntype = " << str(e.type == T::kBackground ? "background" : e.type == T::kSky ? "sky" : "image")
+    o << "\n[environment]\ntype = "
+      << str(e.type == T::kBackground ? "background"
+             : e.type == T::kSky      ? "sky"
+                                      : "image")
       << "\n";
     if (e.type == T::kImage) o << "file = " << str(s.environmentImage.spec) << "\n";
     o << "zenith = " << arr(e.zenith) << "\nhorizon = " << arr(e.horizon) << "\nground = " << arr(e.ground)
       << "\nsun_direction = " << arr(e.sunDirection) << "\nsun_color = " << arr(e.sunColor)
-      << "\nsun_angle = " << num(e.sunAngle) << "\nintensity = " << num(e.intensity) << "\nrotate = " << num(e.rotate)
-      << "\n";
+      << "\nsun_angle = " << num(e.sunAngle) << "\nintensity = " << num(e.intensity)
+      << "\nrotate = " << num(e.rotate) << "\n";
   }
   o << "\n[camera]\n";
   render::Camera c = s.camera;
@@ -76,43 +83,51 @@ std::string saveScene(const SceneDesc& s, const render::Bounds* bounds) {
     if (l.type == render::LightType::kDirectional || l.type == render::LightType::kSpot)
       o << "direction = " << arr(l.direction) << "\n";
     if (l.type != render::LightType::kDirectional)
-      o << "position = " << arr(l.position) << "\nattenuation = [" << num(l.constant) << ", " << num(l.linear) << ", "
-        << num(l.quadratic) << "]\n";
-    if (l.type == render::LightType::kSpot) o << "cutoff = " << num(l.cutoff) << "\nexponent = " << num(l.exponent) << "\n";
+      o << "position = " << arr(l.position) << "\nattenuation = [" << num(l.constant) << ", " << num(l.linear)
+        << ", " << num(l.quadratic) << "]\n";
+    if (l.type == render::LightType::kSpot)
+      o << "cutoff = " << num(l.cutoff) << "\nexponent = " << num(l.exponent) << "\n";
     if (l.type == render::LightType::kSphere) o << "radius = " << num(l.radius) << "\n";
-    if (l.type == render::LightType::kRect) o << "edge_u = " << arr(l.edgeU) << "\nedge_v = " << arr(l.edgeV) << "\n";
-    if (l.type == render::LightType::kSphere || l.type == render::LightType::kRect) o << "samples = " << l.samples << "\n";
-    o << "ambient = " << arr(l.ambient) << "\ndiffuse = " << arr(l.diffuse) << "\nspecular = " << arr(l.specular)
-      << "\nshadows = " << b(l.shadows) << "\n";
+    if (l.type == render::LightType::kRect)
+      o << "edge_u = " << arr(l.edgeU) << "\nedge_v = " << arr(l.edgeV) << "\n";
+    if (l.type == render::LightType::kSphere || l.type == render::LightType::kRect)
+      o << "samples = " << l.samples << "\n";
+    o << "ambient = " << arr(l.ambient) << "\ndiffuse = " << arr(l.diffuse)
+      << "\nspecular = " << arr(l.specular) << "\nshadows = " << b(l.shadows) << "\n";
   }
   for (const MaterialDesc& md : s.materials) {
     const render::Material& m = md.material;
-    o << "\n[material." << key(md.name) << "]\nambient = " << arr(m.ambient) << "\ndiffuse = " << arr(m.diffuse)
-      << "\nspecular = " << arr(m.specular) << "\nemission = " << arr(m.emission) << "\nshininess = "
-      << num(m.shininess) << "\ntwo_sided = " << b(m.twoSided) << "\nshading = "
-      << str(m.shading ? render::shadingName(*m.shading) : "default") << "\nvertex_colors = " << b(m.vertexColors)
-      << "\nreflective = " << arr(m.reflective) << "\ntransmissive = " << arr(m.transmissive) << "\nior = " << num(m.ior)
-      << "\n";
+    o << "\n[material." << key(md.name) << "]\nambient = " << arr(m.ambient)
+      << "\ndiffuse = " << arr(m.diffuse) << "\nspecular = " << arr(m.specular)
+      << "\nemission = " << arr(m.emission) << "\nshininess = " << num(m.shininess)
+      << "\ntwo_sided = " << b(m.twoSided)
+      << "\nshading = " << str(m.shading ? render::shadingName(*m.shading) : "default")
+      << "\nvertex_colors = " << b(m.vertexColors) << "\nreflective = " << arr(m.reflective)
+      << "\ntransmissive = " << arr(m.transmissive) << "\nior = " << num(m.ior) << "\n";
     if (!md.texture.empty()) o << "texture = " << str(md.texture.spec) << "\n";
     if (!md.bump.empty()) o << "bump = " << str(md.bump.spec) << "\n";
-    o << "texture_filter = " << str(render::filterName(m.filter)) << "\ntexture_scale = [" << num(m.uvScale.x) << ", "
-      << num(m.uvScale.y) << "]\ntexture_seed = " << seedValue(md.textureSeed) << "\nmapping = "
-      << str(render::mappingName(m.mapping)) << "\nbump_scale = " << num(m.bumpScale) << "\n";
+    o << "texture_filter = " << str(render::filterName(m.filter)) << "\ntexture_scale = [" << num(m.uvScale.x)
+      << ", " << num(m.uvScale.y) << "]\ntexture_seed = " << seedValue(md.textureSeed)
+      << "\nmapping = " << str(render::mappingName(m.mapping)) << "\nbump_scale = " << num(m.bumpScale)
+      << "\n";
   }
   for (const ObjectDesc& ob : s.objects) {
     o << "\n[object." << key(ob.name) << "]\ntype = " << str(objectTypeName(ob.type)) << "\n";
     if (!ob.material.empty()) o << "material = " << str(ob.material) << "\n";
-    o << "translate = " << arr(ob.translate) << "\nrotate = " << arr(ob.rotate) << "\nscale = " << arr(ob.scale) << "\n";
+    o << "translate = " << arr(ob.translate) << "\nrotate = " << arr(ob.rotate)
+      << "\nscale = " << arr(ob.scale) << "\n";
     switch (ob.type) {
-      case ObjectType::kMesh: o << "file = " << str(ob.file) << "\n"; break;
+      case ObjectType::kMesh:
+        o << "file = " << str(ob.file) << "\n";
+        break;
       case ObjectType::kHeightmap:
-        o << "file = " << str(ob.file) << "\nheight_scale = " << num(ob.heightScale) << "\ncell = " << num(ob.cell)
-          << "\nas = " << str(ob.as) << "\n";
+        o << "file = " << str(ob.file) << "\nheight_scale = " << num(ob.heightScale)
+          << "\ncell = " << num(ob.cell) << "\nas = " << str(ob.as) << "\n";
         break;
       case ObjectType::kTerrain:
         o << "size = " << ob.size << "\nmethod = " << str(ob.method) << "\nhurst = " << num(ob.hurst)
-          << "\namplitude = " << num(ob.amplitude) << "\ncell = " << num(ob.cell) << "\nseed = " << seedValue(ob.seed)
-          << "\nas = " << str(ob.as) << "\n";
+          << "\namplitude = " << num(ob.amplitude) << "\ncell = " << num(ob.cell)
+          << "\nseed = " << seedValue(ob.seed) << "\nas = " << str(ob.as) << "\n";
         break;
       case ObjectType::kLsystem:
         o << "file = " << str(ob.file) << "\n";
@@ -120,8 +135,12 @@ std::string saveScene(const SceneDesc& s, const render::Bounds* bounds) {
         if (ob.seedSet) o << "seed = " << seedValue(ob.seed) << "\n";
         o << "sides = " << ob.sides << "\nas = " << str(ob.as) << "\n";
         break;
-      case ObjectType::kSphere: o << "center = " << arr(ob.center) << "\nradius = " << num(ob.radius) << "\n"; break;
-      case ObjectType::kPlane: o << "size = [" << num(ob.extent.x) << ", " << num(ob.extent.y) << "]\n"; break;
+      case ObjectType::kSphere:
+        o << "center = " << arr(ob.center) << "\nradius = " << num(ob.radius) << "\n";
+        break;
+      case ObjectType::kPlane:
+        o << "size = [" << num(ob.extent.x) << ", " << num(ob.extent.y) << "]\n";
+        break;
     }
   }
   return o.str();

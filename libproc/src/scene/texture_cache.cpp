@@ -8,7 +8,8 @@
 
 namespace proc::scene::detail {
 
-std::shared_ptr<const render::Texture> TextureCache::get(const TextureDesc& d, std::uint64_t seed, bool height) {
+std::shared_ptr<const render::Texture> TextureCache::get(const TextureDesc& d, std::uint64_t seed,
+                                                         bool height) {
   if (d.empty()) return nullptr;
   const std::string key = cat(d.spec, "|", seed, "|", height);
   auto it = cache_.find(key);
@@ -23,7 +24,8 @@ std::shared_ptr<const render::Texture> TextureCache::get(const TextureDesc& d, s
   return t;
 }
 
-std::shared_ptr<const render::Texture> TextureCache::make(const TextureDesc& d, std::uint64_t seed, bool height) {
+std::shared_ptr<const render::Texture> TextureCache::make(const TextureDesc& d, std::uint64_t seed,
+                                                          bool height) {
   if (d.spec == "checker") return render::checkerTexture(512, 8, 0.15f, 0.85f);
   if (auto preset = noise::parsePreset(d.spec)) {
     auto tex = std::make_shared<noise::Texture>(*preset, noise::presetFractal(*preset, seed));

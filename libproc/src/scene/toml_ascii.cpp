@@ -37,7 +37,9 @@ AsciiText toAscii(std::string_view t, const std::string& path) {
         cp = (cp << 6) | (d & 63u);
       }
       ok = ok && cp <= 0x10FFFF && !(cp >= 0xD800 && cp <= 0xDFFF) &&
-           cp >= (len == 2 ? 0x80u : len == 3 ? 0x800u : 0x10000u);
+           cp >= (len == 2   ? 0x80u
+                  : len == 3 ? 0x800u
+                             : 0x10000u);
       if (!ok) throwInput(path, ":", line, ":", col, ": invalid UTF-8");
       if (state == kBasic || state == kMultiBasic) {
         char buf[16];
@@ -49,7 +51,8 @@ AsciiText toAscii(std::string_view t, const std::string& path) {
         throwInput(path, ":", line, ":", col,
                    ": unexpected non-ASCII character (allowed only in strings and comments; quote the key)");
       } else {
-        throwInput(path, ":", line, ":", col, ": non-ASCII characters are not supported in 'literal' strings: use a \"basic\" string");
+        throwInput(path, ":", line, ":", col,
+                   ": non-ASCII characters are not supported in 'literal' strings: use a \"basic\" string");
       }
       changed = true;
       i += std::size_t(len), ++col;
@@ -58,20 +61,29 @@ AsciiText toAscii(std::string_view t, const std::string& path) {
     std::size_t take = 1;
     switch (state) {
       case kCode:
-        if (c == '#') state = kComment;
-        else if (starts("\"\"\"")) state = kMultiBasic, take = 3;
-        else if (starts("'''")) state = kMultiLiteral, take = 3;
-        else if (c == '"') state = kBasic;
-        else if (c == '\'') state = kLiteral;
+        if (c == '#')
+          state = kComment;
+        else if (starts("\"\"\""))
+          state = kMultiBasic, take = 3;
+        else if (starts("'''"))
+          state = kMultiLiteral, take = 3;
+        else if (c == '"')
+          state = kBasic;
+        else if (c == '\'')
+          state = kLiteral;
         break;
-      case kComment: break;
+      case kComment:
+        break;
       case kBasic:
       case kMultiBasic:
         if (c == '\\' && i + 1 < t.size() && static_cast<unsigned char>(t[i + 1]) >= 0x80)
           throwInput(path, ":", line, ":", col, ": invalid escape sequence in a string");
-        if (c == '\\' && i + 1 < t.size() && t[i + 1] != '\n') take = 2;
-        else if (state == kBasic && c == '"') state = kCode;
-        else if (state == kMultiBasic && starts("\"\"\"")) state = kCode, take = 3;
+        if (c == '\\' && i + 1 < t.size() && t[i + 1] != '\n')
+          take = 2;
+        else if (state == kBasic && c == '"')
+          state = kCode;
+        else if (state == kMultiBasic && starts("\"\"\""))
+          state = kCode, take = 3;
         break;
       case kLiteral:
         if (c == '\'') state = kCode;
@@ -80,7 +92,8 @@ AsciiText toAscii(std::string_view t, const std::string& path) {
         if (starts("'''")) state = kCode, take = 3;
         break;
     }
-    for (std::size_t k = 0; k < take && i < t.size() && t[i] != '\n'; ++k, ++i, ++col) emit(t.substr(i, 1), col);
+    for (std::size_t k = 0; k < take && i < t.size() && t[i] != '\n'; ++k, ++i, ++col)
+      emit(t.substr(i, 1), col);
   }
   if (changed) out.columns[line] = map;
   return out;

@@ -34,8 +34,8 @@ double fitSlope(const std::vector<double>& x, const std::vector<double>& y) {
 
 double hurstFromStructureFunction(const Grid<float>& h, std::int64_t minLag, std::int64_t maxLag) {
   if (minLag < 1 || maxLag <= minLag || maxLag >= std::min(h.width(), h.height()))
-    throwInput("structure function lags ", minLag, "…", maxLag, " do not fit a ", h.width(), "x",
-               h.height(), " grid");
+    throwInput("structure function lags ", minLag, "…", maxLag, " do not fit a ", h.width(), "x", h.height(),
+               " grid");
   // Lags spaced evenly in log d (four per octave), so every scale weighs the same.
   std::vector<std::int64_t> lags;
   for (double d = double(minLag); d <= double(maxLag) + 0.5; d *= std::pow(2.0, 0.25)) {

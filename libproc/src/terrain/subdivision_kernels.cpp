@@ -50,12 +50,11 @@ void MidpointRow(const float* p, const float* q, const float* r, int rOffset, st
     const auto mean = hn::Mul(quarter, hn::Add(a, b));
     hn::StoreU(hn::Add(mean, Displacement(df, noise, t)), df, out + t);
   }
-  for (; t < n; ++t)
-    out[t] = 0.25f * ((p[t] + p[t + 1]) + (q[t] + r[t + rOffset])) + displacement(noise, t);
+  for (; t < n; ++t) out[t] = 0.25f * ((p[t] + p[t + 1]) + (q[t] + r[t + rOffset])) + displacement(noise, t);
 }
 
-void WeightedRow(const float* p0, const float* p1, float wy0, float wy1, float wa, float wb,
-                 std::int64_t n, const RowNoise& noise, float* out) {
+void WeightedRow(const float* p0, const float* p1, float wy0, float wy1, float wa, float wb, std::int64_t n,
+                 const RowNoise& noise, float* out) {
   const hn::ScalableTag<float> df;
   const std::int64_t lanes = std::int64_t(hn::Lanes(df));
   const auto vy0 = hn::Set(df, wy0), vy1 = hn::Set(df, wy1), va = hn::Set(df, wa), vb = hn::Set(df, wb);
@@ -67,8 +66,8 @@ void WeightedRow(const float* p0, const float* p1, float wy0, float wy1, float w
     hn::StoreU(hn::Add(mean, Displacement(df, noise, t)), df, out + t);
   }
   for (; t < n; ++t)
-    out[t] = (wy0 * (wa * p0[t] + wb * p0[t + 1]) + wy1 * (wa * p1[t] + wb * p1[t + 1])) +
-             displacement(noise, t);
+    out[t] =
+        (wy0 * (wa * p0[t] + wb * p0[t + 1]) + wy1 * (wa * p1[t] + wb * p1[t + 1])) + displacement(noise, t);
 }
 
 void InterleaveRow(const float* even, const float* odd, std::int64_t pairs, float* out) {
@@ -107,12 +106,12 @@ void midpointRow(const float* p, const float* q, const float* r, int rOffset, st
     out[t] = 0.25f * ((p[t] + p[t + 1]) + (q[t] + r[t + rOffset])) + displacement(noise, t);
 }
 
-void weightedRow(const float* p0, const float* p1, float wy0, float wy1, float wa, float wb,
-                 std::int64_t n, const RowNoise& noise, float* out) {
+void weightedRow(const float* p0, const float* p1, float wy0, float wy1, float wa, float wb, std::int64_t n,
+                 const RowNoise& noise, float* out) {
   if (useSimd()) return HWY_DYNAMIC_DISPATCH(WeightedRow)(p0, p1, wy0, wy1, wa, wb, n, noise, out);
   for (std::int64_t t = 0; t < n; ++t)
-    out[t] = (wy0 * (wa * p0[t] + wb * p0[t + 1]) + wy1 * (wa * p1[t] + wb * p1[t + 1])) +
-             displacement(noise, t);
+    out[t] =
+        (wy0 * (wa * p0[t] + wb * p0[t + 1]) + wy1 * (wa * p1[t] + wb * p1[t + 1])) + displacement(noise, t);
 }
 
 void interleaveRow(const float* even, const float* odd, std::int64_t pairs, float* out) {

@@ -12,10 +12,10 @@
 namespace proc::terrain::detail {
 
 struct RowNoise {
-  rng::RowStream stream;   ///< keys of this row segment
-  std::uint32_t mask;      ///< index mask (periodic worlds), all ones otherwise
-  std::uint32_t x0;        ///< low 32 bits of the first lattice index
-  float sigma;             ///< displacement scale × rng::kSaupeScale
+  rng::RowStream stream;  ///< keys of this row segment
+  std::uint32_t mask;     ///< index mask (periodic worlds), all ones otherwise
+  std::uint32_t x0;       ///< low 32 bits of the first lattice index
+  float sigma;            ///< displacement scale × rng::kSaupeScale
 };
 
 /// disp(t) = sigma · saupeSum(hash(x0 + 2t & mask)).
@@ -29,8 +29,8 @@ void midpointRow(const float* p, const float* q, const float* r, int rOffset, st
                  const RowNoise& noise, float* out);
 
 /// out[t] = wy0 · (wa·p0[t] + wb·p0[t+1]) + wy1 · (wa·p1[t] + wb·p1[t+1]) + disp(t).
-void weightedRow(const float* p0, const float* p1, float wy0, float wy1, float wa, float wb,
-                 std::int64_t n, const RowNoise& noise, float* out);
+void weightedRow(const float* p0, const float* p1, float wy0, float wy1, float wa, float wb, std::int64_t n,
+                 const RowNoise& noise, float* out);
 
 /// out[2t] = even[t], out[2t + 1] = odd[t], t < pairs.
 void interleaveRow(const float* even, const float* odd, std::int64_t pairs, float* out);

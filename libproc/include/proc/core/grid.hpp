@@ -104,8 +104,7 @@ class Grid {
   }
   /// Element at (x, y) with coordinates clamped to the grid.
   const T& clamped(std::int64_t x, std::int64_t y) const {
-    return (*this)(std::clamp<std::int64_t>(x, 0, width_ - 1),
-                   std::clamp<std::int64_t>(y, 0, height_ - 1));
+    return (*this)(std::clamp<std::int64_t>(x, 0, width_ - 1), std::clamp<std::int64_t>(y, 0, height_ - 1));
   }
 
   GridView<T> view() { return GridView<T>(data(), width_, height_, width_); }
@@ -115,8 +114,7 @@ class Grid {
     PROC_CHECK(x0 >= 0 && y0 >= 0 && w >= 0 && h >= 0 && x0 + w <= width_ && y0 + h <= height_);
     return GridView<T>(data() + y0 * width_ + x0, w, h, width_);
   }
-  GridView<const T> window(std::int64_t x0, std::int64_t y0, std::int64_t w,
-                           std::int64_t h) const {
+  GridView<const T> window(std::int64_t x0, std::int64_t y0, std::int64_t w, std::int64_t h) const {
     PROC_CHECK(x0 >= 0 && y0 >= 0 && w >= 0 && h >= 0 && x0 + w <= width_ && y0 + h <= height_);
     return GridView<const T>(data() + y0 * width_ + x0, w, h, width_);
   }
@@ -132,8 +130,7 @@ class Grid {
 /// Copies a window of `source` into a new tight grid (cell spacing and origin
 /// carried over, origin moved to the window's first sample).
 template <class T>
-Grid<T> crop(const Grid<T>& source, std::int64_t x0, std::int64_t y0, std::int64_t w,
-             std::int64_t h) {
+Grid<T> crop(const Grid<T>& source, std::int64_t x0, std::int64_t y0, std::int64_t w, std::int64_t h) {
   GridView<const T> v = source.window(x0, y0, w, h);
   Grid<T> out(w, h, source.cellSpacing());
   out.setOrigin(source.origin() + dvec2(double(x0), double(y0)) * source.cellSpacing());

@@ -37,12 +37,10 @@ inline HeightGradient centralGradient(const Grid<float>& h, std::int64_t x, std:
   const Stencil sx = centralStencil(x, h.width(), wrap);
   const Stencil sy = centralStencil(y, h.height(), wrap);
   const double s = h.cellSpacing();
-  const double dx = sx.span > 0 ? (double(h(sx.plus, y)) - double(h(sx.minus, y))) * heightScale /
-                                      (sx.span * s)
-                                : 0.0;
-  const double dy = sy.span > 0 ? (double(h(x, sy.plus)) - double(h(x, sy.minus))) * heightScale /
-                                      (sy.span * s)
-                                : 0.0;
+  const double dx =
+      sx.span > 0 ? (double(h(sx.plus, y)) - double(h(sx.minus, y))) * heightScale / (sx.span * s) : 0.0;
+  const double dy =
+      sy.span > 0 ? (double(h(x, sy.plus)) - double(h(x, sy.minus))) * heightScale / (sy.span * s) : 0.0;
   return {dx, dy};
 }
 

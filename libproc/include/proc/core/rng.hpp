@@ -33,8 +33,7 @@ constexpr std::uint64_t cellHash(std::uint64_t rowKey, std::int64_t x) {
   return mix64(rowKey + static_cast<std::uint64_t>(x) * kGolden);
 }
 /// 64 random bits for (seed, x, y, level).
-constexpr std::uint64_t hash(std::uint64_t seed, std::int64_t x, std::int64_t y,
-                             std::uint64_t level) {
+constexpr std::uint64_t hash(std::uint64_t seed, std::int64_t x, std::int64_t y, std::uint64_t level) {
   return cellHash(rowKey(levelKey(seed, level), y), x);
 }
 
@@ -55,8 +54,7 @@ inline double gaussianFromHash(std::uint64_t h) {
   const std::uint64_t bits = h;
   const unsigned i = static_cast<unsigned>(bits & 0xFF);
   // 52 bits above the index → a uniform in [-1, 1).
-  const double u = static_cast<double>(static_cast<std::int64_t>(bits >> 11) - (1ll << 52)) *
-                   0x1p-52;
+  const double u = static_cast<double>(static_cast<std::int64_t>(bits >> 11) - (1ll << 52)) * 0x1p-52;
   const double x = u * detail::kZigX[i];
   if (std::fabs(x) < detail::kZigX[i + 1]) return x;
   return detail::gaussianSlow(h, bits);

@@ -42,9 +42,9 @@ class Stats {
   const std::vector<Time>& times() const { return times_; }
   const std::vector<Count>& counts() const { return counts_; }
   const std::vector<Metric>& metrics() const { return metrics_; }
-  double time(std::string_view stage) const;          ///< 0 if absent
-  std::int64_t count(std::string_view name) const;    ///< 0 if absent
-  double metric(std::string_view name) const;         ///< NaN if absent
+  double time(std::string_view stage) const;        ///< 0 if absent
+  std::int64_t count(std::string_view name) const;  ///< 0 if absent
+  double metric(std::string_view name) const;       ///< NaN if absent
   bool hasMetric(std::string_view name) const;
   double totalTime() const;
 

@@ -43,7 +43,7 @@ struct ChaosOptions {
 };
 
 struct Density {
-  Grid<float> density;     ///< log-density tone mapped to [0, 1]
+  Grid<float> density;               ///< log-density tone mapped to [0, 1]
   dvec2 lo{0.0}, hi{0.0};            ///< the bounds the image covers (the orbit's box, 2% margin)
   dvec2 orbitLo{0.0}, orbitHi{0.0};  ///< the box of every plotted point
   std::int64_t plotted = 0;
@@ -53,7 +53,8 @@ struct Density {
 /// The chaos game: one orbit, maps drawn by probability (hashed from seed
 /// and step: the same image on every machine and thread count), the first
 /// burnIn points dropped. Stats: time "chaos game", counts "points".
-Density chaosGame(const Ifs& ifs, const ChaosOptions& options, Stats* stats = nullptr, ProgressSink* progress = nullptr);
+Density chaosGame(const Ifs& ifs, const ChaosOptions& options, Stats* stats = nullptr,
+                  ProgressSink* progress = nullptr);
 
 /// Deterministic iteration: the images of {fixed point of map 0} under all
 /// words of `depth` maps (maps^depth points). Throws past 10^8 points.

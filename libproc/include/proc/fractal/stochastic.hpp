@@ -27,7 +27,18 @@ namespace proc::fractal {
 std::vector<dvec2> coastline(int level, double hurst, double sigma, std::uint64_t seed);
 
 /// Flame variations (Draves & Reckase, "The Fractal Flame Algorithm").
-enum class Variation { kLinear, kSinusoidal, kSpherical, kSwirl, kHorseshoe, kPolar, kHandkerchief, kHeart, kDisc, kSpiral };
+enum class Variation {
+  kLinear,
+  kSinusoidal,
+  kSpherical,
+  kSwirl,
+  kHorseshoe,
+  kPolar,
+  kHandkerchief,
+  kHeart,
+  kDisc,
+  kSpiral
+};
 std::optional<Variation> parseVariation(std::string_view name);
 std::string_view variationNames();
 
@@ -56,7 +67,8 @@ struct FlameImage {
 /// the orbit through `palette` (a function of 0 … 1), brightness =
 /// log(1 + n)/log(1 + max) with gamma.
 FlameImage renderFlame(const Flame& flame, std::int64_t points, std::int64_t width, std::int64_t height,
-                       std::uint64_t seed, const std::vector<vec3>& palette, double gamma = 2.2, Stats* stats = nullptr);
+                       std::uint64_t seed, const std::vector<vec3>& palette, double gamma = 2.2,
+                       Stats* stats = nullptr);
 
 /// Diffusion-limited aggregation on a square lattice: `particles` random
 /// walkers released on a circle around the cluster stick on touching it.
@@ -76,7 +88,8 @@ std::vector<float> plasma(std::int64_t width, std::int64_t height, double hurst,
 /// (4x/width, 4y/width) for pixel (x, y) — four texture units across the
 /// width — through the ramp. Linear RGB, out[(y·width + x)·3 + c]. Serial,
 /// one fBm sample per pixel.
-std::vector<float> clouds(std::int64_t width, std::int64_t height, std::uint64_t seed, const noise::Ramp& ramp);
+std::vector<float> clouds(std::int64_t width, std::int64_t height, std::uint64_t seed,
+                          const noise::Ramp& ramp);
 
 /// `size` colours of the ramp at i/(size − 1), i = 0 … size − 1 (size ≥ 2):
 /// the palette renderFlame takes.

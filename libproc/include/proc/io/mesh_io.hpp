@@ -25,12 +25,10 @@ std::optional<MeshFormat> meshFormatFromPath(const std::string& path);
 std::string_view meshExtensions();
 
 /// Size in bytes of the GLB writeMesh would produce.
-std::uint64_t glbBytes(std::uint64_t vertices, std::uint64_t triangles, bool normals, bool uvs,
-                       bool colors);
+std::uint64_t glbBytes(std::uint64_t vertices, std::uint64_t triangles, bool normals, bool uvs, bool colors);
 /// Throws Error(kInput) if that size exceeds the 4 GiB a GLB can hold (its
 /// length field is 32-bit). Call before generating the mesh.
-void checkGlbSize(std::uint64_t vertices, std::uint64_t triangles, bool normals, bool uvs,
-                  bool colors);
+void checkGlbSize(std::uint64_t vertices, std::uint64_t triangles, bool normals, bool uvs, bool colors);
 
 /// Writes atomically. Throws Error(kUsage) for an unknown extension,
 /// Error(kInput) for a GLB over 4 GiB, Error(kIo) on failure.

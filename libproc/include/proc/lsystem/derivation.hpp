@@ -69,7 +69,6 @@ Derivation derive(const Grammar& g, const DeriveOptions& options = {}, Stats* st
 /// recursively, at most interpretationDepth levels; the derived string is not
 /// changed. Warnings for rules still applying at the depth limit.
 ModuleString interpret(const Grammar& g, const ModuleString& s, std::uint64_t seed,
-                       std::vector<std::string>* warnings = nullptr,
-                       std::uint64_t maxModules = 2000000000);
+                       std::vector<std::string>* warnings = nullptr, std::uint64_t maxModules = 2000000000);
 
 }  // namespace proc::lsystem

@@ -30,9 +30,42 @@ struct RandomSource {
 class Expression {
  public:
   enum class Op : std::uint8_t {
-    kConst, kParam, kAdd, kSub, kMul, kDiv, kPow, kNeg, kNot, kLt, kLe, kGt, kGe, kEq, kNe, kAnd, kOr,
-    kSin, kCos, kTan, kAsin, kAcos, kAtan, kAtan2, kSqrt, kExp, kLog, kAbs, kFloor, kCeil, kMin, kMax,
-    kRand0, kRand2, kNrand0, kNrand2,
+    kConst,
+    kParam,
+    kAdd,
+    kSub,
+    kMul,
+    kDiv,
+    kPow,
+    kNeg,
+    kNot,
+    kLt,
+    kLe,
+    kGt,
+    kGe,
+    kEq,
+    kNe,
+    kAnd,
+    kOr,
+    kSin,
+    kCos,
+    kTan,
+    kAsin,
+    kAcos,
+    kAtan,
+    kAtan2,
+    kSqrt,
+    kExp,
+    kLog,
+    kAbs,
+    kFloor,
+    kCeil,
+    kMin,
+    kMax,
+    kRand0,
+    kRand2,
+    kNrand0,
+    kNrand2,
   };
   struct Instr {
     Op op;
@@ -54,22 +87,35 @@ class Expression {
       const double a = params[fastParam_], b = fastConst_;
       double v;
       switch (fastOp_) {
-        case Op::kAdd: v = a + b; break;
-        case Op::kSub: v = a - b; break;
-        case Op::kMul: v = a * b; break;
+        case Op::kAdd:
+          v = a + b;
+          break;
+        case Op::kSub:
+          v = a - b;
+          break;
+        case Op::kMul:
+          v = a * b;
+          break;
         case Op::kDiv:
           if (b == 0) return evaluate(params, random);  // reports the division by zero
           v = a / b;
           break;
-        case Op::kLt: return a < b;
-        case Op::kLe: return a <= b;
-        case Op::kGt: return a > b;
-        case Op::kGe: return a >= b;
-        case Op::kEq: return a == b;
-        case Op::kNe: return a != b;
-        default: return evaluate(params, random);  // division (zero check) and the rest
+        case Op::kLt:
+          return a < b;
+        case Op::kLe:
+          return a <= b;
+        case Op::kGt:
+          return a > b;
+        case Op::kGe:
+          return a >= b;
+        case Op::kEq:
+          return a == b;
+        case Op::kNe:
+          return a != b;
+        default:
+          return evaluate(params, random);  // division (zero check) and the rest
       }
-      if (v - v == 0) return v;  // finite
+      if (v - v == 0) return v;         // finite
       return evaluate(params, random);  // reports the error
     }
     return evaluate(params, random);
@@ -77,7 +123,9 @@ class Expression {
 
   bool isConstant() const { return code_.size() == 1 && code_[0].op == Op::kConst; }
   /// Parameter index if the expression is just a formal parameter, else −1.
-  int asParameter() const { return code_.size() == 1 && code_[0].op == Op::kParam ? int(code_[0].index) : -1; }
+  int asParameter() const {
+    return code_.size() == 1 && code_[0].op == Op::kParam ? int(code_[0].index) : -1;
+  }
   double constantValue() const { return constants_.at(code_.at(0).index); }
   bool usesRandom() const;
   const FileLoc& location() const { return where_; }
@@ -105,7 +153,7 @@ struct ExpressionScope {
   const std::vector<std::pair<std::string, double>>* defines = nullptr;
 };
 
-Expression compileExpression(const std::string& text, std::size_t begin, std::size_t end, const FileLoc& lineStart,
-                             const ExpressionScope& scope);
+Expression compileExpression(const std::string& text, std::size_t begin, std::size_t end,
+                             const FileLoc& lineStart, const ExpressionScope& scope);
 
 }  // namespace proc::lsystem

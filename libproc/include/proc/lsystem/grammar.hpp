@@ -63,7 +63,7 @@ struct Rule {
   std::optional<Expression> condition;
   double weight = 0;  ///< > 0: a stochastic alternative (normalised among its group)
   std::vector<ModuleTemplate> successor;
-  std::string text;   ///< the source line, for messages
+  std::string text;  ///< the source line, for messages
   /// Parameter slots: predecessor names, then left then right context names.
   int boundParams = 0;
   bool contextual() const { return !left.empty() || !right.empty(); }

@@ -69,9 +69,7 @@ struct ModuleString {
   int count(std::size_t i) const { return countOf(words[i]); }
   const double* paramsOf(std::size_t i) const { return params.data() + paramStart[i]; }
   /// Bytes held (capacity-independent).
-  std::uint64_t bytes() const {
-    return words.size() * 4 + paramStart.size() * 4 + params.size() * 8;
-  }
+  std::uint64_t bytes() const { return words.size() * 4 + paramStart.size() * 4 + params.size() * 8; }
 };
 
 /// Number of modules per symbol.

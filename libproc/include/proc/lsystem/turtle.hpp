@@ -53,8 +53,9 @@ struct TurtleSettings {
   double step = 1.0;        ///< `step:`
   double width = 0.1;       ///< `width:`, initial segment width (diameter)
   double widthScale = 0.7;  ///< `width-scale:`, factor of a bare '!'
-  double widthFactor = 1.0; ///< `width-factor:`, multiplies every width (ABOP's figures give widths in pixels)
-  double stepScale = 1.0;   ///< reserved: factor of a bare '"' (not in ABOP's set)
+  double widthFactor =
+      1.0;                 ///< `width-factor:`, multiplies every width (ABOP's figures give widths in pixels)
+  double stepScale = 1.0;  ///< reserved: factor of a bare '"' (not in ABOP's set)
   dvec3 tropism{0.0, 0.0, 0.0};
   double elasticity = 0.0;
   int sides = 8;  ///< `sides:`, branch mesh default

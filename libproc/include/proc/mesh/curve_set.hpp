@@ -16,9 +16,9 @@ namespace proc::mesh {
 struct CurveSet {
   dvec3 origin{0.0, 0.0, 0.0};
   std::vector<vec3> points;
-  std::vector<float> radii;                  ///< one per point
-  std::vector<std::uint32_t> segmentStart;   ///< one per segment
-  std::vector<std::uint32_t> materialIds;    ///< empty or one per segment
+  std::vector<float> radii;                 ///< one per point
+  std::vector<std::uint32_t> segmentStart;  ///< one per segment
+  std::vector<std::uint32_t> materialIds;   ///< empty or one per segment
   /// Empty or one per segment: the segment whose end this one starts from
   /// (the turtle knows; a tube may continue it), or kNoParent.
   std::vector<std::uint32_t> parents;

@@ -26,8 +26,8 @@ std::uint64_t decimationBytes(std::uint64_t vertices);
 /// spacing cellSpacing). Keeps UVs; recomputes normals from the new
 /// triangles. Stats: time "decimate", counts "triangles_before",
 /// "triangles_after". Throws Error(kInput) for a negative tolerance.
-TriMesh decimateHeightfield(const TriMesh& mesh, double cellSpacing, double tolerance,
-                            Stats* stats = nullptr, ProgressSink* progress = nullptr);
+TriMesh decimateHeightfield(const TriMesh& mesh, double cellSpacing, double tolerance, Stats* stats = nullptr,
+                            ProgressSink* progress = nullptr);
 
 struct VerticalError {
   double max = 0.0;
@@ -38,7 +38,6 @@ struct VerticalError {
 
 /// Vertical distance from every sample of `height` (scaled by heightScale) to
 /// the surface of `mesh` (in the grid's local frame, as heightfieldToMesh lays it out).
-VerticalError measureVerticalError(const Grid<float>& height, double heightScale,
-                                   const TriMesh& mesh);
+VerticalError measureVerticalError(const Grid<float>& height, double heightScale, const TriMesh& mesh);
 
 }  // namespace proc::mesh

@@ -26,10 +26,10 @@ struct Material {
 struct TriMesh {
   dvec3 origin{0.0, 0.0, 0.0};
   std::vector<vec3> positions;
-  std::vector<vec3> normals;            ///< empty or unit, one per vertex
-  std::vector<vec2> uvs;                ///< empty or one per vertex
-  std::vector<u8vec4> colors;           ///< empty or one per vertex, sRGB 8-bit + alpha
-  std::vector<std::uint32_t> indices;   ///< 3 per triangle
+  std::vector<vec3> normals;               ///< empty or unit, one per vertex
+  std::vector<vec2> uvs;                   ///< empty or one per vertex
+  std::vector<u8vec4> colors;              ///< empty or one per vertex, sRGB 8-bit + alpha
+  std::vector<std::uint32_t> indices;      ///< 3 per triangle
   std::vector<std::uint32_t> materialIds;  ///< empty or one per triangle, into materials
   std::vector<Material> materials;
 
@@ -39,8 +39,8 @@ struct TriMesh {
 };
 
 /// Bytes a mesh with these counts and attributes occupies in memory.
-std::uint64_t meshBytes(std::uint64_t vertices, std::uint64_t triangles, bool normals, bool uvs,
-                        bool colors, bool materials);
+std::uint64_t meshBytes(std::uint64_t vertices, std::uint64_t triangles, bool normals, bool uvs, bool colors,
+                        bool materials);
 
 /// Area-weighted vertex normals from the triangles; vertices with no
 /// (non-degenerate) triangle get (0, 1, 0).

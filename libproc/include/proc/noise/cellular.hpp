@@ -34,7 +34,8 @@ struct Cellular {
 
 /// Periods (cells per axis, 0 = none) make the pattern tile.
 Cellular cellular2(std::uint64_t seed, double x, double y, Distance metric, const Period& period = {});
-Cellular cellular3(std::uint64_t seed, double x, double y, double z, Distance metric, const Period& period = {});
+Cellular cellular3(std::uint64_t seed, double x, double y, double z, Distance metric,
+                   const Period& period = {});
 
 /// Upper bound of the requested return value for a metric and dimension.
 double cellularBound(int dimensions, Distance metric, CellularReturn what);

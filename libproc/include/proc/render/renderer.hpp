@@ -74,10 +74,10 @@ struct Material {
   // --- textures ---
   std::shared_ptr<const Texture> texture;  ///< multiplies ambient and diffuse
   Filter filter = Filter::kTrilinear;
-  std::shared_ptr<const Texture> bump;     ///< height texture (first channel), Blinn 1978
-  float bumpScale = 1.0f;                  ///< height units per texture unit (world units)
+  std::shared_ptr<const Texture> bump;  ///< height texture (first channel), Blinn 1978
+  float bumpScale = 1.0f;               ///< height units per texture unit (world units)
   Mapping mapping = Mapping::kUv;
-  vec2 uvScale{1.0f, 1.0f};                ///< repeats per unit of uv (or per world unit of a projection)
+  vec2 uvScale{1.0f, 1.0f};  ///< repeats per unit of uv (or per world unit of a projection)
 };
 
 /// Premultiplied RGBA and Porter–Duff's over: a over b = a + (1 − αa)·b.
@@ -85,7 +85,9 @@ struct Rgba {
   vec3 c{0.0f};
   float a = 0.0f;
 };
-inline Rgba over(const Rgba& a, const Rgba& b) { return {a.c + (1.0f - a.a) * b.c, a.a + (1.0f - a.a) * b.a}; }
+inline Rgba over(const Rgba& a, const Rgba& b) {
+  return {a.c + (1.0f - a.a) * b.c, a.a + (1.0f - a.a) * b.a};
+}
 
 /// What rays that leave the scene see: the background colour, a procedural
 /// sky (horizon-to-zenith gradient, a ground colour, a sun disk) or an
@@ -96,7 +98,7 @@ struct Environment {
   vec3 zenith{0.18f, 0.32f, 0.62f}, horizon{0.62f, 0.72f, 0.85f}, ground{0.25f, 0.22f, 0.2f};
   dvec3 sunDirection{0.4, 0.8, 0.45};  ///< towards the sun
   vec3 sunColor{20.0f, 18.0f, 15.0f};
-  float sunAngle = 0.53f;              ///< diameter in degrees
+  float sunAngle = 0.53f;  ///< diameter in degrees
   std::shared_ptr<const Texture> image;
   float intensity = 1.0f;
   double rotate = 0.0;  ///< degrees about +Y
@@ -118,9 +120,9 @@ struct Light {
   double exponent = 0.0;  ///< spot exponent, 0 … 128
   bool shadows = true;    ///< casts shadows
   // --- area lights: soft shadows from N stratified samples ---
-  double radius = 0.5;                         ///< kSphere
+  double radius = 0.5;                               ///< kSphere
   dvec3 edgeU{1.0, 0.0, 0.0}, edgeV{0.0, 0.0, 1.0};  ///< kRect: centre ± edges/2 (emits on both sides)
-  int samples = 16;                            ///< a square, 1 … 1024
+  int samples = 16;                                  ///< a square, 1 … 1024
 };
 
 struct Camera {
@@ -135,7 +137,7 @@ struct Camera {
 struct Settings {
   int width = 640;
   int height = 480;
-  int spp = 1;  ///< samples per pixel: a square n², stratified n × n
+  int spp = 1;                        ///< samples per pixel: a square n², stratified n × n
   Shading shading = Shading::kPhong;  ///< for materials that set none
   bool forceShading = false;          ///< use `shading` even where a material sets one
   Highlight highlight = Highlight::kPhong;
@@ -149,9 +151,9 @@ struct Settings {
   /// (Hanika 2021: shadow rays start from the interpolated tangent planes).
   bool terminatorFix = true;
   // --- ray tracing ---
-  int maxDepth = 8;          ///< reflection/refraction bounces, 0 … 64
-  float minWeight = 1e-3f;   ///< stop a path whose weight falls below this
-  bool textures = true;      ///< false: every texture and bump map off
+  int maxDepth = 8;         ///< reflection/refraction bounces, 0 … 64
+  float minWeight = 1e-3f;  ///< stop a path whose weight falls below this
+  bool textures = true;     ///< false: every texture and bump map off
   Environment environment;
 };
 

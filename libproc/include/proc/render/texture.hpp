@@ -33,10 +33,10 @@ std::string_view filterName(Filter f);
 enum class Wrap { kRepeat, kClamp };
 
 struct TexCoord {
-  dvec2 uv{0.0};       ///< double: a coordinate of 1e9 still wraps exactly
-  vec2 dx{0.0f};       ///< d(uv)/d(pixel x) — zero when unknown
-  vec2 dy{0.0f};       ///< d(uv)/d(pixel y)
-  dvec3 p{0.0};        ///< object-space position (solid textures)
+  dvec2 uv{0.0};  ///< double: a coordinate of 1e9 still wraps exactly
+  vec2 dx{0.0f};  ///< d(uv)/d(pixel x) — zero when unknown
+  vec2 dy{0.0f};  ///< d(uv)/d(pixel y)
+  dvec3 p{0.0};   ///< object-space position (solid textures)
 };
 
 class Texture {

@@ -77,7 +77,7 @@ struct SceneDesc {
   render::Camera camera;
   bool cameraAuto = true;  ///< frame the objects' bounds (position/look_at ignored)
   std::vector<render::Light> lights;
-  bool defaultLight = true;  ///< no [[light]] given: the default sun
+  bool defaultLight = true;      ///< no [[light]] given: the default sun
   TextureDesc environmentImage;  ///< [environment] type = "image"
   std::vector<MaterialDesc> materials;
   std::vector<ObjectDesc> objects;    ///< every [object.NAME], in name order
@@ -111,7 +111,8 @@ void applyOverrides(SceneDesc& scene, const Overrides& o);
 
 /// Generates the rendered objects into `out` and commits it. Stats: time
 /// "generate" (with the generators' own stages), counts per object type.
-void buildScene(const SceneDesc& scene, render::Scene& out, Stats* stats = nullptr, ProgressSink* progress = nullptr);
+void buildScene(const SceneDesc& scene, render::Scene& out, Stats* stats = nullptr,
+                ProgressSink* progress = nullptr);
 
 /// The camera the scene asks for: its explicit one, or frameBounds of `bounds`.
 render::Camera resolveCamera(const SceneDesc& scene, const render::Bounds& bounds);

@@ -13,8 +13,7 @@ namespace proc::terrain {
 /// H from the structure function S(d) = E|h(x + d) − h(x)|² ∝ d^(2H), averaged
 /// over rows and columns, fitted by least squares in log-log over
 /// d = minLag … maxLag (power-of-two steps … every integer lag in range).
-double hurstFromStructureFunction(const Grid<float>& height, std::int64_t minLag,
-                                  std::int64_t maxLag);
+double hurstFromStructureFunction(const Grid<float>& height, std::int64_t minLag, std::int64_t maxLag);
 
 /// H from the radially averaged power spectrum P(k) ∝ k^−(2H+2) of the largest
 /// centred power-of-two square window, Hann-tapered, fitted over radial

@@ -18,14 +18,10 @@ const char* fail(const std::string& message) {
 
 OIIO::TypeDesc typeDesc(int t) {
   switch (t) {
-    case 0:
-      return OIIO::TypeDesc::UINT8;
-    case 1:
-      return OIIO::TypeDesc::UINT16;
-    case 2:
-      return OIIO::TypeDesc::HALF;
-    default:
-      return OIIO::TypeDesc::FLOAT;
+    case 0: return OIIO::TypeDesc::UINT8;
+    case 1: return OIIO::TypeDesc::UINT16;
+    case 2: return OIIO::TypeDesc::HALF;
+    default: return OIIO::TypeDesc::FLOAT;
   }
 }
 

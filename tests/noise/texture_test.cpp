@@ -187,15 +187,9 @@ TEST(NoiseTexture, WithoutNoiseThePatternsAreTheirBareShapes) {
       const double x = rng.uniform(-2, 2), y = rng.uniform(-2, 2), z = rng.uniform(-2, 2);
       const double v = tex.pattern(x, y, z).value;
       switch (p) {
-        case Preset::kMarble:
-          EXPECT_NEAR(v, tex.pattern(x, 0, 0).value, 1e-12);
-          break;
-        case Preset::kWood:
-          EXPECT_NEAR(v, tex.pattern(x, y, 0).value, 1e-12);
-          break;
-        default:
-          EXPECT_NEAR(v, tex.pattern(0, 0, 0).value, 1e-12) << presetName(p);
-          break;
+        case Preset::kMarble: EXPECT_NEAR(v, tex.pattern(x, 0, 0).value, 1e-12); break;
+        case Preset::kWood: EXPECT_NEAR(v, tex.pattern(x, y, 0).value, 1e-12); break;
+        default: EXPECT_NEAR(v, tex.pattern(0, 0, 0).value, 1e-12) << presetName(p); break;
       }
     }
   }

@@ -80,20 +80,11 @@ std::uint64_t parseByteSize(std::string_view text) {
     const std::string rest = unit.substr(1);
     if (!(rest.empty() || rest == "B" || rest == "IB")) fail();
     switch (prefix) {
-      case 'K':
-        multiplier = 0x1p10;
-        break;
-      case 'M':
-        multiplier = 0x1p20;
-        break;
-      case 'G':
-        multiplier = 0x1p30;
-        break;
-      case 'T':
-        multiplier = 0x1p40;
-        break;
-      default:
-        fail();
+      case 'K': multiplier = 0x1p10; break;
+      case 'M': multiplier = 0x1p20; break;
+      case 'G': multiplier = 0x1p30; break;
+      case 'T': multiplier = 0x1p40; break;
+      default: fail();
     }
   }
   const double bytes = number * multiplier;

@@ -139,26 +139,16 @@ dvec2 vary(Variation v, dvec2 p) {
   const double x = p.x, y = p.y, r2 = std::max(x * x + y * y, 1e-300), r = std::sqrt(r2);
   const double theta = std::atan2(x, y);
   switch (v) {
-    case Variation::kLinear:
-      return p;
-    case Variation::kSinusoidal:
-      return {std::sin(x), std::sin(y)};
-    case Variation::kSpherical:
-      return p / r2;
-    case Variation::kSwirl:
-      return {x * std::sin(r2) - y * std::cos(r2), x * std::cos(r2) + y * std::sin(r2)};
-    case Variation::kHorseshoe:
-      return dvec2((x - y) * (x + y), 2 * x * y) / r;
-    case Variation::kPolar:
-      return {theta / kPi, r - 1};
-    case Variation::kHandkerchief:
-      return r * dvec2(std::sin(theta + r), std::cos(theta - r));
-    case Variation::kHeart:
-      return r * dvec2(std::sin(theta * r), -std::cos(theta * r));
-    case Variation::kDisc:
-      return theta / kPi * dvec2(std::sin(kPi * r), std::cos(kPi * r));
-    case Variation::kSpiral:
-      return dvec2(std::cos(theta) + std::sin(r), std::sin(theta) - std::cos(r)) / r;
+    case Variation::kLinear: return p;
+    case Variation::kSinusoidal: return {std::sin(x), std::sin(y)};
+    case Variation::kSpherical: return p / r2;
+    case Variation::kSwirl: return {x * std::sin(r2) - y * std::cos(r2), x * std::cos(r2) + y * std::sin(r2)};
+    case Variation::kHorseshoe: return dvec2((x - y) * (x + y), 2 * x * y) / r;
+    case Variation::kPolar: return {theta / kPi, r - 1};
+    case Variation::kHandkerchief: return r * dvec2(std::sin(theta + r), std::cos(theta - r));
+    case Variation::kHeart: return r * dvec2(std::sin(theta * r), -std::cos(theta * r));
+    case Variation::kDisc: return theta / kPi * dvec2(std::sin(kPi * r), std::cos(kPi * r));
+    case Variation::kSpiral: return dvec2(std::cos(theta) + std::sin(r), std::sin(theta) - std::cos(r)) / r;
   }
   return p;
 }

@@ -32,14 +32,10 @@ std::string lowerExtension(const std::string& path) {
 
 int typeCode(PixelType t) {
   switch (t) {
-    case PixelType::kUInt8:
-      return 0;
-    case PixelType::kUInt16:
-      return 1;
-    case PixelType::kHalf:
-      return 2;
-    default:
-      return 3;
+    case PixelType::kUInt8: return 0;
+    case PixelType::kUInt16: return 1;
+    case PixelType::kHalf: return 2;
+    default: return 3;
   }
 }
 
@@ -52,14 +48,10 @@ PixelType pixelTypeOf(int code) {
 
 const char* oiioFormatName(ImageFormat f) {
   switch (f) {
-    case ImageFormat::kPng:
-      return "png";
-    case ImageFormat::kExr:
-      return "openexr";
-    case ImageFormat::kTiff:
-      return "tiff";
-    default:
-      return "";
+    case ImageFormat::kPng: return "png";
+    case ImageFormat::kExr: return "openexr";
+    case ImageFormat::kTiff: return "tiff";
+    default: return "";
   }
 }
 

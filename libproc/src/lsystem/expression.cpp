@@ -270,116 +270,50 @@ double Expression::evaluate(const double* params, const RandomSource& random) co
   for (std::size_t pc = 0; pc < code_.size(); ++pc) {
     const Instr in = code_[pc];
     switch (in.op) {
-      case Op::kConst:
-        stack[sp++] = constants_[in.index];
-        break;
-      case Op::kParam:
-        stack[sp++] = params[in.index];
-        break;
-      case Op::kAdd:
-        --sp, stack[sp - 1] += stack[sp];
-        break;
-      case Op::kSub:
-        --sp, stack[sp - 1] -= stack[sp];
-        break;
-      case Op::kMul:
-        --sp, stack[sp - 1] *= stack[sp];
-        break;
+      case Op::kConst: stack[sp++] = constants_[in.index]; break;
+      case Op::kParam: stack[sp++] = params[in.index]; break;
+      case Op::kAdd: --sp, stack[sp - 1] += stack[sp]; break;
+      case Op::kSub: --sp, stack[sp - 1] -= stack[sp]; break;
+      case Op::kMul: --sp, stack[sp - 1] *= stack[sp]; break;
       case Op::kDiv:
         --sp;
         if (stack[sp] == 0) runtimeError(*this, pc, "division by zero");
         stack[sp - 1] /= stack[sp];
         break;
-      case Op::kPow:
-        --sp, stack[sp - 1] = std::pow(stack[sp - 1], stack[sp]);
-        break;
-      case Op::kNeg:
-        stack[sp - 1] = -stack[sp - 1];
-        break;
-      case Op::kNot:
-        stack[sp - 1] = stack[sp - 1] == 0 ? 1 : 0;
-        break;
-      case Op::kLt:
-        --sp, stack[sp - 1] = stack[sp - 1] < stack[sp];
-        break;
-      case Op::kLe:
-        --sp, stack[sp - 1] = stack[sp - 1] <= stack[sp];
-        break;
-      case Op::kGt:
-        --sp, stack[sp - 1] = stack[sp - 1] > stack[sp];
-        break;
-      case Op::kGe:
-        --sp, stack[sp - 1] = stack[sp - 1] >= stack[sp];
-        break;
-      case Op::kEq:
-        --sp, stack[sp - 1] = stack[sp - 1] == stack[sp];
-        break;
-      case Op::kNe:
-        --sp, stack[sp - 1] = stack[sp - 1] != stack[sp];
-        break;
-      case Op::kAnd:
-        --sp, stack[sp - 1] = (stack[sp - 1] != 0 && stack[sp] != 0);
-        break;
-      case Op::kOr:
-        --sp, stack[sp - 1] = (stack[sp - 1] != 0 || stack[sp] != 0);
-        break;
-      case Op::kSin:
-        stack[sp - 1] = std::sin(stack[sp - 1] * kDegree);
-        break;
-      case Op::kCos:
-        stack[sp - 1] = std::cos(stack[sp - 1] * kDegree);
-        break;
-      case Op::kTan:
-        stack[sp - 1] = std::tan(stack[sp - 1] * kDegree);
-        break;
-      case Op::kAsin:
-        stack[sp - 1] = std::asin(stack[sp - 1]) / kDegree;
-        break;
-      case Op::kAcos:
-        stack[sp - 1] = std::acos(stack[sp - 1]) / kDegree;
-        break;
-      case Op::kAtan:
-        stack[sp - 1] = std::atan(stack[sp - 1]) / kDegree;
-        break;
-      case Op::kAtan2:
-        --sp, stack[sp - 1] = std::atan2(stack[sp - 1], stack[sp]) / kDegree;
-        break;
-      case Op::kSqrt:
-        stack[sp - 1] = std::sqrt(stack[sp - 1]);
-        break;
-      case Op::kExp:
-        stack[sp - 1] = std::exp(stack[sp - 1]);
-        break;
-      case Op::kLog:
-        stack[sp - 1] = std::log(stack[sp - 1]);
-        break;
-      case Op::kAbs:
-        stack[sp - 1] = std::fabs(stack[sp - 1]);
-        break;
-      case Op::kFloor:
-        stack[sp - 1] = std::floor(stack[sp - 1]);
-        break;
-      case Op::kCeil:
-        stack[sp - 1] = std::ceil(stack[sp - 1]);
-        break;
-      case Op::kMin:
-        --sp, stack[sp - 1] = std::min(stack[sp - 1], stack[sp]);
-        break;
-      case Op::kMax:
-        --sp, stack[sp - 1] = std::max(stack[sp - 1], stack[sp]);
-        break;
-      case Op::kRand0:
-        stack[sp++] = rng::toUniform(draw());
-        break;
+      case Op::kPow: --sp, stack[sp - 1] = std::pow(stack[sp - 1], stack[sp]); break;
+      case Op::kNeg: stack[sp - 1] = -stack[sp - 1]; break;
+      case Op::kNot: stack[sp - 1] = stack[sp - 1] == 0 ? 1 : 0; break;
+      case Op::kLt: --sp, stack[sp - 1] = stack[sp - 1] < stack[sp]; break;
+      case Op::kLe: --sp, stack[sp - 1] = stack[sp - 1] <= stack[sp]; break;
+      case Op::kGt: --sp, stack[sp - 1] = stack[sp - 1] > stack[sp]; break;
+      case Op::kGe: --sp, stack[sp - 1] = stack[sp - 1] >= stack[sp]; break;
+      case Op::kEq: --sp, stack[sp - 1] = stack[sp - 1] == stack[sp]; break;
+      case Op::kNe: --sp, stack[sp - 1] = stack[sp - 1] != stack[sp]; break;
+      case Op::kAnd: --sp, stack[sp - 1] = (stack[sp - 1] != 0 && stack[sp] != 0); break;
+      case Op::kOr: --sp, stack[sp - 1] = (stack[sp - 1] != 0 || stack[sp] != 0); break;
+      case Op::kSin: stack[sp - 1] = std::sin(stack[sp - 1] * kDegree); break;
+      case Op::kCos: stack[sp - 1] = std::cos(stack[sp - 1] * kDegree); break;
+      case Op::kTan: stack[sp - 1] = std::tan(stack[sp - 1] * kDegree); break;
+      case Op::kAsin: stack[sp - 1] = std::asin(stack[sp - 1]) / kDegree; break;
+      case Op::kAcos: stack[sp - 1] = std::acos(stack[sp - 1]) / kDegree; break;
+      case Op::kAtan: stack[sp - 1] = std::atan(stack[sp - 1]) / kDegree; break;
+      case Op::kAtan2: --sp, stack[sp - 1] = std::atan2(stack[sp - 1], stack[sp]) / kDegree; break;
+      case Op::kSqrt: stack[sp - 1] = std::sqrt(stack[sp - 1]); break;
+      case Op::kExp: stack[sp - 1] = std::exp(stack[sp - 1]); break;
+      case Op::kLog: stack[sp - 1] = std::log(stack[sp - 1]); break;
+      case Op::kAbs: stack[sp - 1] = std::fabs(stack[sp - 1]); break;
+      case Op::kFloor: stack[sp - 1] = std::floor(stack[sp - 1]); break;
+      case Op::kCeil: stack[sp - 1] = std::ceil(stack[sp - 1]); break;
+      case Op::kMin: --sp, stack[sp - 1] = std::min(stack[sp - 1], stack[sp]); break;
+      case Op::kMax: --sp, stack[sp - 1] = std::max(stack[sp - 1], stack[sp]); break;
+      case Op::kRand0: stack[sp++] = rng::toUniform(draw()); break;
       case Op::kRand2: {
         --sp;
         const double lo = stack[sp - 1], hi = stack[sp];
         stack[sp - 1] = lo + (hi - lo) * rng::toUniform(draw());
         break;
       }
-      case Op::kNrand0:
-        stack[sp++] = rng::gaussianFromHash(draw());
-        break;
+      case Op::kNrand0: stack[sp++] = rng::gaussianFromHash(draw()); break;
       case Op::kNrand2: {
         --sp;
         stack[sp - 1] = stack[sp - 1] + stack[sp] * rng::gaussianFromHash(draw());

@@ -110,18 +110,12 @@ vec3 hsv(double h, double s, double v) {
   const double i = std::floor(h * 6), f = h * 6 - i;
   const double p = v * (1 - s), q = v * (1 - f * s), t = v * (1 - (1 - f) * s);
   switch (int(i) % 6) {
-    case 0:
-      return vec3(float(v), float(t), float(p));
-    case 1:
-      return vec3(float(q), float(v), float(p));
-    case 2:
-      return vec3(float(p), float(v), float(t));
-    case 3:
-      return vec3(float(p), float(q), float(v));
-    case 4:
-      return vec3(float(t), float(p), float(v));
-    default:
-      return vec3(float(v), float(p), float(q));
+    case 0: return vec3(float(v), float(t), float(p));
+    case 1: return vec3(float(q), float(v), float(p));
+    case 2: return vec3(float(p), float(v), float(t));
+    case 3: return vec3(float(p), float(q), float(v));
+    case 4: return vec3(float(t), float(p), float(v));
+    default: return vec3(float(v), float(p), float(q));
   }
 }
 

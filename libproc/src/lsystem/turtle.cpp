@@ -43,48 +43,27 @@ enum class Action : std::uint8_t {
 Action actionOf(const std::string& name) {
   if (name.size() != 1) return Action::kNone;
   switch (name[0]) {
-    case 'F':
-      return Action::kForward;
-    case 'f':
-      return Action::kMove;
-    case 'G':
-      return Action::kForwardNoVertex;
-    case 'g':
-      return Action::kMoveNoVertex;
-    case '+':
-      return Action::kYawLeft;
-    case '-':
-      return Action::kYawRight;
-    case '&':
-      return Action::kPitchDown;
-    case '^':
-      return Action::kPitchUp;
-    case '\\':
-      return Action::kRollLeft;
-    case '/':
-      return Action::kRollRight;
-    case '|':
-      return Action::kTurnAround;
-    case '$':
-      return Action::kVertical;
-    case '[':
-      return Action::kPush;
-    case ']':
-      return Action::kPop;
-    case '{':
-      return Action::kPolygonBegin;
-    case '.':
-      return Action::kPolygonVertex;
-    case '}':
-      return Action::kPolygonEnd;
-    case '!':
-      return Action::kWidth;
-    case '\'':
-      return Action::kColor;
-    case '~':
-      return Action::kSurface;
-    default:
-      return Action::kNone;
+    case 'F': return Action::kForward;
+    case 'f': return Action::kMove;
+    case 'G': return Action::kForwardNoVertex;
+    case 'g': return Action::kMoveNoVertex;
+    case '+': return Action::kYawLeft;
+    case '-': return Action::kYawRight;
+    case '&': return Action::kPitchDown;
+    case '^': return Action::kPitchUp;
+    case '\\': return Action::kRollLeft;
+    case '/': return Action::kRollRight;
+    case '|': return Action::kTurnAround;
+    case '$': return Action::kVertical;
+    case '[': return Action::kPush;
+    case ']': return Action::kPop;
+    case '{': return Action::kPolygonBegin;
+    case '.': return Action::kPolygonVertex;
+    case '}': return Action::kPolygonEnd;
+    case '!': return Action::kWidth;
+    case '\'': return Action::kColor;
+    case '~': return Action::kSurface;
+    default: return Action::kNone;
   }
 }
 
@@ -169,8 +148,7 @@ inline void rotateCS(TurtleState& t, char axis, double c, double s) {
       t.left = l * c + u * s;
       t.up = u * c - l * s;
       break;
-    default:
-      break;
+    default: break;
   }
   orthonormalise(t);
 }
@@ -297,8 +275,7 @@ TurtleResult interpretTurtle(const Grammar& g, const ModuleString& s, const Turt
       continue;
     }
     switch (actions[sym]) {
-      case Action::kNone:
-        break;
+      case Action::kNone: break;
       case Action::kForward:
       case Action::kForwardNoVertex:
       case Action::kMove:
@@ -369,27 +346,13 @@ TurtleResult interpretTurtle(const Grammar& g, const ModuleString& s, const Turt
         }
         break;
       }
-      case Action::kYawLeft:
-        turn(i, 'U', 1.0);
-        break;
-      case Action::kYawRight:
-        turn(i, 'U', -1.0);
-        break;
-      case Action::kPitchDown:
-        turn(i, 'L', 1.0);
-        break;
-      case Action::kPitchUp:
-        turn(i, 'L', -1.0);
-        break;
-      case Action::kRollLeft:
-        turn(i, 'H', 1.0);
-        break;
-      case Action::kRollRight:
-        turn(i, 'H', -1.0);
-        break;
-      case Action::kTurnAround:
-        rotateCS(t, 'U', -1.0, 0.0);
-        break;
+      case Action::kYawLeft: turn(i, 'U', 1.0); break;
+      case Action::kYawRight: turn(i, 'U', -1.0); break;
+      case Action::kPitchDown: turn(i, 'L', 1.0); break;
+      case Action::kPitchUp: turn(i, 'L', -1.0); break;
+      case Action::kRollLeft: turn(i, 'H', 1.0); break;
+      case Action::kRollRight: turn(i, 'H', -1.0); break;
+      case Action::kTurnAround: rotateCS(t, 'U', -1.0, 0.0); break;
       case Action::kVertical: {
         const dvec3 l = glm::cross(vertical, t.heading);
         const double len = glm::length(l);

@@ -96,15 +96,9 @@ Fractal::Fractal(const FractalParams& params)
   const double b = baseBound_;
   switch (params_.type) {
     case FractalType::kPerlin:
-    case FractalType::kFbm:
-      boundMin_ = -b * sum, boundMax_ = b * sum;
-      break;
-    case FractalType::kTurbulence:
-      boundMin_ = 0, boundMax_ = b * sum;
-      break;
-    case FractalType::kBillow:
-      boundMin_ = -sum, boundMax_ = std::max(1.0, 2 * b - 1) * sum;
-      break;
+    case FractalType::kFbm: boundMin_ = -b * sum, boundMax_ = b * sum; break;
+    case FractalType::kTurbulence: boundMin_ = 0, boundMax_ = b * sum; break;
+    case FractalType::kBillow: boundMin_ = -sum, boundMax_ = std::max(1.0, 2 * b - 1) * sum; break;
     case FractalType::kRidged: {
       // offset − |n| ranges over [offset − B, offset]; weights are ≤ 1.
       const double lo = params_.ridgeOffset - b, hi = params_.ridgeOffset;
@@ -112,9 +106,7 @@ Fractal::Fractal(const FractalParams& params)
       boundMin_ = 0, boundMax_ = top * sum;
       break;
     }
-    case FractalType::kCellular:
-      boundMin_ = 0, boundMax_ = b * sum;
-      break;
+    case FractalType::kCellular: boundMin_ = 0, boundMax_ = b * sum; break;
   }
   if (params_.warp > 0) {
     FractalParams w = params_;
@@ -240,8 +232,7 @@ Sample Fractal::sample(double x, double y, double z, double w) const {
 double Fractal::baseValue(const Octave& o, const double* p) const {
   if (params_.type == FractalType::kCellular) return base(o, p).value;
   switch (params_.dimensions) {
-    case 2:
-      return perlin2(perm_, p[0] * o.scale[0] + o.offset[0], p[1] * o.scale[1] + o.offset[1], o.period);
+    case 2: return perlin2(perm_, p[0] * o.scale[0] + o.offset[0], p[1] * o.scale[1] + o.offset[1], o.period);
     case 3:
       return perlin3(perm_, p[0] * o.scale[0] + o.offset[0], p[1] * o.scale[1] + o.offset[1],
                      p[2] * o.scale[2] + o.offset[2], o.period);
@@ -260,15 +251,9 @@ double Fractal::unwarpedValue(const double* p) const {
     switch (params_.type) {
       case FractalType::kPerlin:
       case FractalType::kFbm:
-      case FractalType::kCellular:
-        v = n;
-        break;
-      case FractalType::kTurbulence:
-        v = std::fabs(n);
-        break;
-      case FractalType::kBillow:
-        v = 2 * std::fabs(n) - 1;
-        break;
+      case FractalType::kCellular: v = n; break;
+      case FractalType::kTurbulence: v = std::fabs(n); break;
+      case FractalType::kBillow: v = 2 * std::fabs(n) - 1; break;
       case FractalType::kRidged: {
         const double weight = k > 0 ? std::clamp(signal * params_.ridgeGain, 0.0, 1.0) : 1.0;
         const double r = params_.ridgeOffset - std::fabs(n);

@@ -80,8 +80,7 @@ void firstOctave(FractalType type, const FractalParams& params, float* acc, floa
       }
       break;
     }
-    default:
-      break;
+    default: break;
   }
 }
 
@@ -109,8 +108,7 @@ void combine(FractalType type, const FractalParams& params, std::size_t k, doubl
       }
       break;
     }
-    case FractalType::kCellular:
-      break;
+    case FractalType::kCellular: break;
   }
 }
 
@@ -123,18 +121,15 @@ bool rowKernelApplies(const FractalParams& p) {
 inline double term(FractalType type, double n, double ridgeOffset, double ridgeGain, std::size_t k,
                    double& signal) {
   switch (type) {
-    case FractalType::kTurbulence:
-      return std::fabs(n);
-    case FractalType::kBillow:
-      return 2 * std::fabs(n) - 1;
+    case FractalType::kTurbulence: return std::fabs(n);
+    case FractalType::kBillow: return 2 * std::fabs(n) - 1;
     case FractalType::kRidged: {
       const double weight = k > 0 ? std::clamp(signal * ridgeGain, 0.0, 1.0) : 1.0;
       const double r = ridgeOffset - std::fabs(n);
       signal = r * r * weight;
       return signal;
     }
-    default:
-      return n;
+    default: return n;
   }
 }
 

@@ -127,15 +127,9 @@ FractalParams presetFractal(Preset preset, std::uint64_t seed) {
   f.seed = seed;
   f.dimensions = 3;
   switch (preset) {
-    case Preset::kMarble:
-      f.type = FractalType::kTurbulence, f.octaves = 6, f.frequency = 4;
-      break;
-    case Preset::kWood:
-      f.type = FractalType::kFbm, f.octaves = 4, f.frequency = 3;
-      break;
-    case Preset::kClouds:
-      f.type = FractalType::kFbm, f.octaves = 8, f.frequency = 3;
-      break;
+    case Preset::kMarble: f.type = FractalType::kTurbulence, f.octaves = 6, f.frequency = 4; break;
+    case Preset::kWood: f.type = FractalType::kFbm, f.octaves = 4, f.frequency = 3; break;
+    case Preset::kClouds: f.type = FractalType::kFbm, f.octaves = 8, f.frequency = 3; break;
     case Preset::kGranite:
       f.type = FractalType::kTurbulence, f.octaves = 6, f.frequency = 24, f.gain = 0.6;
       break;

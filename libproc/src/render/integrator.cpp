@@ -36,8 +36,7 @@ namespace {
 vec3 environment(const Ctx& ctx, const vec3& dir) {
   const Environment& e = ctx.settings->environment;
   switch (e.type) {
-    case Environment::Type::kBackground:
-      return ctx.settings->background;
+    case Environment::Type::kBackground: return ctx.settings->background;
     case Environment::Type::kSky: {
       if (glm::dot(dir, ctx.sunDir) >= ctx.cosSun) return e.sunColor * e.intensity;
       if (dir.y < 0) return e.ground * e.intensity;

@@ -62,9 +62,7 @@ dvec2 mapUv(const Surface& s, const vec3& q) {
         g.kind == Kind::kSpheres ? dvec3(g.toObject * glm::dvec4(dvec3(vec3(s.sphere)), 1.0)) : dvec3(0.0);
     const dvec3 r = o - c;
     switch (mapping) {
-      case Mapping::kPlanar:
-        uv = {o.x, -o.z};
-        break;
+      case Mapping::kPlanar: uv = {o.x, -o.z}; break;
       case Mapping::kSpherical: {
         const double len = glm::length(r);
         uv = equirect(len > 0 ? r / len : dvec3(0, 1, 0));
@@ -73,8 +71,7 @@ dvec2 mapUv(const Surface& s, const vec3& q) {
       case Mapping::kCylindrical:
         uv = {0.5 + std::atan2(r.x, -r.z) / (2 * 3.14159265358979323846), r.y};
         break;
-      case Mapping::kUv:
-        break;
+      case Mapping::kUv: break;
     }
   }
   return uv * dvec2(m.uvScale);

@@ -152,10 +152,8 @@ vec3 ImageTexture::eval(const TexCoord& t, Filter filter) const {
       return texel(base, std::int64_t(std::floor(tame(p.x + 0.5))),
                    std::int64_t(std::floor(tame(p.y + 0.5))));
     }
-    case Filter::kBilinear:
-      return bilinear(base, t.uv);
-    case Filter::kBicubic:
-      return bicubic(base, t.uv);
+    case Filter::kBilinear: return bilinear(base, t.uv);
+    case Filter::kBicubic: return bicubic(base, t.uv);
     case Filter::kTrilinear: {
       const float lod = lodOf(t.dx, t.dy, width_, height_);
       if (lod > 0) buildMips();

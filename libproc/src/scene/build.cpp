@@ -122,9 +122,7 @@ void buildScene(const SceneDesc& s, render::Scene& out, Stats* stats, ProgressSi
     };
     try {
       switch (o.type) {
-        case ObjectType::kMesh:
-          addMesh(io::readMesh(o.path));
-          break;
+        case ObjectType::kMesh: addMesh(io::readMesh(o.path)); break;
         case ObjectType::kHeightmap: {
           // Integer height maps written by `proc terrain` carry their world
           // range: io maps the stored 0 … 1 back onto it.
@@ -181,9 +179,7 @@ void buildScene(const SceneDesc& s, render::Scene& out, Stats* stats, ProgressSi
         case ObjectType::kSphere:
           out.addSpheres({glm::dvec4(o.center, o.radius)}, T, mat.value_or(render::Material{}));
           break;
-        case ObjectType::kPlane:
-          addMesh(planeMesh(o.extent));
-          break;
+        case ObjectType::kPlane: addMesh(planeMesh(o.extent)); break;
       }
     } catch (const Error& e) {
       throw Error(e.kind(), cat(o.where, ": object '", o.name, "': ", e.what()));

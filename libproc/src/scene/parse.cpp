@@ -403,24 +403,16 @@ void parseObject(const Parser& P, const std::string& name, const toml::table& t,
   o.type = *ty;
   std::vector<std::string_view> allowed = {"type", "material", "translate", "rotate", "scale"};
   switch (o.type) {
-    case ObjectType::kMesh:
-      allowed.insert(allowed.end(), {"file"});
-      break;
-    case ObjectType::kHeightmap:
-      allowed.insert(allowed.end(), {"file", "height_scale", "cell", "as"});
-      break;
+    case ObjectType::kMesh: allowed.insert(allowed.end(), {"file"}); break;
+    case ObjectType::kHeightmap: allowed.insert(allowed.end(), {"file", "height_scale", "cell", "as"}); break;
     case ObjectType::kTerrain:
       allowed.insert(allowed.end(), {"size", "method", "hurst", "amplitude", "cell", "seed", "as"});
       break;
     case ObjectType::kLsystem:
       allowed.insert(allowed.end(), {"file", "iterations", "seed", "sides", "as"});
       break;
-    case ObjectType::kSphere:
-      allowed.insert(allowed.end(), {"center", "radius"});
-      break;
-    case ObjectType::kPlane:
-      allowed.insert(allowed.end(), {"size"});
-      break;
+    case ObjectType::kSphere: allowed.insert(allowed.end(), {"center", "radius"}); break;
+    case ObjectType::kPlane: allowed.insert(allowed.end(), {"size"}); break;
   }
   P.keys(t, allowed, cat(section, " (type ", type, ")"));
   const double big = 1e300;

@@ -117,9 +117,7 @@ std::string saveScene(const SceneDesc& s, const render::Bounds* bounds) {
     o << "translate = " << arr(ob.translate) << "\nrotate = " << arr(ob.rotate)
       << "\nscale = " << arr(ob.scale) << "\n";
     switch (ob.type) {
-      case ObjectType::kMesh:
-        o << "file = " << str(ob.file) << "\n";
-        break;
+      case ObjectType::kMesh: o << "file = " << str(ob.file) << "\n"; break;
       case ObjectType::kHeightmap:
         o << "file = " << str(ob.file) << "\nheight_scale = " << num(ob.heightScale)
           << "\ncell = " << num(ob.cell) << "\nas = " << str(ob.as) << "\n";

@@ -72,8 +72,7 @@ AsciiText toAscii(std::string_view t, const std::string& path) {
         else if (c == '\'')
           state = kLiteral;
         break;
-      case kComment:
-        break;
+      case kComment: break;
       case kBasic:
       case kMultiBasic:
         if (c == '\\' && i + 1 < t.size() && static_cast<unsigned char>(t[i + 1]) >= 0x80)

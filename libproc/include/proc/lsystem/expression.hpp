@@ -29,44 +29,13 @@ struct RandomSource {
 
 class Expression {
  public:
+  // clang-format off
   enum class Op : std::uint8_t {
-    kConst,
-    kParam,
-    kAdd,
-    kSub,
-    kMul,
-    kDiv,
-    kPow,
-    kNeg,
-    kNot,
-    kLt,
-    kLe,
-    kGt,
-    kGe,
-    kEq,
-    kNe,
-    kAnd,
-    kOr,
-    kSin,
-    kCos,
-    kTan,
-    kAsin,
-    kAcos,
-    kAtan,
-    kAtan2,
-    kSqrt,
-    kExp,
-    kLog,
-    kAbs,
-    kFloor,
-    kCeil,
-    kMin,
-    kMax,
-    kRand0,
-    kRand2,
-    kNrand0,
-    kNrand2,
+    kConst, kParam, kAdd, kSub, kMul, kDiv, kPow, kNeg, kNot, kLt, kLe, kGt, kGe, kEq, kNe, kAnd, kOr,
+    kSin, kCos, kTan, kAsin, kAcos, kAtan, kAtan2, kSqrt, kExp, kLog, kAbs, kFloor, kCeil, kMin, kMax,
+    kRand0, kRand2, kNrand0, kNrand2,
   };
+  // clang-format on
   struct Instr {
     Op op;
     std::uint32_t index;  ///< constant or parameter index
@@ -87,33 +56,20 @@ class Expression {
       const double a = params[fastParam_], b = fastConst_;
       double v;
       switch (fastOp_) {
-        case Op::kAdd:
-          v = a + b;
-          break;
-        case Op::kSub:
-          v = a - b;
-          break;
-        case Op::kMul:
-          v = a * b;
-          break;
+        case Op::kAdd: v = a + b; break;
+        case Op::kSub: v = a - b; break;
+        case Op::kMul: v = a * b; break;
         case Op::kDiv:
           if (b == 0) return evaluate(params, random);  // reports the division by zero
           v = a / b;
           break;
-        case Op::kLt:
-          return a < b;
-        case Op::kLe:
-          return a <= b;
-        case Op::kGt:
-          return a > b;
-        case Op::kGe:
-          return a >= b;
-        case Op::kEq:
-          return a == b;
-        case Op::kNe:
-          return a != b;
-        default:
-          return evaluate(params, random);  // division (zero check) and the rest
+        case Op::kLt: return a < b;
+        case Op::kLe: return a <= b;
+        case Op::kGt: return a > b;
+        case Op::kGe: return a >= b;
+        case Op::kEq: return a == b;
+        case Op::kNe: return a != b;
+        default: return evaluate(params, random);  // division (zero check) and the rest
       }
       if (v - v == 0) return v;         // finite
       return evaluate(params, random);  // reports the error

@@ -1,21 +1,19 @@
-// The renderer against the lighting equations it implements (OpenGL's
-// fixed-function model), shadow geometry, shading modes, and the extremes
-// where ray casters go wrong (self-shadowing far from the origin, grazing
-// light, degenerate input).
+// The lighting equation against OpenGL's fixed-function model (ambient,
+// diffuse, Phong and Blinn highlights, attenuation, spot cone), shadow rays
+// and their geometry, area lights' umbra and penumbra, the terminator fix,
+// and self-shadowing far from the origin and at grazing light.
 #include <gtest/gtest.h>
 
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
-#include <map>
-#include <set>
+#include <string>
 
 #include <glm/geometric.hpp>
 #include <glm/gtc/matrix_transform.hpp>
 
 #include "fixtures.hpp"
-#include "proc/core/error.hpp"
-#include "proc/core/parallel.hpp"
+#include "proc/core/grid.hpp"
 #include "proc/io/image.hpp"
 #include "proc/mesh/tri_mesh.hpp"
 #include "proc/render/renderer.hpp"
@@ -23,57 +21,16 @@
 namespace proc::render {
 namespace {
 
+using test::expectFinite;
+using test::flat;
+using test::kPi;
+using test::ortho;
 using test::orthoCamera;
+using test::pixel;
 using test::quad;
-
-constexpr double kPi = 3.14159265358979323846;
-
-Settings settings(int w, int h) {
-  Settings s;
-  s.width = w, s.height = h;
-  s.globalAmbient = vec3(0.0f);
-  s.background = vec3(0.0f);
-  return s;
-}
-
-// World position of pixel (i, j)'s centre on the view plane of an orthographic
-// camera looking down −w with the given u, v axes.
-dvec2 viewPlane(int i, int j, int W, int H, double height) {
-  const double halfH = height / 2, halfW = halfH * double(W) / double(H);
-  return {(2.0 * (i + 0.5) / W - 1.0) * halfW, (1.0 - 2.0 * (j + 0.5) / H) * halfH};
-}
-
-vec3 pixel(const Frame& f, int i, int j) {
-  const std::size_t k = 3 * (std::size_t(j) * std::size_t(f.width) + std::size_t(i));
-  return {f.color[k], f.color[k + 1], f.color[k + 2]};
-}
-
-mesh::TriMesh uvSphere(int slices, int stacks, double r) {
-  mesh::TriMesh m;
-  for (int s = 0; s <= stacks; ++s) {
-    const double th = kPi * s / stacks;
-    for (int k = 0; k <= slices; ++k) {
-      const double ph = 2 * kPi * k / slices;
-      const dvec3 n(std::sin(th) * std::cos(ph), std::cos(th), std::sin(th) * std::sin(ph));
-      m.positions.push_back(vec3(n * r));
-      m.normals.push_back(vec3(n));
-    }
-  }
-  for (int s = 0; s < stacks; ++s)
-    for (int k = 0; k < slices; ++k) {
-      const std::uint32_t a = std::uint32_t(s * (slices + 1) + k), b = a + 1,
-                          c = a + std::uint32_t(slices + 1), d = c + 1;
-      if (s > 0) m.indices.insert(m.indices.end(), {a, b, c});
-      if (s < stacks - 1) m.indices.insert(m.indices.end(), {b, d, c});
-    }
-  return m;
-}
-
-void expectFinite(const Frame& f) {
-  std::int64_t bad = 0;
-  for (float v : f.color) bad += std::isfinite(v) ? 0 : 1;
-  EXPECT_EQ(bad, 0);
-}
+using test::settings;
+using test::uvSphere;
+using test::viewPlane;
 
 // --- The lighting equation --------------------------------------------------
 
@@ -239,68 +196,39 @@ TEST(Render, ShadowOfASphereFallsWhereGeometryPutsIt) {
   EXPECT_EQ(mismatches, 0);
 }
 
-// --- Shading modes ----------------------------------------------------------
-
-TEST(Render, GouraudMissesAHighlightInsideATriangleThatPhongShows) {
-  const mesh::TriMesh sphere = uvSphere(8, 6, 1.0);
-  // Aim light and camera at the centroid of a triangle of the middle band.
-  const std::uint32_t* t = &sphere.indices[3 * 20];
-  const dvec3 centroid =
-      glm::normalize(dvec3(sphere.positions[t[0]] + sphere.positions[t[1]] + sphere.positions[t[2]]));
-  Material m;
-  m.ambient = vec3(0.0f);
-  m.diffuse = vec3(0.2f);
-  m.specular = vec3(1.0f);
-  m.shininess = 60;
-  Light sun;
-  sun.direction = -centroid;
-  std::map<Shading, Frame> frames;
-  for (Shading mode : {Shading::kFlat, Shading::kGouraud, Shading::kPhong}) {
-    Scene scene;
-    Material mm = m;
-    mm.shading = mode;
-    scene.addMesh(sphere, dmat4(1.0), {mm});
-    scene.commit();
-    frames[mode] = scene.render(orthoCamera(centroid, 2.4), {sun}, settings(96, 96));
-    expectFinite(frames[mode]);
-  }
-  auto peak = [](const Frame& f) {
-    float best = 0;
-    for (std::size_t i = 0; i < f.color.size(); i += 3) best = std::max(best, f.color[i]);
-    return best;
-  };
-  auto distinct = [](const Frame& f) {
-    std::set<long> values;
-    for (std::size_t i = 0; i < f.color.size(); i += 3) values.insert(std::lround(f.color[i] * 1e5));
-    return values.size();
-  };
-  // Phong shading finds the highlight (n = h at the centroid direction):
-  // diffuse 0.2 + specular ≈ 1. Gouraud only sees the vertices, where
-  // cos^60 of their angle to the centroid is small.
-  EXPECT_GT(peak(frames[Shading::kPhong]), 1.1f);
-  EXPECT_LT(peak(frames[Shading::kGouraud]), peak(frames[Shading::kPhong]) - 0.4f);
-  // Flat: one colour per triangle (40 triangles + background).
-  EXPECT_LE(distinct(frames[Shading::kFlat]), sphere.triangleCount() + 1);
-  EXPECT_GT(distinct(frames[Shading::kPhong]), 10 * (sphere.triangleCount() + 1));
-}
-
-TEST(Render, ForcedShadingOverridesTheMaterial) {
-  const mesh::TriMesh sphere = uvSphere(8, 6, 1.0);
-  Material m;
-  m.shading = Shading::kPhong;
+TEST(Render, NoShadowRaysForLightsThatCastNone) {
   Scene scene;
-  scene.addMesh(sphere, dmat4(1.0), {m});
+  scene.addMesh(quad(4), dmat4(1.0));
   scene.commit();
-  Settings st = settings(64, 64);
-  st.shading = Shading::kFlat;
-  st.forceShading = true;
-  const Frame flat = scene.render(orthoCamera({0.3, 0.4, 1}, 2.4), {defaultSun()}, st);
-  std::set<long> values;
-  for (std::size_t i = 0; i < flat.color.size(); i += 3) values.insert(std::lround(flat.color[i] * 1e5));
-  EXPECT_LE(values.size(), sphere.triangleCount() + 1);
+  Light a = defaultSun(), b = defaultSun();
+  b.shadows = false;
+  Stats with, without;
+  scene.render(orthoCamera({0, 1, 0.2}, 6), {a, b}, settings(32, 32), &with);
+  scene.render(orthoCamera({0, 1, 0.2}, 6), {b, b}, settings(32, 32), &without);
+  EXPECT_EQ(with.count("rays.shadow"), 32 * 32);  // one light casts: one ray per lit pixel
+  EXPECT_EQ(without.count("rays.shadow"), 0);
 }
 
-// --- Robustness -------------------------------------------------------------
+TEST(Render, ShininessZeroAndTenThousandStayFinite) {
+  for (float shininess : {0.0f, 10000.0f}) {
+    Material m;
+    m.specular = vec3(1.0f);
+    m.shininess = shininess;
+    Scene scene;
+    scene.addSpheres({glm::dvec4(0, 0, 0, 1)}, dmat4(1.0), m);
+    scene.commit();
+    Stats stats;
+    for (Highlight h : {Highlight::kPhong, Highlight::kBlinn}) {
+      Settings st = settings(48, 48);
+      st.highlight = h;
+      const Frame f = scene.render(orthoCamera({0, 0, 1}, 2.2), {defaultSun()}, st, &stats);
+      expectFinite(f);
+      EXPECT_EQ(stats.count("nan_samples"), 0);
+    }
+  }
+}
+
+// --- Self-shadowing ---------------------------------------------------------
 
 // Pixels darker with shadows than without: a lit convex or flat surface
 // casts no shadow on itself, so every such pixel is a self-shadowing error.
@@ -438,188 +366,52 @@ INSTANTIATE_TEST_SUITE_P(Extents, NoSelfShadow,
                                   std::to_string(int(p.param.offset > 0 ? std::log10(p.param.offset) : 0));
                          });
 
-TEST(Render, ShininessZeroAndTenThousandStayFinite) {
-  for (float shininess : {0.0f, 10000.0f}) {
-    Material m;
-    m.specular = vec3(1.0f);
-    m.shininess = shininess;
-    Scene scene;
-    scene.addSpheres({glm::dvec4(0, 0, 0, 1)}, dmat4(1.0), m);
-    scene.commit();
-    Stats stats;
-    for (Highlight h : {Highlight::kPhong, Highlight::kBlinn}) {
-      Settings st = settings(48, 48);
-      st.highlight = h;
-      const Frame f = scene.render(orthoCamera({0, 0, 1}, 2.2), {defaultSun()}, st, &stats);
-      expectFinite(f);
-      EXPECT_EQ(stats.count("nan_samples"), 0);
+// --- Soft shadows -----------------------------------------------------------
+
+TEST(RayTrace, SphereLightGivesUmbraAndPenumbraWhereGeometryPutsThem) {
+  Scene scene;
+  Material ground;
+  ground.ambient = vec3(0.0f);
+  ground.diffuse = vec3(1.0f);
+  scene.addMesh(quad(50), dmat4(1.0), {ground});
+  Material blocker;
+  blocker.diffuse = vec3(0.0f);
+  scene.addMesh(quad(2), glm::translate(dmat4(1.0), dvec3(0, 5, 0)), {blocker});
+  scene.commit();
+  Light l;
+  l.type = LightType::kSphere;
+  l.position = {0, 10, 0};
+  l.radius = 1;
+  l.samples = 64;
+  Settings st = flat(161, 1);
+  st.globalAmbient = vec3(0.0f);
+  // One row along +X from below the centre: umbra to |x| < 3, penumbra to 5.
+  Camera cam = ortho({0, 1, 0}, 1, {0, 0, -1}, {8, 0, 0});
+  cam.height = 16.0 / 161;
+  const double width = 16;
+  const Frame f = scene.render(cam, {l}, st);
+  Settings lit = st;
+  lit.shadows = false;
+  const Frame g = scene.render(cam, {l}, lit);
+  int umbra = 0, penumbra = 0, full = 0;
+  for (int i = 0; i < 161; ++i) {
+    const double x = 8 + (2 * (i + 0.5) / 161 - 1) * width / 2;
+    const float v = pixel(f, i, 0).x, unshadowed = pixel(g, i, 0).x;
+    if (x < 2.7) {
+      EXPECT_EQ(v, 0.0f) << x;
+      ++umbra;
+    } else if (x > 3.3 && x < 4.7) {
+      EXPECT_GT(v, 0.0f) << x;
+      EXPECT_LT(v, unshadowed) << x;
+      ++penumbra;
+    } else if (x > 5.3) {
+      EXPECT_EQ(v, unshadowed) << x;
+      ++full;
     }
   }
-}
-
-TEST(Render, DegenerateTrianglesAndBadNormalsGiveNoNaN) {
-  mesh::TriMesh m = uvSphere(12, 8, 1.0);
-  const std::uint32_t v0 = 0, mid = std::uint32_t(m.positions.size() / 2);
-  // Zero-area triangles: a repeated vertex and three collinear points.
-  m.positions.push_back(vec3(0.0f, 0.0f, 1.2f));
-  m.positions.push_back(vec3(0.1f, 0.0f, 1.2f));
-  m.positions.push_back(vec3(0.2f, 0.0f, 1.2f));
-  for (int i = 0; i < 3; ++i) m.normals.push_back(vec3(0, 0, 1));
-  const std::uint32_t n0 = std::uint32_t(m.positions.size() - 3);
-  m.indices.insert(m.indices.end(), {n0, n0, n0 + 1, n0, n0 + 1, n0 + 2});
-  // NaN and zero normals on some sphere vertices.
-  int bad = 0;
-  for (std::size_t i = 5; i < m.normals.size() - 3; i += 7, ++bad)
-    m.normals[i] = (bad % 2) ? vec3(0.0f) : vec3(std::nanf(""), 0.0f, 0.0f);
-  (void)v0, (void)mid;
-  for (Shading mode : {Shading::kFlat, Shading::kGouraud, Shading::kPhong}) {
-    Scene scene;
-    Material mat;
-    mat.shading = mode;
-    mat.specular = vec3(0.5f);
-    mat.shininess = 30;
-    scene.addMesh(m, dmat4(1.0), {mat});
-    Stats stats;
-    scene.commit(BuildQuality::kMedium, &stats);
-    EXPECT_EQ(stats.count("invalid_normals"), bad);
-    Settings st = settings(80, 80);
-    st.spp = 4;
-    const Frame f = scene.render(orthoCamera({0.2, 0.3, 1}, 2.6), {defaultSun()}, st, &stats);
-    expectFinite(f);
-    EXPECT_EQ(stats.count("nan_samples"), 0);
-  }
-}
-
-// --- Pipeline properties ----------------------------------------------------
-
-TEST(Render, PacketsAndSingleRaysAndThreadCountsGiveTheSameImage) {
-  Scene scene;
-  scene.addMesh(uvSphere(16, 12, 1.0), dmat4(1.0));
-  scene.addMesh(quad(4, {0, -1, 0}), dmat4(1.0));
-  scene.commit();
-  Camera cam;
-  cam.position = {2, 2, 4};
-  Settings st = settings(70, 50);  // not a multiple of the 16-pixel tiles or 4×4 packets
-  st.spp = 4;
-  const Frame a = scene.render(cam, {defaultSun()}, st);
-  st.packets = false;
-  const Frame b = scene.render(cam, {defaultSun()}, st);
-  EXPECT_EQ(a.color, b.color);
-}
-
-TEST(Render, OneAndTwoThreadsGiveTheSameImage) {
-  Scene scene;
-  scene.addMesh(uvSphere(16, 12, 1.0), dmat4(1.0));
-  scene.addMesh(quad(4, {0, -1, 0}), dmat4(1.0));
-  scene.commit();
-  Camera cam;
-  cam.position = {2, 2, 4};
-  Settings st = settings(70, 50);
-  st.spp = 4;
-  Frame one, two;
-  withThreads(1, [&] { one = scene.render(cam, {defaultSun()}, st); });
-  withThreads(2, [&] { two = scene.render(cam, {defaultSun()}, st); });
-  EXPECT_EQ(one.color, two.color);
-}
-
-TEST(Render, NoShadowRaysForLightsThatCastNone) {
-  Scene scene;
-  scene.addMesh(quad(4), dmat4(1.0));
-  scene.commit();
-  Light a = defaultSun(), b = defaultSun();
-  b.shadows = false;
-  Stats with, without;
-  scene.render(orthoCamera({0, 1, 0.2}, 6), {a, b}, settings(32, 32), &with);
-  scene.render(orthoCamera({0, 1, 0.2}, 6), {b, b}, settings(32, 32), &without);
-  EXPECT_EQ(with.count("rays.shadow"), 32 * 32);  // one light casts: one ray per lit pixel
-  EXPECT_EQ(without.count("rays.shadow"), 0);
-}
-
-TEST(Render, AovsOnlyWhenAskedAndConsistent) {
-  Scene scene;
-  scene.addSpheres({glm::dvec4(0, 0, 0, 1)}, dmat4(1.0), Material{});
-  scene.commit();
-  Settings st = settings(32, 32);
-  const Frame plain = scene.render(orthoCamera({0, 0, 1}, 2.2), {defaultSun()}, st);
-  EXPECT_TRUE(plain.depth.empty() && plain.normal.empty() && plain.id.empty());
-  st.aovDepth = st.aovNormal = st.aovId = true;
-  const Frame f = scene.render(orthoCamera({0, 0, 1}, 2.2), {defaultSun()}, st);
-  ASSERT_EQ(f.depth.size(), 32u * 32u);
-  // Centre pixel: the camera plane is 10 from the origin, the sphere's front at z = 1.
-  const std::size_t c = 16 * 32 + 16;
-  const dvec2 q = viewPlane(16, 16, 32, 32, 2.2);
-  const double z = std::sqrt(1 - q.x * q.x - q.y * q.y);
-  EXPECT_NEAR(f.depth[c], 10.0 - z, 1e-5);
-  EXPECT_NEAR(f.normal[3 * c + 2], z, 1e-5);
-  EXPECT_EQ(f.id[c], 0.0f);
-  EXPECT_EQ(f.id[0], -1.0f);
-  EXPECT_TRUE(std::isinf(f.depth[0]));
-}
-
-TEST(Render, StandardErrorFallsWithSamples) {
-  Scene scene;
-  scene.addSpheres({glm::dvec4(0, 0, 0, 1)}, dmat4(1.0), Material{});
-  scene.commit();
-  double previous = 1e9;
-  for (int spp : {4, 16, 64}) {
-    Stats stats;
-    Settings st = settings(48, 48);
-    st.spp = spp;
-    scene.render(orthoCamera({0, 0, 1}, 2.2), {defaultSun()}, st, &stats);
-    const double e = stats.metric("aa_standard_error");
-    EXPECT_GT(e, 0);
-    EXPECT_LT(e, previous);
-    previous = e;
-  }
-}
-
-TEST(Render, BadSettingsAndLightsAreRefused) {
-  Scene scene;
-  scene.addSpheres({glm::dvec4(0, 0, 0, 1)}, dmat4(1.0), Material{});
-  scene.commit();
-  Settings st = settings(16, 16);
-  st.spp = 3;
-  EXPECT_THROW(scene.render(orthoCamera({0, 0, 1}, 2), {}, st), Error);
-  st.spp = 1;
-  Light l;
-  l.type = LightType::kPoint;
-  l.constant = l.linear = l.quadratic = 0;
-  EXPECT_THROW(scene.render(orthoCamera({0, 0, 1}, 2), {l}, st), Error);
-  Camera c;
-  c.up = dvec3(0, 0, 1);  // parallel to the view direction
-  EXPECT_THROW(scene.render(c, {}, st), Error);
-  Scene bad;
-  EXPECT_THROW(bad.addSpheres({glm::dvec4(0, 0, 0, 1)}, glm::scale(dmat4(1.0), dvec3(0.0)), Material{}),
-               Error);
-  Material m;
-  m.shininess = 20000;
-  EXPECT_THROW(bad.addSpheres({glm::dvec4(0, 0, 0, 1)}, dmat4(1.0), m), Error);
-}
-
-TEST(Render, CurvesRenderAsRoundTubes) {
-  mesh::CurveSet c;
-  c.points = {{-1, 0, 0}, {1, 0, 0}};
-  c.radii = {0.2f, 0.2f};
-  c.segmentStart = {0};
-  Scene scene;
-  Material m;
-  m.ambient = vec3(0.0f);
-  m.diffuse = vec3(1.0f);
-  scene.addCurves(c, dmat4(1.0), {m});
-  scene.commit();
-  Light sun;
-  sun.direction = dvec3(0, 0, -1);
-  const Frame f = scene.render(orthoCamera({0, 0, 1}, 1.0), {sun}, settings(64, 64));
-  // Across the tube (pixel column 32): brightness = n·l = cos of the angle
-  // from the tube's front, sqrt(1 − (y/r)²).
-  double worst = 0;
-  for (int j = 0; j < 64; ++j) {
-    const double y = viewPlane(32, j, 64, 64, 1.0).y;
-    if (std::abs(y) > 0.18) continue;
-    const double expected = std::sqrt(1 - (y / 0.2) * (y / 0.2));
-    worst = std::max(worst, std::abs(double(pixel(f, 32, j).x) - expected));
-  }
-  EXPECT_LT(worst, 2e-3);
+  EXPECT_GT(umbra, 10);
+  EXPECT_GT(penumbra, 10);
+  EXPECT_GT(full, 10);
 }
 
 }  // namespace

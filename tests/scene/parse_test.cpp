@@ -1,25 +1,19 @@
-// Scene files: validation messages point at the offending spot, saving
-// makes every default explicit and renders the same image back.
+// Scene files: validation messages point at the offending spot
+// (file:line:col) and say what was expected.
 #include <gtest/gtest.h>
 
 #include <filesystem>
 #include <fstream>
 #include <string>
 
+#include "fixtures.hpp"
 #include "proc/core/error.hpp"
 #include "proc/scene/scene.hpp"
 
 namespace proc::scene {
 namespace {
 
-std::string errorOf(const std::string& text) {
-  try {
-    parseScene(text, "s.toml");
-  } catch (const Error& e) {
-    return e.what();
-  }
-  return "";
-}
+using test::errorOf;
 
 TEST(Scene, ErrorsNameFileLineColumnAndWhatWasExpected) {
   // Unknown key, with a suggestion.
@@ -63,21 +57,6 @@ TEST(Scene, ErrorsNameFileLineColumnAndWhatWasExpected) {
             "s.toml:3:8: 'seed' = 18446744073709551616 exceeds 2^64 − 1");
 }
 
-TEST(Scene, NonAsciiTextInStringsAndCommentsButNowhereElse) {
-  // UTF-8 in strings survives (toml++ sees it as \u escapes) …
-  const SceneDesc s = parseScene(
-      "# café\n[material.\"café\"]\n[object.s]\ntype = \"sphere\"\nmaterial = \"café\"\n", "s.toml");
-  ASSERT_EQ(s.materials.size(), 1u);
-  EXPECT_EQ(s.materials[0].name, "café");
-  EXPECT_EQ(s.objects[0].material, "café");
-  // … and columns after it are still counted in characters of the file.
-  EXPECT_EQ(errorOf("[object.s]\ntype = \"sphère\" x\n"), errorOf("[object.s]\ntype = \"sphere\" x\n"));
-  EXPECT_EQ(
-      errorOf("[object.sé]\n"),
-      "s.toml:1:10: unexpected non-ASCII character (allowed only in strings and comments; quote the key)");
-  EXPECT_EQ(errorOf("[object.s]\ntype = \"s\xff\"\n"), "s.toml:2:10: invalid UTF-8");
-}
-
 TEST(Scene, MissingFilesAreReportedWhereTheyAreNamed) {
   const auto dir = std::filesystem::temp_directory_path() / "proc_scene_missing";
   std::filesystem::create_directories(dir);
@@ -97,65 +76,6 @@ TEST(Scene, MissingFilesAreReportedWhereTheyAreNamed) {
   std::filesystem::remove_all(dir);
 }
 
-const char* kScene = R"(
-[render]
-size = [96, 64]
-spp = 4
-[camera]
-fov = 30
-[[light]]
-type = "directional"
-direction = [-1, -2, -0.5]
-[[light]]
-type = "spot"
-position = [3, 4, 2]
-direction = [-3, -4, -2]
-cutoff = 25
-exponent = 4
-diffuse = [0.5, 0.4, 0.3]
-[material.clay]
-diffuse = [0.7, 0.4, 0.3]
-specular = 0.3
-shininess = 25
-[object.ball]
-type = "sphere"
-radius = 0.7
-center = [0, 0.7, 0]
-material = "clay"
-[object.floor]
-type = "plane"
-size = [6, 6]
-[object.hill]
-type = "terrain"
-size = 33
-amplitude = 0.3
-cell = 0.1
-seed = "12345678901234567890"
-translate = [1, 0, -1]
-rotate = [0, 30, 0]
-)";
-
-TEST(Scene, SavedSceneRendersTheSameImageAndSavesItselfAgain) {
-  const SceneDesc s = parseScene(kScene, "s.toml");
-  render::Scene a;
-  buildScene(s, a);
-  a.commit();
-  const render::Bounds bounds = a.bounds();
-  const render::Frame fa = a.render(resolveCamera(s, bounds), resolveLights(s), s.settings);
-
-  const std::string saved = saveScene(s, &bounds);
-  const SceneDesc s2 = parseScene(saved, "resolved.toml");
-  EXPECT_FALSE(s2.cameraAuto);
-  EXPECT_EQ(s2.objects.size(), 3u);
-  render::Scene b;
-  buildScene(s2, b);
-  b.commit();
-  const render::Frame fb = b.render(resolveCamera(s2, b.bounds()), resolveLights(s2), s2.settings);
-  EXPECT_EQ(fa.color, fb.color);
-  // The resolved scene is a fixed point.
-  EXPECT_EQ(saveScene(s2, &bounds), saved);
-}
-
 TEST(Scene, RealismKeysAreValidated) {
   EXPECT_EQ(errorOf("[material.m]\ntexture = \"marbel\"\n"),
             "s.toml:2:11: 'texture' = \"marbel\" is neither a procedural texture (marble, wood, clouds, "
@@ -171,83 +91,6 @@ TEST(Scene, RealismKeysAreValidated) {
   EXPECT_EQ(errorOf("[[light]]\ntype = \"rect\"\nposition = [0, 1, 0]\nsamples = 8\n"),
             "s.toml:1:1: area light samples 8 must be a square (1, 4, 9, 16, … 1024)");
   EXPECT_EQ(errorOf("[render]\nmax_depth = 65\n"), "s.toml:2:13: 'max_depth' = 65 is out of range (0 … 64)");
-}
-
-const char* kRealism = R"(
-[render]
-size = [48, 32]
-spp = 4
-[environment]
-type = "sky"
-[[light]]
-type = "rect"
-position = [0, 4, 2]
-edge_u = [1, 0, 0]
-edge_v = [0, 0, 1]
-samples = 4
-[material.floor]
-texture = "checker"
-mapping = "planar"
-texture_filter = "anisotropic"
-reflective = 0.2
-[material.glass]
-transmissive = 0.9
-ior = 1.45
-[material.clay]
-bump = "granite"
-bump_scale = 0.01
-mapping = "spherical"
-[object.floor]
-type = "plane"
-material = "floor"
-[object.glass]
-type = "sphere"
-center = [-1, 1, 0]
-material = "glass"
-[object.clay]
-type = "sphere"
-center = [1.2, 1, 0]
-material = "clay"
-)";
-
-TEST(Scene, RealismSceneSavesAndRendersTheSame) {
-  const SceneDesc s = parseScene(kRealism, "s.toml");
-  render::Scene a;
-  buildScene(s, a);
-  a.commit();
-  const render::Bounds bounds = a.bounds();
-  Stats stats;
-  const render::Frame fa = a.render(resolveCamera(s, bounds), resolveLights(s), resolveSettings(s), &stats);
-  EXPECT_GT(stats.count("rays.refraction"), 0);
-  EXPECT_GT(stats.count("rays.reflection"), 0);
-  const std::string saved = saveScene(s, &bounds);
-  const SceneDesc s2 = parseScene(saved, "resolved.toml");
-  render::Scene b;
-  buildScene(s2, b);
-  b.commit();
-  const render::Frame fb = b.render(resolveCamera(s2, b.bounds()), resolveLights(s2), resolveSettings(s2));
-  EXPECT_EQ(fa.color, fb.color);
-  EXPECT_EQ(saveScene(s2, &bounds), saved);
-  // textures = false: the same scene, untextured.
-  SceneDesc off = s;
-  off.settings.textures = false;
-  render::Scene c;
-  buildScene(off, c);
-  c.commit();
-  EXPECT_NE(c.render(resolveCamera(off, c.bounds()), resolveLights(off), resolveSettings(off)).color,
-            fa.color);
-}
-
-TEST(Scene, OnlyRenderedObjectsAreGenerated) {
-  const std::string text = std::string("objects = [\"ball\"]\n") + kScene;
-  const SceneDesc s = parseScene(text, "s.toml");
-  render::Scene r;
-  Stats stats;
-  buildScene(s, r, &stats);
-  EXPECT_EQ(r.objectCount(), 1);
-  EXPECT_EQ(stats.count("objects.sphere"), 1);
-  EXPECT_EQ(stats.count("objects.terrain"), 0);
-  EXPECT_EQ(stats.count("samples"), 0);  // the terrain generator never ran
 }
 
 }  // namespace

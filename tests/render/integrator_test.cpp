@@ -1,15 +1,15 @@
-// Whitted ray tracing, textures and their filtering, bump and environment
-// maps, soft shadows: each against geometry or an analytic value.
+// The render loop: packets, threads and determinism, AOVs, the standard
+// error of antialiasing, Whitted reflection and refraction (Snell, total
+// internal reflection, the depth limit, over), the environment for misses.
 #include <gtest/gtest.h>
 
 #include <cmath>
-#include <memory>
 
 #include <glm/geometric.hpp>
 #include <glm/gtc/matrix_transform.hpp>
 
 #include "fixtures.hpp"
-#include "proc/core/error.hpp"
+#include "proc/core/parallel.hpp"
 #include "proc/core/rng.hpp"
 #include "proc/render/renderer.hpp"
 #include "proc/render/texture.hpp"
@@ -17,37 +17,15 @@
 namespace proc::render {
 namespace {
 
+using test::flat;
+using test::kPi;
+using test::ortho;
+using test::orthoCamera;
+using test::pixel;
 using test::quad;
-
-constexpr double kPi = 3.14159265358979323846;
-
-Camera ortho(dvec3 dir, double height, dvec3 up = dvec3(0, 1, 0), dvec3 at = dvec3(0)) {
-  return test::orthoCamera(dir, height, up, at, 20.0);
-}
-
-Settings flat(int w, int h) {
-  Settings s;
-  s.width = w, s.height = h;
-  s.globalAmbient = vec3(1.0f);
-  s.background = vec3(0.0f);
-  return s;
-}
-
-// A material whose colour is exactly its texture: ambient 1 under global
-// ambient 1, no diffuse.
-Material textured(std::shared_ptr<const Texture> t, Filter f = Filter::kTrilinear) {
-  Material m;
-  m.ambient = vec3(1.0f);
-  m.diffuse = vec3(0.0f);
-  m.texture = std::move(t);
-  m.filter = f;
-  return m;
-}
-
-vec3 pixel(const Frame& f, int i, int j) {
-  const std::size_t k = 3 * (std::size_t(j) * std::size_t(f.width) + std::size_t(i));
-  return {f.color[k], f.color[k + 1], f.color[k + 2]};
-}
+using test::settings;
+using test::uvSphere;
+using test::viewPlane;
 
 // A glass slab between y = 0 and y = 1: two large faces with outward normals.
 void addSlab(Scene& scene, float ior) {
@@ -56,6 +34,76 @@ void addSlab(Scene& scene, float ior) {
   glass.ior = ior;
   scene.addMesh(quad(100), glm::translate(dmat4(1.0), dvec3(0, 1, 0)), {glass});
   scene.addMesh(quad(100), makeTransform(dvec3(0), dvec3(180, 0, 0), dvec3(1)), {glass});
+}
+
+// --- Pipeline properties ----------------------------------------------------
+
+TEST(Render, PacketsAndSingleRaysAndThreadCountsGiveTheSameImage) {
+  Scene scene;
+  scene.addMesh(uvSphere(16, 12, 1.0), dmat4(1.0));
+  scene.addMesh(quad(4, {0, -1, 0}), dmat4(1.0));
+  scene.commit();
+  Camera cam;
+  cam.position = {2, 2, 4};
+  Settings st = settings(70, 50);  // not a multiple of the 16-pixel tiles or 4×4 packets
+  st.spp = 4;
+  const Frame a = scene.render(cam, {defaultSun()}, st);
+  st.packets = false;
+  const Frame b = scene.render(cam, {defaultSun()}, st);
+  EXPECT_EQ(a.color, b.color);
+}
+
+TEST(Render, OneAndTwoThreadsGiveTheSameImage) {
+  Scene scene;
+  scene.addMesh(uvSphere(16, 12, 1.0), dmat4(1.0));
+  scene.addMesh(quad(4, {0, -1, 0}), dmat4(1.0));
+  scene.commit();
+  Camera cam;
+  cam.position = {2, 2, 4};
+  Settings st = settings(70, 50);
+  st.spp = 4;
+  Frame one, two;
+  withThreads(1, [&] { one = scene.render(cam, {defaultSun()}, st); });
+  withThreads(2, [&] { two = scene.render(cam, {defaultSun()}, st); });
+  EXPECT_EQ(one.color, two.color);
+}
+
+TEST(Render, AovsOnlyWhenAskedAndConsistent) {
+  Scene scene;
+  scene.addSpheres({glm::dvec4(0, 0, 0, 1)}, dmat4(1.0), Material{});
+  scene.commit();
+  Settings st = settings(32, 32);
+  const Frame plain = scene.render(orthoCamera({0, 0, 1}, 2.2), {defaultSun()}, st);
+  EXPECT_TRUE(plain.depth.empty() && plain.normal.empty() && plain.id.empty());
+  st.aovDepth = st.aovNormal = st.aovId = true;
+  const Frame f = scene.render(orthoCamera({0, 0, 1}, 2.2), {defaultSun()}, st);
+  ASSERT_EQ(f.depth.size(), 32u * 32u);
+  // Centre pixel: the camera plane is 10 from the origin, the sphere's front at z = 1.
+  const std::size_t c = 16 * 32 + 16;
+  const dvec2 q = viewPlane(16, 16, 32, 32, 2.2);
+  const double z = std::sqrt(1 - q.x * q.x - q.y * q.y);
+  EXPECT_NEAR(f.depth[c], 10.0 - z, 1e-5);
+  EXPECT_NEAR(f.normal[3 * c + 2], z, 1e-5);
+  EXPECT_EQ(f.id[c], 0.0f);
+  EXPECT_EQ(f.id[0], -1.0f);
+  EXPECT_TRUE(std::isinf(f.depth[0]));
+}
+
+TEST(Render, StandardErrorFallsWithSamples) {
+  Scene scene;
+  scene.addSpheres({glm::dvec4(0, 0, 0, 1)}, dmat4(1.0), Material{});
+  scene.commit();
+  double previous = 1e9;
+  for (int spp : {4, 16, 64}) {
+    Stats stats;
+    Settings st = settings(48, 48);
+    st.spp = spp;
+    scene.render(orthoCamera({0, 0, 1}, 2.2), {defaultSun()}, st, &stats);
+    const double e = stats.metric("aa_standard_error");
+    EXPECT_GT(e, 0);
+    EXPECT_LT(e, previous);
+    previous = e;
+  }
 }
 
 // --- Whitted ----------------------------------------------------------------
@@ -188,80 +236,7 @@ TEST(RayTrace, IndexOfRefractionOneDoesNotBendAndTenStaysFinite) {
   EXPECT_NEAR(glm::length(path[1].direction - d), 0, 1e-4);  // leaving multiplies float error by 10
 }
 
-// --- Textures (ray differentials; the texture filters are in texture_test) --
-
-// A texture that shows the mip level a trilinear lookup would use.
-class LodProbe : public Texture {
- public:
-  vec3 eval(const TexCoord& t, Filter) const override {
-    return vec3(ImageTexture::lodOf(t.dx, t.dy, 1024, 1024));
-  }
-};
-
-TEST(Texture, MipLevelOnARecedingPlaneRisesWithDistanceAsTheFootprintPredicts) {
-  Scene scene;
-  Material m = textured(std::make_shared<LodProbe>());
-  m.mapping = Mapping::kPlanar;  // u = x, v = −z: 1024 texels per world unit
-  scene.addMesh(quad(1000), dmat4(1.0), {m});
-  scene.commit();
-  Camera cam;
-  cam.position = {0, 1, 0};
-  cam.lookAt = {0, 1 - std::tan(10 * kPi / 180), -1};  // 10° down
-  cam.fov = 40;
-  const int W = 64, H = 64;
-  const Frame f = scene.render(cam, {}, flat(W, H));
-  const double halfH = std::tan(20 * kPi / 180), pixel = 2 * halfH / H;
-  double previous = -1e9;
-  int checked = 0;
-  for (int j = H - 1; j >= 0; --j) {
-    // The ray through the centre column of row j, its depression angle and
-    // the footprint of one pixel on the ground, along and across the view.
-    const double y = (1 - 2 * (j + 0.5) / H) * halfH;
-    const double phi = 10 * kPi / 180 - std::atan(y);
-    if (phi < 2 * kPi / 180) continue;  // near the horizon the differentials are far from linear
-    const double dist = 1 / std::sin(phi);
-    // A step of one pixel on the image plane turns the ray by pixel/(1 + y²)
-    // vertically and pixel/√(1 + y²) sideways (centre column).
-    const double along = dist * pixel / ((1 + y * y) * std::sin(phi)),
-                 across = dist * pixel / std::sqrt(1 + y * y);
-    const double predicted = std::log2(std::max(along, across) * 1024);
-    const double got = pixel == 0 ? 0 : double(f.color[3 * (std::size_t(j) * W + W / 2)]);
-    EXPECT_NEAR(got, predicted, 0.03) << "row " << j;
-    EXPECT_GT(got, previous);
-    previous = got;
-    ++checked;
-  }
-  EXPECT_GT(checked, 30);
-}
-
-// --- Bump and environment maps ----------------------------------------------
-
-TEST(RayTrace, BumpMappedPlaneHasTheAnalyticGradientsNormal) {
-  const double A = 0.05, L = 0.7;
-  auto h = [=](double u, double v) { return A * std::sin(2 * kPi * u / L) * std::cos(2 * kPi * v / L); };
-  Material m;
-  m.bump =
-      std::make_shared<ProceduralTexture>([=](const TexCoord& t) { return vec3(float(h(t.uv.x, t.uv.y))); });
-  m.mapping = Mapping::kPlanar;  // u = x, v = −z
-  Scene scene;
-  scene.addMesh(quad(5), dmat4(1.0), {m});
-  scene.commit();
-  Settings st = flat(48, 48);
-  st.aovNormal = true;
-  const double height = 3;
-  const Frame f = scene.render(ortho({0, 1, 0}, height, {0, 0, -1}), {}, st);
-  double worst = 0;
-  for (int j = 0; j < 48; ++j)
-    for (int i = 0; i < 48; ++i) {
-      const double x = (2 * (i + 0.5) / 48 - 1) * height / 2, z = -(1 - 2 * (j + 0.5) / 48) * height / 2;
-      const double u = x, v = -z, e = 1e-6;
-      const double hx = (h(u + e, v) - h(u - e, v)) / (2 * e), hz = -(h(u, v + e) - h(u, v - e)) / (2 * e);
-      const dvec3 expected = glm::normalize(dvec3(-hx, 1, -hz));
-      const std::size_t k = 3 * (std::size_t(j) * 48 + std::size_t(i));
-      worst = std::max(worst, glm::length(dvec3(f.normal[k], f.normal[k + 1], f.normal[k + 2]) - expected));
-    }
-  EXPECT_LT(worst, 1e-3);
-}
+// --- Environment ------------------------------------------------------------
 
 TEST(RayTrace, MirrorSphereReflectsTheEnvironmentMapsKnownDirection) {
   // 64×32 equirectangular map: red within 20° of +X, blue elsewhere.
@@ -296,73 +271,6 @@ TEST(RayTrace, MirrorSphereReflectsTheEnvironmentMapsKnownDirection) {
   EXPECT_LT(at(s, 0).z, 0.01f);
   EXPECT_GT(at(0, s).z, 0.99f);   // reflects +Y: blue
   EXPECT_GT(at(-s, 0).z, 0.99f);  // reflects −X: blue
-}
-
-// --- Soft shadows -----------------------------------------------------------
-
-TEST(RayTrace, SphereLightGivesUmbraAndPenumbraWhereGeometryPutsThem) {
-  Scene scene;
-  Material ground;
-  ground.ambient = vec3(0.0f);
-  ground.diffuse = vec3(1.0f);
-  scene.addMesh(quad(50), dmat4(1.0), {ground});
-  Material blocker;
-  blocker.diffuse = vec3(0.0f);
-  scene.addMesh(quad(2), glm::translate(dmat4(1.0), dvec3(0, 5, 0)), {blocker});
-  scene.commit();
-  Light l;
-  l.type = LightType::kSphere;
-  l.position = {0, 10, 0};
-  l.radius = 1;
-  l.samples = 64;
-  Settings st = flat(161, 1);
-  st.globalAmbient = vec3(0.0f);
-  // One row along +X from below the centre: umbra to |x| < 3, penumbra to 5.
-  Camera cam = ortho({0, 1, 0}, 1, {0, 0, -1}, {8, 0, 0});
-  cam.height = 16.0 / 161;
-  const double width = 16;
-  const Frame f = scene.render(cam, {l}, st);
-  Settings lit = st;
-  lit.shadows = false;
-  const Frame g = scene.render(cam, {l}, lit);
-  int umbra = 0, penumbra = 0, full = 0;
-  for (int i = 0; i < 161; ++i) {
-    const double x = 8 + (2 * (i + 0.5) / 161 - 1) * width / 2;
-    const float v = pixel(f, i, 0).x, unshadowed = pixel(g, i, 0).x;
-    if (x < 2.7) {
-      EXPECT_EQ(v, 0.0f) << x;
-      ++umbra;
-    } else if (x > 3.3 && x < 4.7) {
-      EXPECT_GT(v, 0.0f) << x;
-      EXPECT_LT(v, unshadowed) << x;
-      ++penumbra;
-    } else if (x > 5.3) {
-      EXPECT_EQ(v, unshadowed) << x;
-      ++full;
-    }
-  }
-  EXPECT_GT(umbra, 10);
-  EXPECT_GT(penumbra, 10);
-  EXPECT_GT(full, 10);
-}
-
-TEST(RayTrace, BadMaterialsAndAreaLightsAreRefused) {
-  Scene scene;
-  Material m;
-  m.ior = 0.5f;
-  EXPECT_THROW(scene.addSpheres({glm::dvec4(0, 0, 0, 1)}, dmat4(1.0), m), Error);
-  m.ior = 11;
-  EXPECT_THROW(scene.addSpheres({glm::dvec4(0, 0, 0, 1)}, dmat4(1.0), m), Error);
-  Light l;
-  l.type = LightType::kRect;
-  l.edgeU = l.edgeV = dvec3(1, 0, 0);
-  EXPECT_THROW(validate(l), Error);
-  l.type = LightType::kSphere;
-  l.samples = 10;
-  EXPECT_THROW(validate(l), Error);
-  Settings st;
-  st.maxDepth = 65;
-  EXPECT_THROW(validate(st), Error);
 }
 
 }  // namespace

@@ -67,6 +67,30 @@ TEST(LsystemCli, ErrorsAndLimits) {
   EXPECT_NE(limit.err.find("step 11 would produce 122070311 modules"), std::string::npos) << limit.err;
 }
 
+// 10^5 nested parentheses, unary minus, '^' operands and calls: one line
+// naming file:line:col, exit 2, no stack overflow (signal 11 before).
+TEST(LsystemCli, DeepExpressionNestingIsOneLineAndExitTwo) {
+  TempDir dir;
+  const int n = 100000;
+  const std::pair<std::string, std::string> cases[] = {
+      {std::string(n, '(') + "1" + std::string(n, ')'), ":1:266:"},
+      {std::string(n, '-') + "1", ":1:266:"},
+      {[&] {
+         std::string s;
+         for (int i = 0; i < n; ++i) s += "2^";
+         return s + "2";
+       }(),
+       ":1:523:"},
+  };
+  for (const auto& [expr, where] : cases) {
+    std::ofstream(dir / "deep.lsys") << "axiom: F(" << expr << ")\n";
+    const RunResult r = runProc("lsystem " + (dir / "deep.lsys") + " -q");
+    EXPECT_EQ(r.exitCode, 2) << r.err.substr(0, 200);
+    EXPECT_EQ(r.err, "proc lsystem: error: " + (dir / "deep.lsys") + where +
+                         " expression nested deeper than 256 levels\n");
+  }
+}
+
 TEST(LsystemCli, CheckLintsAndStrictFails) {
   TempDir dir;
   std::ofstream(dir / "lint.lsys") << "axiom: A\nA -> B\nQ -> A\n";

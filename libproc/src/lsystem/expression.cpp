@@ -86,8 +86,14 @@ class Compiler {
     for (int a = 1; a <= arity; ++a)
       if (c[c.size() - 1 - std::size_t(a)].op != Op::kConst) return;
     Expression tmp;
-    tmp.constants_ = out_.constants_;
+    // Only the operands' constants: copying the whole table made a long
+    // expression quadratic.
     tmp.code_.assign(c.end() - arity - 1, c.end());
+    for (Expression::Instr& in : tmp.code_)
+      if (in.op == Op::kConst) {
+        tmp.constants_.push_back(out_.constants_[in.index]);
+        in.index = std::uint32_t(tmp.constants_.size() - 1);
+      }
     tmp.opLocations_.assign(out_.opLocations_.end() - arity - 1, out_.opLocations_.end());
     tmp.maxStack_ = 4;
     const double v = tmp.evaluate(nullptr, RandomSource{});  // throws at the operator on 1/0
@@ -118,6 +124,17 @@ class Compiler {
     return {};
   }
 
+  // Every recursion of the parser goes through nested(): `at` is the
+  // construct that opens the level ('(', a unary operator, the operator of a
+  // right operand, a function name), named in the error at the limit.
+  void nested(std::size_t at, int minPrec) {
+    if (nesting_ >= kMaxExpressionNesting)
+      fail(at, cat("expression nested deeper than ", kMaxExpressionNesting, " levels"));
+    ++nesting_;
+    parse(minPrec);
+    --nesting_;
+  }
+
   void parse(int minPrec) {
     unary();
     for (;;) {
@@ -126,7 +143,7 @@ class Compiler {
       if (prec < 0 || prec < minPrec) return;
       const std::size_t at = pos_;
       pos_ += op.size();
-      parse(op == "^" ? prec : prec + 1);  // ^ is right-associative
+      nested(at, op == "^" ? prec : prec + 1);  // ^ is right-associative
       static const std::pair<const char*, Op> kOps[] = {
           {"||", Op::kOr}, {"&&", Op::kAnd}, {"==", Op::kEq}, {"!=", Op::kNe}, {"<=", Op::kLe},
           {">=", Op::kGe}, {"<", Op::kLt},   {">", Op::kGt},  {"+", Op::kAdd}, {"-", Op::kSub},
@@ -141,13 +158,13 @@ class Compiler {
     const std::size_t at = pos_;
     // Unary operators bind looser than ^: -2^2 = -(2^2) = -4.
     if (accept("-")) {
-      parse(7);
+      nested(at, 7);
       emit(Op::kNeg, 0, at, 0);
       return;
     }
-    if (accept("+")) return parse(7);
+    if (accept("+")) return nested(at, 7);
     if (accept("!")) {
-      parse(7);
+      nested(at, 7);
       emit(Op::kNot, 0, at, 0);
       return;
     }
@@ -161,12 +178,19 @@ class Compiler {
     const char c = s_[pos_];
     if (c == '(') {
       ++pos_;
-      parse(0);
+      nested(at, 0);
       if (!accept(")")) fail(pos_, "expected ')'");
       return;
     }
     if (std::isdigit(static_cast<unsigned char>(c)) || c == '.') {
-      const std::string rest = s_.substr(pos_, end_ - pos_);
+      // Copy only what strtod may read (digits, letters of hex and exponents,
+      // '.', a sign after an exponent letter), not the rest of the line.
+      std::size_t q = pos_;
+      while (q < end_ && (std::isalnum(static_cast<unsigned char>(s_[q])) || s_[q] == '.' ||
+                          ((s_[q] == '+' || s_[q] == '-') && q > pos_ &&
+                           (s_[q - 1] == 'e' || s_[q - 1] == 'E' || s_[q - 1] == 'p' || s_[q - 1] == 'P'))))
+        ++q;
+      const std::string rest = s_.substr(pos_, q - pos_);
       char* stop = nullptr;
       const double v = std::strtod(rest.c_str(), &stop);
       if (stop == rest.c_str()) fail(pos_, "expected a number");
@@ -199,7 +223,7 @@ class Compiler {
     skip();
     if (!accept(")")) {
       for (;;) {
-        parse(0);
+        nested(at, 0);
         ++args;
         if (accept(")")) break;
         if (!accept(",")) fail(pos_, cat("expected ',' or ')' in the arguments of ", name));
@@ -236,7 +260,8 @@ class Compiler {
   FileLoc line_;
   ExpressionScope scope_;
   Expression out_;
-  int depth_ = 0;
+  int depth_ = 0;    // pending values of the compiled code
+  int nesting_ = 0;  // recursion depth of the parser
 };
 
 [[noreturn]] void runtimeError(const Expression& e, std::size_t pc, const std::string& what) {
@@ -343,6 +368,19 @@ Expression compileExpression(const std::string& text, std::size_t begin, std::si
                              const FileLoc& lineStart, const ExpressionScope& scope) {
   Expression e = Compiler(text, begin, end, lineStart, scope).run();
   e.classify();
+  // The stack the final (folded) code needs: 2^2^…^2 parks every operand
+  // while compiling but folds to one constant.
+  int depth = 0;
+  e.maxStack_ = 0;
+  for (const Expression::Instr& in : e.code_) {
+    const Op op = in.op;
+    if (op == Op::kConst || op == Op::kParam || op == Op::kRand0 || op == Op::kNrand0)
+      ++depth;
+    else if ((op >= Op::kAdd && op <= Op::kPow) || (op >= Op::kLt && op <= Op::kOr) || op == Op::kAtan2 ||
+             op == Op::kMin || op == Op::kMax || op == Op::kRand2 || op == Op::kNrand2)
+      --depth;
+    e.maxStack_ = std::max(e.maxStack_, depth);
+  }
   if (e.maxStack_ > 64)
     throw Error(ErrorKind::kInput, e.where_, "expression too deeply nested (more than 64 pending values)");
   return e;

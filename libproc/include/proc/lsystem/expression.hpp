@@ -101,6 +101,14 @@ class Expression {
   void classify();
 };
 
+/// How deeply an expression may nest: parentheses, unary operators, right
+/// operands of '^' chains, function arguments — each a level. The parser is
+/// recursive; past this an Error(kInput) "expression nested deeper than 256
+/// levels" names the construct that opened level 257, instead of the stack
+/// overflowing. (Evaluation is iterative; a separate limit of 64 pending
+/// values applies to what the compiled code keeps on its stack.)
+constexpr int kMaxExpressionNesting = 256;
+
 /// Compiles text[begin, end) of a grammar line. `names` are the formal
 /// parameters (index = position); `defines` the constants so far. Errors
 /// are Error(kInput) at file:line:col with what was expected.

@@ -7,10 +7,12 @@
 #include <cctype>
 #include <cmath>
 #include <cstdio>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <limits>
 #include <map>
+#include <optional>
 
 // GCC 12 reports a false -Wmaybe-uninitialized inside OpenMesh's property
 // vectors (instantiated here); the warning is in the library's template.
@@ -407,64 +409,221 @@ void writeGlb(const std::string& path, const TriMesh& m, const Metadata& metadat
   file.commit();
 }
 
+// tinygltf converts `extras` to its Value type recursively: deeper JSON
+// would overflow the stack before we see the model. glTF itself nests about
+// six levels.
+constexpr int kMaxGlbJsonNesting = 64;
+
+void checkGlbJsonNesting(const std::string& path, const std::vector<unsigned char>& file) {
+  auto u32 = [&](std::size_t at) {
+    std::uint32_t v = 0;
+    std::memcpy(&v, file.data() + at, 4);
+    return v;
+  };
+  if (file.size() < 20 || std::memcmp(file.data(), "glTF", 4) != 0) return;  // tinygltf reports it
+  const std::size_t end = std::min<std::uint64_t>(file.size(), 20 + std::uint64_t(u32(12)));
+  int depth = 0;
+  bool inString = false;
+  for (std::size_t i = 20; i < end; ++i) {
+    const unsigned char c = file[i];
+    if (inString) {
+      if (c == '\\')
+        ++i;
+      else if (c == '"')
+        inString = false;
+    } else if (c == '"') {
+      inString = true;
+    } else if (c == '[' || c == '{') {
+      if (++depth > kMaxGlbJsonNesting)
+        throwInput(path, ": JSON nested deeper than ", kMaxGlbJsonNesting, " levels (at byte ", i, ")");
+    } else if (c == ']' || c == '}') {
+      --depth;
+    }
+  }
+}
+
+// Validated views of a GLB's accessors: every index, type, count, offset and
+// stride is checked (overflow-safe) before a byte is read.
+class GlbReader {
+ public:
+  GlbReader(const std::string& path, const tinygltf::Model& model) : path_(path), model_(model) {}
+
+  struct View {
+    const unsigned char* data = nullptr;
+    std::size_t count = 0, stride = 0, elementSize = 0;
+    int componentType = 0;
+    const unsigned char* at(std::size_t i) const { return data + i * stride; }
+  };
+
+  /// The accessor `index` as `type` (TINYGLTF_TYPE_*) of one of `componentTypes`.
+  View accessor(int index, const char* role, int type, std::initializer_list<int> componentTypes) const {
+    if (index < 0 || std::size_t(index) >= model_.accessors.size())
+      throwInput(path_, ": ", role, " names accessor ", index, ", but the file has ",
+                 model_.accessors.size());
+    const tinygltf::Accessor& a = model_.accessors[std::size_t(index)];
+    auto fail = [&](const auto&... m) { throwInput(path_, ": accessor ", index, " (", role, "): ", m...); };
+    if (a.type != type)
+      fail("type ", a.type, ", expected ",
+           type == TINYGLTF_TYPE_SCALAR ? "SCALAR"
+           : type == TINYGLTF_TYPE_VEC2 ? "VEC2"
+                                        : "VEC3");
+    if (std::find(componentTypes.begin(), componentTypes.end(), a.componentType) == componentTypes.end())
+      fail("componentType ", a.componentType, " is not supported here");
+    if (a.sparse.isSparse) fail("sparse accessors are not supported");
+    if (a.bufferView < 0 || std::size_t(a.bufferView) >= model_.bufferViews.size())
+      fail("bufferView ", a.bufferView, " out of range (the file has ", model_.bufferViews.size(), ")");
+    const tinygltf::BufferView& v = model_.bufferViews[std::size_t(a.bufferView)];
+    if (v.buffer < 0 || std::size_t(v.buffer) >= model_.buffers.size())
+      fail("bufferView ", a.bufferView, " names buffer ", v.buffer, " out of range");
+    const std::vector<unsigned char>& buffer = model_.buffers[std::size_t(v.buffer)].data;
+    View out;
+    out.componentType = a.componentType;
+    out.count = a.count;
+    const int components = tinygltf::GetNumComponentsInType(std::uint32_t(a.type));
+    const int componentSize = tinygltf::GetComponentSizeInBytes(std::uint32_t(a.componentType));
+    PROC_CHECK(components > 0 && componentSize > 0);  // type and componentType were checked above
+    out.elementSize = std::size_t(components) * std::size_t(componentSize);
+    out.stride = v.byteStride == 0 ? out.elementSize : v.byteStride;
+    if (out.stride < out.elementSize)
+      fail("byteStride ", v.byteStride, " of bufferView ", a.bufferView, " is below the element size ",
+           out.elementSize);
+    // The view inside the buffer, then the accessor inside the view.
+    std::uint64_t viewEnd = 0, last = 0, span = 0, accessorEnd = 0;
+    if (__builtin_add_overflow(std::uint64_t(v.byteOffset), std::uint64_t(v.byteLength), &viewEnd) ||
+        viewEnd > buffer.size())
+      fail("bufferView ", a.bufferView, " (byteOffset ", v.byteOffset, ", byteLength ", v.byteLength,
+           ") exceeds buffer ", v.buffer, " of ", buffer.size(), " bytes");
+    if (out.count > 0 &&
+        (__builtin_mul_overflow(std::uint64_t(out.count - 1), std::uint64_t(out.stride), &last) ||
+         __builtin_add_overflow(last, std::uint64_t(out.elementSize), &span) ||
+         __builtin_add_overflow(span, std::uint64_t(a.byteOffset), &accessorEnd) ||
+         accessorEnd > v.byteLength))
+      fail("count ", out.count, " at byteOffset ", a.byteOffset, " exceeds bufferView ", a.bufferView, " of ",
+           v.byteLength, " bytes");
+    if (out.count == 0 && a.byteOffset > v.byteLength)
+      fail("byteOffset ", a.byteOffset, " exceeds bufferView ", a.bufferView, " of ", v.byteLength, " bytes");
+    out.data = buffer.data() + v.byteOffset + a.byteOffset;
+    return out;
+  }
+
+  std::size_t meshIndex(int mesh) const {
+    if (std::size_t(mesh) >= model_.meshes.size())
+      throwInput(path_, ": a node names mesh ", mesh, ", but the file has ", model_.meshes.size());
+    return std::size_t(mesh);
+  }
+
+ private:
+  const std::string& path_;
+  const tinygltf::Model& model_;
+};
+
+template <class T>
+T load(const unsigned char* p) {
+  T v;
+  std::memcpy(&v, p, sizeof(T));  // views need not be aligned
+  return v;
+}
+
+vec3 loadVec3(const unsigned char* p) { return {load<float>(p), load<float>(p + 4), load<float>(p + 8)}; }
+
 TriMesh readGlb(const std::string& path) {
+  std::vector<unsigned char> file;
+  {
+    std::ifstream in(path, std::ios::binary | std::ios::ate);
+    if (!in) throwIo(path, ": cannot read GLB");
+    const std::uint64_t size = std::uint64_t(in.tellg());
+    checkMemory(mulSat(size, 2), cat("reading ", path));  // the file and tinygltf's copy of its buffer
+    file.resize(size);
+    in.seekg(0);
+    if (!in.read(reinterpret_cast<char*>(file.data()), std::streamsize(size)))
+      throwIo(path, ": cannot read GLB");
+  }
+  checkGlbJsonNesting(path, file);
   tinygltf::Model model;
   tinygltf::TinyGLTF loader;
   std::string err, warn;
-  if (!loader.LoadBinaryFromFile(&model, &err, &warn, path)) throwIo(path, ": cannot read GLB: ", err);
+  const std::string baseDir = fs::path(path).parent_path().string();
+  if (!loader.LoadBinaryFromMemory(&model, &err, &warn, file.data(), unsigned(file.size()), baseDir))
+    throwInput(path, ": cannot read GLB: ", err);
+  file = {};
+  const GlbReader reader(path, model);
+  constexpr int kFloat = TINYGLTF_COMPONENT_TYPE_FLOAT;
   TriMesh out;
-  std::map<int, std::uint32_t> loadedVertices;
+  std::map<int, std::uint32_t> loadedVertices;  // POSITION accessor → first vertex
+  std::map<int, std::size_t> vertexCounts;
   for (const auto& node : model.nodes) {
     if (node.mesh < 0) continue;
     if (node.translation.size() == 3)
       out.origin = dvec3(node.translation[0], node.translation[1], node.translation[2]);
-    for (const auto& prim : model.meshes[std::size_t(node.mesh)].primitives) {
-      auto read = [&](int accessor, auto sink) {
-        const auto& a = model.accessors[std::size_t(accessor)];
-        const auto& v = model.bufferViews[std::size_t(a.bufferView)];
-        const unsigned char* base =
-            model.buffers[std::size_t(v.buffer)].data.data() + v.byteOffset + a.byteOffset;
-        sink(a, base);
-      };
+    for (const auto& prim : model.meshes[reader.meshIndex(node.mesh)].primitives) {
       if (!prim.attributes.count("POSITION")) continue;
+      if (prim.mode != -1 && prim.mode != TINYGLTF_MODE_TRIANGLES)
+        throwInput(path, ": primitive mode ", prim.mode, " is not supported (triangles only)");
       // Our primitives share one vertex array (one accessor): load it once.
       const int posAccessor = prim.attributes.at("POSITION");
       if (!loadedVertices.count(posAccessor)) {
-        loadedVertices[posAccessor] = std::uint32_t(out.positions.size());
-        read(posAccessor, [&](const tinygltf::Accessor& a, const unsigned char* p) {
-          const auto* f = reinterpret_cast<const float*>(p);
-          for (std::size_t i = 0; i < a.count; ++i)
-            out.positions.emplace_back(f[3 * i], f[3 * i + 1], f[3 * i + 2]);
-        });
+        const auto pos = reader.accessor(posAccessor, "POSITION", TINYGLTF_TYPE_VEC3, {kFloat});
+        if (out.positions.size() + pos.count > std::numeric_limits<std::uint32_t>::max())
+          throwInput(path, ": accessor ", posAccessor, " (POSITION): more than 2^32 - 1 vertices in all");
+        std::optional<GlbReader::View> normals, uvs;
         if (prim.attributes.count("NORMAL"))
-          read(prim.attributes.at("NORMAL"), [&](const tinygltf::Accessor& a, const unsigned char* p) {
-            const auto* f = reinterpret_cast<const float*>(p);
-            for (std::size_t i = 0; i < a.count; ++i)
-              out.normals.emplace_back(f[3 * i], f[3 * i + 1], f[3 * i + 2]);
-          });
+          normals = reader.accessor(prim.attributes.at("NORMAL"), "NORMAL", TINYGLTF_TYPE_VEC3, {kFloat});
         if (prim.attributes.count("TEXCOORD_0"))
-          read(prim.attributes.at("TEXCOORD_0"), [&](const tinygltf::Accessor& a, const unsigned char* p) {
-            const auto* f = reinterpret_cast<const float*>(p);
-            for (std::size_t i = 0; i < a.count; ++i) out.uvs.emplace_back(f[2 * i], 1.0f - f[2 * i + 1]);
-          });
+          uvs = reader.accessor(prim.attributes.at("TEXCOORD_0"), "TEXCOORD_0", TINYGLTF_TYPE_VEC2, {kFloat});
+        for (const auto& [name, view] : {std::pair{"NORMAL", normals}, std::pair{"TEXCOORD_0", uvs}})
+          if (view && view->count != pos.count)
+            throwInput(path, ": accessor ", prim.attributes.at(name), " (", name, "): count ", view->count,
+                       ", but POSITION has ", pos.count);
+        const std::uint64_t perVertex =
+            sizeof(vec3) + (normals ? sizeof(vec3) : 0) + (uvs ? sizeof(vec2) : 0);
+        checkMemory(mulSat(out.positions.size() + pos.count, perVertex), cat("the vertices of ", path));
+        loadedVertices[posAccessor] = std::uint32_t(out.positions.size());
+        vertexCounts[posAccessor] = pos.count;
+        out.positions.reserve(out.positions.size() + pos.count);
+        for (std::size_t i = 0; i < pos.count; ++i) out.positions.push_back(loadVec3(pos.at(i)));
+        if (normals) {
+          if (out.normals.size() + pos.count != out.positions.size())
+            throwInput(path, ": NORMAL is on some primitives and not on others");
+          for (std::size_t i = 0; i < normals->count; ++i) out.normals.push_back(loadVec3(normals->at(i)));
+        }
+        if (uvs) {
+          if (out.uvs.size() + pos.count != out.positions.size())
+            throwInput(path, ": TEXCOORD_0 is on some primitives and not on others");
+          for (std::size_t i = 0; i < uvs->count; ++i)
+            out.uvs.emplace_back(load<float>(uvs->at(i)), 1.0f - load<float>(uvs->at(i) + 4));
+        }
       }
       const std::uint32_t first = loadedVertices[posAccessor];
-      if (prim.indices >= 0)
-        read(prim.indices, [&](const tinygltf::Accessor& a, const unsigned char* p) {
-          for (std::size_t i = 0; i < a.count; ++i) {
-            std::uint32_t idx = 0;
-            if (a.componentType == TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT)
-              idx = reinterpret_cast<const std::uint32_t*>(p)[i];
-            else if (a.componentType == TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT)
-              idx = reinterpret_cast<const std::uint16_t*>(p)[i];
-            else
-              idx = p[i];
-            out.indices.push_back(first + idx);
-          }
-        });
+      const std::size_t vertices = vertexCounts[posAccessor];
+      if (prim.indices < 0) continue;
+      const auto ix =
+          reader.accessor(prim.indices, "indices", TINYGLTF_TYPE_SCALAR,
+                          {TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE, TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT,
+                           TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT});
+      if (ix.count % 3 != 0)
+        throwInput(path, ": accessor ", prim.indices, " (indices): count ", ix.count,
+                   " is not a multiple of 3 (triangles)");
+      checkMemory(mulSat(out.indices.size() + ix.count, sizeof(std::uint32_t)),
+                  cat("the triangles of ", path));
+      out.indices.reserve(out.indices.size() + ix.count);
+      for (std::size_t i = 0; i < ix.count; ++i) {
+        const unsigned char* p = ix.at(i);
+        const std::uint32_t idx =
+            ix.componentType == TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT     ? load<std::uint32_t>(p)
+            : ix.componentType == TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT ? load<std::uint16_t>(p)
+                                                                         : *p;
+        if (idx >= vertices)
+          throwInput(path, ": accessor ", prim.indices, " (indices): index ", idx, " at ", i,
+                     " is out of range (POSITION has ", vertices, " vertices)");
+        out.indices.push_back(first + idx);
+      }
     }
     break;  // one node: what writeMesh produces
   }
+  if (!out.normals.empty() && out.normals.size() != out.positions.size())
+    throwInput(path, ": NORMAL is on some primitives and not on others");
+  if (!out.uvs.empty() && out.uvs.size() != out.positions.size())
+    throwInput(path, ": TEXCOORD_0 is on some primitives and not on others");
   return out;
 }
 
@@ -566,7 +725,22 @@ TriMesh readMesh(const std::string& path) {
     throw Error(ErrorKind::kUsage, cat(path, ": unknown mesh format (use ", meshExtensions(), ")"));
   struct stat st;
   if (::stat(path.c_str(), &st) != 0) throwIo(path, ": no such file");
-  return *format == MeshFormat::kGlb ? readGlb(path) : readWithOpenMesh(path);
+  TriMesh m = *format == MeshFormat::kGlb ? readGlb(path) : readWithOpenMesh(path);
+  // What validateMesh checks as invariants is, for a file, bad input.
+  if (m.indices.size() % 3 != 0) throwInput(path, ": ", m.indices.size(), " indices, not whole triangles");
+  for (std::size_t i = 0; i < m.indices.size(); ++i)
+    if (m.indices[i] >= m.positions.size())
+      throwInput(path, ": triangle ", i / 3, " uses vertex ", m.indices[i], ", but the mesh has ",
+                 m.positions.size());
+  auto sameCount = [&](std::size_t n, const char* what) {
+    if (n != 0 && n != m.positions.size())
+      throwInput(path, ": ", n, " ", what, " for ", m.positions.size(), " vertices");
+  };
+  sameCount(m.normals.size(), "normals");
+  sameCount(m.uvs.size(), "texture coordinates");
+  sameCount(m.colors.size(), "colours");
+  mesh::validateMesh(m);
+  return m;
 }
 
 }  // namespace proc::io

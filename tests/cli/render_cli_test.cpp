@@ -1,6 +1,7 @@
 // `proc render` and `proc preview` on the command line.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <filesystem>
 #include <fstream>
 
@@ -104,6 +105,22 @@ TEST(RenderCli, PreviewFramesAGrammarAndAHeightMap) {
   ASSERT_EQ(h.exitCode, 0) << h.err;
   EXPECT_EQ(nlohmann::json::parse(h.out)["stats"]["counts"]["grid_quads"], 64 * 64);
   EXPECT_EQ(runProc("preview " + (dir / "nothing.xyz") + " -o " + (dir / "p.png")).exitCode, 2);
+}
+
+// The hostile GLB seeds of fuzz_mesh: one line naming the accessor, exit 2
+// (counts and offsets past the buffer read out of bounds before).
+TEST(PreviewCli, HostileGlbIsOneLineAndExitTwo) {
+  TempDir dir;
+  const std::string corpus = std::string(PROC_GRAMMARS) + "/../tests/fuzz/corpus/mesh/";
+  for (const char* name : {"count-4e9.glb", "offset-2-62.glb", "stride-4.glb", "index-7.glb"}) {
+    const RunResult r = runProc("preview " + corpus + name + " -o " + (dir / "p.png") + " -q");
+    EXPECT_EQ(r.exitCode, 2) << name << ": " << r.err;
+    EXPECT_NE(r.err.find(std::string(name) + ": accessor "), std::string::npos) << r.err;
+    EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
+  }
+  const RunResult ok =
+      runProc("preview " + corpus + "triangle.glb -o " + (dir / "p.png") + " --size 32x24 -q");
+  EXPECT_EQ(ok.exitCode, 0) << ok.err;
 }
 
 }  // namespace

@@ -4,7 +4,7 @@
 # (terrain including render, say) fails to compile. `proc::proc` is the
 # umbrella every program links.
 #
-# PROC_MODULE_USES_<m> is the allowed-arrow table; tests/layering.cmake checks
+# PROC_MODULE_USES_<m> is the allowed-arrow table; tests/lint/layering.cmake checks
 # every #include in libproc/ against the same table (ctest `lint.layering`).
 
 set(PROC_MODULES core maps mesh io noise terrain fractal lsystem render scene)

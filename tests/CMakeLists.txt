@@ -54,4 +54,8 @@ if(PROC_CLANG_FORMAT)
            COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${PROJECT_SOURCE_DIR} -DCLANG_FORMAT=${PROC_CLANG_FORMAT}
                    -P ${CMAKE_CURRENT_SOURCE_DIR}/lint/format.cmake)
   set_tests_properties(lint.format PROPERTIES LABELS lint)
+else()
+  add_test(NAME lint.format COMMAND ${CMAKE_COMMAND} -E echo
+           "lint.format needs clang-format-14 (scripts/bootstrap installs it)")
+  set_tests_properties(lint.format PROPERTIES LABELS lint WILL_FAIL ON)
 endif()

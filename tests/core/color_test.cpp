@@ -16,6 +16,11 @@ TEST(Color, SrgbEndpointsAndLinearSegmentBoundary) {
   // The two branches meet at 0.0031308 → 0.04045 (12.92 · 0.0031308).
   EXPECT_NEAR(linearToSrgb(0.0031308f), 0.04045f, 1e-6f);
   EXPECT_NEAR(1.055f * std::pow(0.0031308f, 1.0f / 2.4f) - 0.055f, 0.04045f, 1e-5f);
+  // Published reference points: mid grey 0.5 → 0.735357, 18 % grey → 0.461356,
+  // and back, sRGB 0.5 → 0.214041 linear.
+  EXPECT_NEAR(linearToSrgb(0.5f), 0.735357f, 2e-6f);
+  EXPECT_NEAR(linearToSrgb(0.18f), 0.461356f, 2e-6f);
+  EXPECT_NEAR(srgbToLinear(0.5f), 0.214041f, 2e-6f);
   EXPECT_EQ(linearToSrgb(-1.0f), 0.0f);
   EXPECT_NEAR(linearToSrgb(2.0f), 1.0f, 1e-6f);
 }

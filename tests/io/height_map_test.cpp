@@ -103,5 +103,37 @@ TEST(HeightMap, UnnormalisedIntegerMapReadsStoredValues) {
     ASSERT_NEAR(back.heights.data()[i], g.data()[i], 0.5 / 65535 + 1e-7);
 }
 
+TEST(HeightMap, MetadataThatIsNoNumberIsAnInputError) {
+  test::TempDir dir;
+  const Grid<float> g = slope(4, 3, 0.0f, 1.0f);
+  for (const auto& [key, value] :
+       std::initializer_list<std::pair<const char*, const char*>>{{"proc:cell_size", "abc"},
+                                                                  {"proc:cell_size", "2.5m"},
+                                                                  {"proc:cell_size", "inf"},
+                                                                  {"proc:cell_size", ""}}) {
+    writeHeightMap(dir / "h.png", g, {{key, value}}, {});
+    if (std::string(value).empty()) {
+      EXPECT_FALSE(readHeightMap(dir / "h.png").cellSize.has_value());  // absent, not an error
+      continue;
+    }
+    try {
+      readHeightMap(dir / "h.png");
+      ADD_FAILURE() << value;
+    } catch (const Error& e) {
+      EXPECT_EQ(e.kind(), ErrorKind::kInput) << value;
+      EXPECT_NE(std::string(e.what()).find(key), std::string::npos) << e.what();
+    }
+  }
+  // A range key that is no number, on an integer map that would use it.
+  HeightMapWriteOptions o;
+  o.range = std::pair(0.0, 1.0);
+  writeHeightMap(dir / "h.png", g, {}, o);
+  Image img = readImage(dir / "h.png");
+  for (auto& [k, v] : img.metadata)
+    if (k == "proc:height_min") v = "low";
+  writeImage(dir / "bad.png", img, PixelType::kUInt16);
+  EXPECT_THROW(readHeightMap(dir / "bad.png"), Error);
+}
+
 }  // namespace
 }  // namespace proc::io

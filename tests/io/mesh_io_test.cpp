@@ -273,10 +273,12 @@ TEST_F(HostileGlb, TypesStridesAndIndicesAreChecked) {
 TEST(MeshIo, OutOfRangeFaceIndexInAnObjIsAnInputError) {
   test::TempDir dir;
   std::ofstream(dir / "bad.obj") << "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 9\nf 1 2 3\n";
+  // OpenMesh's OBJ reader drops the face with the bad index before we see
+  // it; what reaches us must be exactly the valid face, or an input error.
   try {
     const mesh::TriMesh m = readMesh(dir / "bad.obj");
-    // OpenMesh may skip the face; whatever it keeps must be a valid mesh.
-    for (std::uint32_t i : m.indices) EXPECT_LT(i, m.vertexCount());
+    ASSERT_EQ(m.triangleCount(), 1u);
+    for (std::uint32_t i : m.indices) EXPECT_LT(i, 3u);
   } catch (const Error& e) {
     EXPECT_EQ(e.kind(), ErrorKind::kInput) << e.what();
   }

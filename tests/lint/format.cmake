@@ -1,7 +1,7 @@
 # Every C++ file is as clang-format leaves it (ctest `lint.format`).
 #   cmake -DSOURCE_DIR=<repo> -DCLANG_FORMAT=<clang-format-14> -P format.cmake
 # The style is the repository's .clang-format; fix with
-#   clang-format -i $(git ls-files '*.cpp' '*.hpp')
+#   clang-format-14 -i $(git ls-files '*.cpp' '*.hpp')
 cmake_minimum_required(VERSION 3.25)
 set(files "")
 foreach(dir libproc cli tests bench)
@@ -28,6 +28,6 @@ if(NOT rc EQUAL 0)
 endif()
 list(LENGTH files n)
 if(unformatted)
-  message(FATAL_ERROR "not formatted with ${CLANG_FORMAT} (run clang-format -i on them):\n  ${unformatted}")
+  message(FATAL_ERROR "not formatted with ${CLANG_FORMAT} (run clang-format-14 -i on them):\n  ${unformatted}")
 endif()
 message(STATUS "${n} files formatted")

@@ -1,4 +1,4 @@
-// The SIMD row kernel of escape.cpp (internal).
+// The SIMD row kernel of escape_time.cpp (internal).
 #pragma once
 #include <cstdint>
 

@@ -325,6 +325,7 @@ std::vector<float> clouds(std::int64_t width, std::int64_t height, std::uint64_t
 }
 
 std::vector<vec3> rampPalette(const noise::Ramp& ramp, int size) {
+  if (size < 2) throwInput("a ramp palette needs at least 2 colours, got ", size);
   std::vector<vec3> palette;
   for (int i = 0; i < size; ++i) palette.push_back(ramp.at(double(i) / double(size - 1)));
   return palette;

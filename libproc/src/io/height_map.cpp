@@ -1,6 +1,8 @@
 #include "proc/io/height_map.hpp"
 
 #include <algorithm>
+#include <cmath>
+#include <cstdlib>
 
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
@@ -53,18 +55,31 @@ std::string writeHeightMap(const std::string& path, const Grid<float>& heights, 
                   : cat(options.bits, "-bit ", imageFormatName(*format));
 }
 
+namespace {
+
+// A metadata number: the whole text a finite decimal, else an input error.
+double metadataNumber(const std::string& path, const char* key, const std::string& text) {
+  char* end = nullptr;
+  const double v = std::strtod(text.c_str(), &end);
+  if (end == text.c_str() || *end != '\0' || !std::isfinite(v))
+    throwInput(path, ": metadata ", key, " = '", text, "' is not a finite number");
+  return v;
+}
+
+}  // namespace
+
 HeightMap readHeightMap(const std::string& path, std::optional<double> cellSpacing) {
   Image img = readImage(path);
   HeightMap out;
   const std::string cell = img.get("proc:cell_size");
-  if (!cell.empty()) out.cellSize = std::stod(cell);
+  if (!cell.empty()) out.cellSize = metadataNumber(path, "proc:cell_size", cell);
   out.heights = Grid<float>(img.width, img.height, cellSpacing.value_or(out.cellSize.value_or(1.0)));
   double lo = 0.0, range = 1.0;
   const std::string hmin = img.get("proc:height_min"), hmax = img.get("proc:height_max");
   const bool integer = img.storedType == PixelType::kUInt8 || img.storedType == PixelType::kUInt16;
   if (integer && !hmin.empty() && !hmax.empty()) {
-    lo = std::stod(hmin);
-    range = std::stod(hmax) - lo;
+    lo = metadataNumber(path, "proc:height_min", hmin);
+    range = metadataNumber(path, "proc:height_max", hmax) - lo;
   }
   for (std::int64_t i = 0; i < out.heights.size(); ++i)
     out.heights.data()[i] =

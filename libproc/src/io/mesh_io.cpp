@@ -531,7 +531,12 @@ TriMesh readGlb(const std::string& path) {
   {
     std::ifstream in(path, std::ios::binary | std::ios::ate);
     if (!in) throwIo(path, ": cannot read GLB");
-    const std::uint64_t size = std::uint64_t(in.tellg());
+    const std::streamoff end = in.tellg();
+    if (end < 0) throwIo(path, ": cannot read GLB (its size is unknown)");
+    const std::uint64_t size = std::uint64_t(end);
+    // The GLB header's length field is 32 bits; tinygltf takes an unsigned size.
+    if (size > std::numeric_limits<std::uint32_t>::max())
+      throwInput(path, ": ", size, " bytes is larger than a GLB can be (4 GiB)");
     checkMemory(mulSat(size, 2), cat("reading ", path));  // the file and tinygltf's copy of its buffer
     file.resize(size);
     in.seekg(0);

@@ -1,4 +1,5 @@
 #include "proc/lsystem/plant.hpp"
+#include "proc/core/color.hpp"
 
 #include "proc/lsystem/derivation.hpp"
 
@@ -102,9 +103,6 @@ mesh::TriMesh makeFlower() {
   }
   return m;
 }
-
-// sRGB → linear (for Material.diffuse).
-float linear(float c) { return c <= 0.04045f ? c / 12.92f : std::pow((c + 0.055f) / 1.055f, 2.4f); }
 
 vec3 hsv(double h, double s, double v) {
   const double i = std::floor(h * 6), f = h * 6 - i;
@@ -247,7 +245,7 @@ PlantMesh plantMesh(const TurtleResult& turtle, const TurtleSettings& settings,
   for (const auto& [colour, name] : materials) {
     mesh::Material mat;
     mat.name = name;
-    mat.diffuse = vec3(linear(colour.r), linear(colour.g), linear(colour.b));
+    mat.diffuse = vec3(srgbToLinear(colour.r), srgbToLinear(colour.g), srgbToLinear(colour.b));
     mat.specular = vec3(0.04f);
     mat.shininess = 16.0f;
     m.materials.push_back(mat);

@@ -56,7 +56,7 @@ struct HeightMap {
 /// proc:height_min and proc:height_max gets lo + (hi − lo)·v back, any other
 /// file its values as stored. The grid's cell spacing is `cellSpacing` if
 /// given, else proc:cell_size, else 1. Throws what readImage throws, and
-/// std::invalid_argument for a height range or cell size that is not a number.
+/// Error(kInput) for a height range or cell size that is not a finite number.
 HeightMap readHeightMap(const std::string& path, std::optional<double> cellSpacing = std::nullopt);
 
 }  // namespace proc::io

@@ -101,8 +101,9 @@ class Expression {
   void classify();
 };
 
-/// How deeply an expression may nest: parentheses, unary operators, right
-/// operands of '^' chains, function arguments — each a level. The parser is
+/// How deeply an expression may nest: parentheses, unary operators, the
+/// right operand of every binary operator (so `1+(1+(…))` takes two levels a
+/// pair, `2^2^…` one a '^'), function arguments — each a level. The parser is
 /// recursive; past this an Error(kInput) "expression nested deeper than 256
 /// levels" names the construct that opened level 257, instead of the stack
 /// overflowing. (Evaluation is iterative; a separate limit of 64 pending

@@ -59,3 +59,19 @@ else()
            "lint.format needs clang-format-14 (scripts/bootstrap installs it)")
   set_tests_properties(lint.format PROPERTIES LABELS lint WILL_FAIL ON)
 endif()
+
+# Hostile inputs (issue 13): one test per class of tests/hostile/cases/, each
+# case generated at run time and run through proc (exit code, one message,
+# time and memory caps, nothing left behind). Skipped (77) where a class needs
+# what the machine does not allow (mounting a tmpfs).
+find_package(Python3 COMPONENTS Interpreter)
+if(Python3_FOUND)
+  file(GLOB hostile_classes CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/hostile/cases/[a-z]*.py)
+  foreach(class_file IN LISTS hostile_classes)
+    get_filename_component(class ${class_file} NAME_WE)
+    add_test(NAME hostile.${class}
+             COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/hostile/hostile.py
+                     --proc $<TARGET_FILE:proc_cli> --class ${class})
+    set_tests_properties(hostile.${class} PROPERTIES LABELS hostile SKIP_RETURN_CODE 77 TIMEOUT 300)
+  endforeach()
+endif()

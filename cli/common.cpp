@@ -33,7 +33,8 @@ void addCommonOptions(CLI::App& app, CommonOptions& o) {
           ->expected(0, 1)
           ->group(g);
   app.add_option("--memory-limit", o.memoryLimit,
-                 "Largest allowed peak allocation, e.g. 8G or 512MiB (default: physical memory)")
+                 "Largest allowed peak allocation, e.g. 8G or 512MiB (default: the machine's memory, or "
+                 "less where ulimit -v or the cgroup's memory limit say so)")
       ->group(g);
   app.add_option("--simd", o.simd,
                  "auto: fastest SIMD path; scalar: portable path, byte-identical across machines")

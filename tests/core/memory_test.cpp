@@ -1,6 +1,13 @@
 #include <gtest/gtest.h>
 
+#include <sys/resource.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <cstdlib>
+#include <fstream>
 #include <limits>
+#include <string>
 
 #include "proc/core/error.hpp"
 #include "proc/core/memory.hpp"
@@ -33,6 +40,45 @@ TEST(Memory, CheckMemoryNamesTheLimit) {
   setMemoryLimit(saved);
   EXPECT_EQ(mulSat(1ull << 40, 1ull << 40), std::numeric_limits<std::uint64_t>::max());
   EXPECT_GT(physicalMemory(), 0u);
+}
+
+std::uint64_t vmSize() {
+  std::ifstream status("/proc/self/status");
+  std::string key;
+  std::uint64_t kib = 0;
+  while (status >> key)
+    if (key == "VmSize:") return (status >> kib, kib * 1024);
+  return 0;
+}
+
+// ulimit -v: the default limit is what the address-space limit leaves after
+// what is mapped already (in a child process, so the limit does not stay).
+TEST(Memory, DefaultLimitHonoursUlimitV) {
+  EXPECT_EXIT(
+      {
+        // The limit keeps room for the worker threads (72 MiB each, cores + 2).
+        const std::uint64_t threads = std::uint64_t(sysconf(_SC_NPROCESSORS_ONLN)) + 2;
+        const std::uint64_t headroom = (std::uint64_t{512} << 20) + threads * (std::uint64_t{72} << 20);
+        const std::uint64_t used = vmSize();
+        struct rlimit r;
+        getrlimit(RLIMIT_AS, &r);
+        r.rlim_cur = used + headroom;
+        if (setrlimit(RLIMIT_AS, &r) != 0) std::exit(3);
+        const std::uint64_t limit = defaultMemoryLimit();
+        std::exit(limit <= (std::uint64_t{512} << 20) && limit >= (std::uint64_t{448} << 20) ? 0 : 1);
+      },
+      ::testing::ExitedWithCode(0), "");
+  const std::uint64_t unlimited = defaultMemoryLimit();
+  EXPECT_EXIT(
+      {
+        struct rlimit r;
+        getrlimit(RLIMIT_DATA, &r);
+        r.rlim_cur = std::uint64_t{3} << 30;
+        if (setrlimit(RLIMIT_DATA, &r) != 0) std::exit(3);
+        std::exit(defaultMemoryLimit() == std::min(unlimited, std::uint64_t{3} << 30) ? 0 : 1);
+      },
+      ::testing::ExitedWithCode(0), "");
+  EXPECT_LE(defaultMemoryLimit(), physicalMemory());
 }
 
 }  // namespace

@@ -58,6 +58,12 @@ TEST(Stochastic, FlamesParseRenderAndStayFinite) {
   for (std::int64_t i = 0; i < img.rgb.size(); ++i) EXPECT_TRUE(std::isfinite(img.rgb.data()[i]));
   const FlameImage again = renderFlame(f, 200000, 64, 64, 1, {vec3(1, 0, 0), vec3(0, 0, 1)});
   EXPECT_TRUE(std::equal(img.rgb.data(), img.rgb.data() + img.rgb.size(), again.rgb.data()));
+  // Repeated variations of a map add up: one evaluation per kind.
+  const Flame merged =
+      parseFlame("map 0.5 0 0 0.5 0 0 1\nvar swirl 0.25\nvar linear 1\nvar swirl 0.5\n", "f.ifs");
+  ASSERT_EQ(merged.maps[0].variations.size(), 2u);
+  EXPECT_EQ(merged.maps[0].variations[0].second, 0.75);
+  EXPECT_THROW(parseFlame("map 0.5 0 0 0.5 0 0 1\nvar swirl 1e308\nvar swirl 1e308\n", "f.ifs"), Error);
   try {
     parseFlame("map 0.5 0 0 0.5 0 0 1\nvar swril 1\n", "f.ifs");
     FAIL();

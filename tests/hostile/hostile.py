@@ -72,6 +72,7 @@ class Case:
     # Extra check on the folder after the run: fn(folder) -> error text or "".
     check: Callable[[Path], str] | None = None
     lines: int = 1  # stderr lines expected for a failure (warnings may add some)
+    rlimit_as: int = 0  # ulimit -v for the child, in bytes (0: none)
 
 
 def load_classes() -> dict[str, list[Case]]:
@@ -151,8 +152,12 @@ def run_case(proc: str, case: Case, verbose: bool) -> tuple[str, str]:
         env = {**os.environ, **case.env}
         stdout = open(case.stdout, "wb") if case.stdout else subprocess.PIPE
         start = time.monotonic()
+        def limits():
+            if case.rlimit_as:
+                resource.setrlimit(resource.RLIMIT_AS, (case.rlimit_as, case.rlimit_as))
+
         child = subprocess.Popen([proc] + args, cwd=folder, stdin=subprocess.PIPE, stdout=stdout,
-                                 stderr=subprocess.PIPE, env=env, start_new_session=True)
+                                 stderr=subprocess.PIPE, env=env, start_new_session=True, preexec_fn=limits)
         stdin = materialise(case.stdin)
         chunks: dict[str, bytes] = {"out": b"", "err": b""}
 

@@ -40,5 +40,35 @@ TEST(LsystemErrors, MalformedGrammarCorpus) {
   EXPECT_GE(files, 30);
 }
 
+// Past 16 MiB a grammar is refused before parsing (parsing costs ~150 bytes
+// and ~2 µs per module), at 16 MiB it parses.
+TEST(LsystemErrors, GrammarFileSizeIsLimited) {
+  const std::string head = "axiom: F\niterations: 1\nF -> ";
+  std::string text = head + std::string((std::size_t{16} << 20) - head.size(), 'F');
+  EXPECT_NO_THROW(parseGrammar(text, "big.lsys"));
+  text += 'F';
+  try {
+    parseGrammar(text, "big.lsys");
+    ADD_FAILURE() << "no error";
+  } catch (const Error& e) {
+    EXPECT_EQ(e.kind(), ErrorKind::kInput);
+    EXPECT_EQ(
+        std::string(e.what()).rfind("big.lsys: grammar file of 16.0 MiB is larger than the 16.0 MiB", 0), 0u)
+        << e.what();
+  }
+}
+
+// Many declared names: the longest declared name wins at each position, as
+// the manual says, however many there are.
+TEST(LsystemErrors, LongestDeclaredNameWins) {
+  std::string names;
+  for (int i = 0; i < 5000; ++i) names.append(1, 'N').append(std::to_string(i)).append(1, ' ');
+  const Grammar g = parseGrammar("module: " + names + "\naxiom: N12N1N123\niterations: 0\n", "g.lsys");
+  ASSERT_EQ(g.axiom.size(), 3u);
+  EXPECT_EQ(g.name(g.axiom[0].symbol), "N12");
+  EXPECT_EQ(g.name(g.axiom[1].symbol), "N1");
+  EXPECT_EQ(g.name(g.axiom[2].symbol), "N123");
+}
+
 }  // namespace
 }  // namespace proc::lsystem

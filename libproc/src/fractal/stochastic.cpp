@@ -119,7 +119,20 @@ Flame parseFlame(std::string_view text, const std::string& file) {
       if (!v)
         throwInput(file, ":", e.line, ":", e.col, ": unknown variation '", e.args[0], "' (", variationNames(),
                    ")");
-      f.maps[std::size_t(idx)].variations.push_back({*v, number(e.args[1])});
+      // Repeated variations of one map add up (the sum is linear in the
+      // weights), so a map costs at most one evaluation per kind, however
+      // many `var` lines name it.
+      auto& vars = f.maps[std::size_t(idx)].variations;
+      const double weight = number(e.args[1]);
+      const auto same = std::find_if(vars.begin(), vars.end(), [&](const auto& x) { return x.first == *v; });
+      if (same == vars.end()) {
+        vars.push_back({*v, weight});
+      } else {
+        same->second += weight;
+        if (!std::isfinite(same->second))
+          throwInput(file, ":", e.line, ":", e.col, ": the weights of variation '", e.args[0],
+                     "' add up past the largest double");
+      }
     }
   }
   return f;

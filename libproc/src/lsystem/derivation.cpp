@@ -349,12 +349,28 @@ bool rewrite(const Compiled& rules, const ModuleString& in, ModuleString& out, W
   const int64_t n = int64_t(in.size());
   const bool parametric = in.parametric() || rules.parametric;
   std::vector<int64_t>& match = ws.match;
-  match.clear();
+  PodVector<int>& chosen = ws.chosen;
+  // Buffers too small for this step are let go before their successors are
+  // allocated, never held beside them.
+  std::vector<int64_t>().swap(match);
+  if (!rules.plain && chosen.capacity() < std::size_t(n)) PodVector<int>().swap(chosen);
+  // What pass 1 holds (the input, rule choices, bracket table) is checked
+  // before it is allocated; the spare output buffer and the block cache are
+  // given back first when keeping them would not fit.
+  const uint64_t passOne =
+      satAdd(in.capacityBytes(), uint64_t(n) * ((rules.plain ? 0 : 4) + (rules.contextual ? 8 : 0)));
+  if (satAdd(passOne, out.capacityBytes()) > memoryLimit()) out.releaseSmallerThan(SIZE_MAX, SIZE_MAX);
+  if (satAdd(passOne, out.capacityBytes()) + detail::cachedLargeBytes() > memoryLimit())
+    detail::releaseLargeCache();
+  try {
+    checkMemory(satAdd(passOne, out.capacityBytes()), cat(what, " ", iteration, " (", n, " modules in)"));
+  } catch (const Error& e) {
+    throw Error(ErrorKind::kLimit, e.message());
+  }
   if (rules.contextual) match = bracketTable(*rules.g, in);
   const StepContext c{&rules, &in, rules.contextual ? &match : nullptr, seed, step};
   const int64_t chunks = (n + kChunk - 1) / kChunk;
   std::vector<uint64_t> chunkWords(std::size_t(chunks) + 1, 0), chunkParams(std::size_t(chunks) + 1, 0);
-  PodVector<int>& chosen = ws.chosen;
   if (!rules.plain) {
     chosen.clear();
     chosen.resize(std::size_t(n));
@@ -413,8 +429,12 @@ bool rewrite(const Compiled& rules, const ModuleString& in, ModuleString& out, W
     throw Error(ErrorKind::kLimit, cat(what, " ", iteration, " would produce ", totalParams,
                                        " parameters, more than 2^32; stopped before allocating it"));
   const uint64_t bytes = satAdd(satMul(total, parametric ? 8 : 4), satMul(totalParams, 8));
-  const uint64_t live =
-      satAdd(bytes, in.bytes() + (rules.plain ? 0 : uint64_t(n) * 4) + uint64_t(match.size()) * 8);
+  // Everything held while the step runs: the input (its capacity, which an
+  // earlier longer step may have left larger than its size), the output, the
+  // per-module rule choices and the bracket table.
+  const uint64_t live = satAdd(std::max(bytes, out.capacityBytes()),
+                               in.capacityBytes() + (rules.plain ? 0 : uint64_t(chosen.capacity()) * 4) +
+                                   uint64_t(match.capacity()) * 8);
   try {
     checkMemory(live, cat(what, " ", iteration, " (", total, " modules)"));
   } catch (const Error& e) {
@@ -422,7 +442,12 @@ bool rewrite(const Compiled& rules, const ModuleString& in, ModuleString& out, W
   }
   peakBytes = std::max(peakBytes, live);
 
-  // Pass 2: write. clear() first: growing must not copy the stale contents.
+  // Pass 2: write. A buffer too small is released first (and the block cache
+  // with it when both would not fit), so its old storage and the new one are
+  // never held together; clear() first: growing must not copy the stale
+  // contents.
+  out.releaseSmallerThan(std::size_t(total), parametric ? std::size_t(totalParams) : 0);
+  if (satAdd(live, detail::cachedLargeBytes()) > memoryLimit()) detail::releaseLargeCache();
   out.words.clear();
   out.words.resize(std::size_t(total));
   if (parametric) {
@@ -553,41 +578,73 @@ GrowthPrediction predictGrowth(const Grammar& g, int iterations) {
   p.exact = rules.plain && !decomposition.any && !usesCut(g) && !rules.contextual && !rules.stochastic &&
             !rules.conditional;
   const std::size_t n = g.symbols.size();
-  // Growth matrix: how many of each symbol one module of s produces (for a
-  // bound: the most over its alternatives, identity included when a
-  // condition or context may fail).
-  std::vector<std::vector<uint64_t>> produce(n, std::vector<uint64_t>(n, 0));
+  // Growth matrix, sparse (a row per symbol: what one module of it produces;
+  // for a bound, the most over its alternatives, identity included when a
+  // condition or context may fail), so its size follows the grammar's text
+  // and not the square of its symbol count.
+  std::vector<std::vector<std::pair<SymbolId, uint64_t>>> produce(n);
+  std::vector<uint64_t> best(n, 0);
+  std::vector<SymbolId> touched;
   for (SymbolId s = 0; s < n; ++s) {
     const auto& cands = rules.bySymbol[s];
-    std::vector<uint64_t> best(n, 0);
     bool mayKeep = cands.empty();
+    touched.clear();
     for (int ri : cands) {
       const Rule& r = g.rules[std::size_t(ri)];
-      std::vector<uint64_t> counts(n, 0);
-      for (const auto& t : r.successor) ++counts[t.symbol];
-      for (std::size_t k = 0; k < n; ++k) best[k] = std::max(best[k], counts[k]);
+      std::vector<std::pair<SymbolId, uint64_t>> counts;
+      for (const auto& t : r.successor) counts.push_back({t.symbol, 1});
+      std::sort(counts.begin(), counts.end());
+      for (std::size_t i = 0; i < counts.size();) {
+        std::size_t j = i;
+        while (j < counts.size() && counts[j].first == counts[i].first) ++j;
+        const SymbolId k = counts[i].first;
+        if (best[k] == 0) touched.push_back(k);
+        best[k] = std::max<uint64_t>(best[k], j - i);
+        i = j;
+      }
       if (r.condition || r.contextual()) mayKeep = true;
       if (p.exact) break;  // the first rule always applies
     }
-    if (mayKeep) best[s] = std::max<uint64_t>(best[s], 1);
-    produce[s] = best;
+    if (mayKeep) {
+      if (best[s] == 0) touched.push_back(s);
+      best[s] = std::max<uint64_t>(best[s], 1);
+    }
+    for (SymbolId k : touched) {
+      produce[s].push_back({k, best[k]});
+      best[k] = 0;
+    }
   }
-  std::vector<uint64_t> counts(n, 0);
-  for (const auto& m : g.axiom) ++counts[m.symbol];
+  // Parikh vector, with the list of symbols present, so a step costs what the
+  // present symbols produce rather than the size of the alphabet.
+  std::vector<uint64_t> counts(n, 0), next(n, 0);
+  std::vector<SymbolId> present, nextPresent;
+  for (const auto& m : g.axiom) {
+    if (counts[m.symbol]++ == 0) present.push_back(m.symbol);
+  }
   auto total = [&] {
     uint64_t t = 0;
-    for (uint64_t c : counts) t = satAdd(t, c);
+    for (SymbolId s : present) t = satAdd(t, counts[s]);
     return t;
   };
   p.modules.push_back(total());
   for (int step = 0; step < iterations; ++step) {
-    std::vector<uint64_t> next(n, 0);
-    for (std::size_t s = 0; s < n; ++s)
-      if (counts[s])
-        for (std::size_t k = 0; k < n; ++k)
-          if (produce[s][k]) next[k] = satAdd(next[k], satMul(counts[s], produce[s][k]));
-    counts = std::move(next);
+    nextPresent.clear();
+    for (SymbolId s : present)
+      for (const auto& [k, c] : produce[s]) {
+        if (next[k] == 0) nextPresent.push_back(k);
+        next[k] = satAdd(next[k], satMul(counts[s], c));
+      }
+    for (SymbolId s : present) counts[s] = 0;
+    std::swap(counts, next);
+    std::swap(present, nextPresent);
     p.modules.push_back(total());
+    // Past 2^64 modules: any limit is exceeded by now, and derive() refuses at
+    // the first step over its limit, so later steps are reported at the
+    // ceiling instead of computed.
+    if (p.modules.back() == std::numeric_limits<uint64_t>::max()) {
+      p.modules.resize(std::size_t(iterations) + 1, p.modules.back());
+      break;
+    }
   }
   return p;
 }

@@ -8,8 +8,10 @@
 #include <fstream>
 #include <set>
 #include <sstream>
+#include <unordered_map>
 
 #include "proc/core/format.hpp"
+#include "proc/core/memory.hpp"
 
 namespace proc::lsystem {
 
@@ -17,6 +19,8 @@ namespace {
 
 constexpr const char* kTurtleSymbols = "FfGg+-&^\\/|$[]{.}!'~%";
 constexpr int kMaxIterations = 100000;
+constexpr std::size_t kMaxModuleName = 64;
+constexpr std::size_t kMaxGrammarBytes = std::size_t{16} << 20;  // declared (`module:`) names
 
 const std::set<std::string, std::less<>> kSettingKeys = {
     "step", "width", "tropism", "elasticity", "sides", "step-scale", "width-scale", "width-factor"};
@@ -50,6 +54,8 @@ class Parser {
       const auto key = keyAt(l.text, b);
       if (key && (key->first == "module" || key->first == "modules")) declareModules(l, key->second);
     }
+    std::stable_sort(g_.multiLetter.begin(), g_.multiLetter.end(),
+                     [](const std::string& a, const std::string& b) { return a.size() > b.size(); });
     for (const Line& l : lines_) parseLine(l);
     if (!sawAxiom_) fail(FileLoc{g_.file, lastLine_, 1}, "missing 'axiom:' line");
     checkUnknownSymbols();
@@ -58,6 +64,8 @@ class Parser {
   }
 
  private:
+  std::unordered_map<std::uint64_t, std::uint32_t> trieEdges_;
+  std::vector<bool> trieEnds_ = {false};  // per trie node: a declared name ends here
   // ---- lines and positions ----
   void splitLines() {
     std::size_t start = 0;
@@ -141,17 +149,44 @@ class Parser {
       for (char c : name)
         if (c == '(' || c == ')' || c == '[' || c == ']')
           fail(at(l, p), cat("module name '", name, "' may not contain brackets or parentheses"));
+      if (name.size() > kMaxModuleName)
+        fail(at(l, p), cat("module name longer than ", kMaxModuleName, " characters"));
       if (!name.empty()) {
         symbol(name, at(l, p));
-        if (std::find(g_.multiLetter.begin(), g_.multiLetter.end(), name) == g_.multiLetter.end())
-          g_.multiLetter.push_back(name);
+        if (declare(name)) g_.multiLetter.push_back(name);
       }
       p = e;
       while (p < l.text.size() && (std::isspace(static_cast<unsigned char>(l.text[p])) || l.text[p] == ','))
         ++p;
     }
-    std::sort(g_.multiLetter.begin(), g_.multiLetter.end(),
-              [](const std::string& a, const std::string& b) { return a.size() > b.size(); });
+  }
+
+  // Declared names as a trie (edges keyed by node * 256 + byte), so the
+  // tokeniser finds the longest declared name at a position in at most
+  // kMaxModuleName steps, however many names there are.
+  bool declare(const std::string& name) {
+    std::uint32_t node = 0;
+    for (const char c : name) {
+      const auto [it, added] = trieEdges_.try_emplace(
+          std::uint64_t{node} * 256 + static_cast<unsigned char>(c), std::uint32_t(trieEnds_.size()));
+      if (added) trieEnds_.push_back(false);
+      node = it->second;
+    }
+    if (trieEnds_[node]) return false;
+    trieEnds_[node] = true;
+    return true;
+  }
+  // Length of the longest declared name that starts at s[p] and ends by e (0: none).
+  std::size_t longestDeclared(const std::string& s, std::size_t p, std::size_t e) const {
+    std::uint32_t node = 0;
+    std::size_t best = 0;
+    for (std::size_t k = p; k < e && k - p < kMaxModuleName; ++k) {
+      const auto it = trieEdges_.find(std::uint64_t{node} * 256 + static_cast<unsigned char>(s[k]));
+      if (it == trieEdges_.end()) break;
+      node = it->second;
+      if (trieEnds_[node]) best = k + 1 - p;
+    }
+    return best;
   }
 
   // ---- module strings ----
@@ -171,11 +206,7 @@ class Parser {
       if (p >= e) break;
       RawModule m;
       m.pos = p;
-      for (const std::string& name : g_.multiLetter)
-        if (s.compare(p, name.size(), name) == 0 && p + name.size() <= e) {
-          m.name = name;
-          break;
-        }
+      if (const std::size_t length = longestDeclared(s, p, e)) m.name = s.substr(p, length);
       if (m.name.empty()) {
         const char c = s[p];
         if (c == '(' || c == ')' || c == ',')
@@ -503,7 +534,17 @@ bool Grammar::hasParameters() const {
   return false;
 }
 
-Grammar parseGrammar(std::string_view text, const std::string& file) { return Parser(text, file).run(); }
+Grammar parseGrammar(std::string_view text, const std::string& file) {
+  // Parsing costs about 150 bytes and 2 µs per module written in the file;
+  // past this size a grammar is generated, not written, and its string is
+  // better made by a rule.
+  if (text.size() > kMaxGrammarBytes)
+    throw Error(ErrorKind::kInput, FileLoc{file, 0, 0},
+                cat("grammar file of ", formatBytes(text.size()), " is larger than the ",
+                    formatBytes(kMaxGrammarBytes), " grammar files may have"));
+  checkMemory(mulSat(text.size(), 160), cat(file, ": parsing the grammar"));
+  return Parser(text, file).run();
+}
 
 Grammar loadGrammar(const std::string& path) {
   std::ifstream in(path, std::ios::binary);

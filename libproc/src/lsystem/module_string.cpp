@@ -5,6 +5,7 @@
 
 #include <sys/mman.h>
 
+#include <algorithm>
 #include <cstdint>
 #include <cstdlib>
 #include <mutex>
@@ -12,6 +13,7 @@
 #include <sstream>
 
 #include "proc/core/format.hpp"
+#include "proc/core/memory.hpp"
 
 namespace proc::lsystem {
 
@@ -82,13 +84,27 @@ void freeLarge(void* p, std::size_t bytes) noexcept {
   const std::size_t rounded = (bytes + kHuge - 1) / kHuge * kHuge;
   {
     std::lock_guard lock(g_cacheMutex);
-    if (g_cache.size() < kCacheBlocks && g_cachedBytes + rounded <= kCacheBytes) {
+    // The cache counts against the memory limit: at most a quarter of it.
+    const std::size_t cap = std::min<std::uint64_t>(kCacheBytes, memoryLimit() / 4);
+    if (g_cache.size() < kCacheBlocks && g_cachedBytes + rounded <= cap) {
       g_cache.push_back({p, rounded});
       g_cachedBytes += rounded;
       return;
     }
   }
   ::munmap(p, rounded);
+}
+
+std::size_t cachedLargeBytes() noexcept {
+  std::lock_guard lock(g_cacheMutex);
+  return g_cachedBytes;
+}
+
+void releaseLargeCache() noexcept {
+  std::lock_guard lock(g_cacheMutex);
+  for (const Block& b : g_cache) ::munmap(b.p, b.bytes);
+  g_cache.clear();
+  g_cachedBytes = 0;
 }
 
 }  // namespace detail

@@ -5,6 +5,8 @@
 #include "proc/scene/scene.hpp"
 
 #include <algorithm>
+#include <string_view>
+#include <unordered_map>
 
 #include <glm/geometric.hpp>
 
@@ -82,22 +84,25 @@ void buildScene(const SceneDesc& s, render::Scene& out, Stats* stats, ProgressSi
   TextureCache textures;
   // Textures are made only for the materials of rendered objects, and only
   // when the render uses textures at all.
+  // Names looked up by hash: a scene of 10^5 objects builds in linear time.
+  std::unordered_map<std::string_view, const MaterialDesc*> materials;
+  for (const MaterialDesc& m : s.materials) materials.emplace(m.name, &m);
+  std::unordered_map<std::string_view, const ObjectDesc*> objects;
+  for (const ObjectDesc& o : s.objects) objects.emplace(o.name, &o);
   auto materialOf = [&](const ObjectDesc& o) -> std::optional<render::Material> {
     if (o.material.empty()) return std::nullopt;
-    for (const MaterialDesc& m : s.materials)
-      if (m.name == o.material) {
-        render::Material r = m.material;
-        if (s.settings.textures) {
-          r.texture = textures.get(m.texture, m.textureSeed, false);
-          r.bump = textures.get(m.bump, m.textureSeed, true);
-        }
-        return r;
-      }
-    return std::nullopt;
+    const auto it = materials.find(o.material);
+    if (it == materials.end()) return std::nullopt;
+    const MaterialDesc& m = *it->second;
+    render::Material r = m.material;
+    if (s.settings.textures) {
+      r.texture = textures.get(m.texture, m.textureSeed, false);
+      r.bump = textures.get(m.bump, m.textureSeed, true);
+    }
+    return r;
   };
   for (const std::string& name : s.rendered) {
-    const ObjectDesc& o = *std::find_if(s.objects.begin(), s.objects.end(),
-                                        [&](const ObjectDesc& d) { return d.name == name; });
+    const ObjectDesc& o = *objects.at(name);
     const render::dmat4 T = render::makeTransform(o.translate, o.rotate, o.scale);
     const std::optional<render::Material> mat = materialOf(o);
     auto addMesh = [&](mesh::TriMesh m) {

@@ -9,6 +9,7 @@
 #include <limits>
 #include <map>
 #include <sstream>
+#include <unordered_set>
 
 #include <toml++/toml.h>
 
@@ -516,11 +517,13 @@ SceneDesc parseScene(std::string_view text, const std::string& path) {
   if (auto n = root.get("object")) {
     for (auto&& [k, v] : P.table(*n, "object")) parseObject(P, std::string(k.str()), P.table(v, k.str()), s);
   }
+  // Names checked through hash sets: linear in the number of objects.
+  std::unordered_set<std::string_view> materialNames, objectNames;
+  for (const MaterialDesc& m : s.materials) materialNames.insert(m.name);
+  for (const ObjectDesc& o : s.objects) objectNames.insert(o.name);
   for (const ObjectDesc& o : s.objects) {
     if (o.material.empty()) continue;
-    const bool found = std::any_of(s.materials.begin(), s.materials.end(),
-                                   [&](const MaterialDesc& m) { return m.name == o.material; });
-    if (!found) {
+    if (!materialNames.count(o.material)) {
       std::vector<std::string_view> names;
       for (const MaterialDesc& m : s.materials) names.push_back(m.name);
       throwInput(o.where, ": object '", o.name, "' uses material '", o.material, "', which no [material.",
@@ -530,15 +533,16 @@ SceneDesc parseScene(std::string_view text, const std::string& path) {
   if (auto n = root.get("objects")) {
     auto a = n->as_array();
     if (!a) P.fail(n->source(), "'objects' must be an array of object names");
-    std::vector<std::string_view> names;
-    for (const ObjectDesc& o : s.objects) names.push_back(o.name);
+    std::unordered_set<std::string> rendered;
     for (auto& e : *a) {
       const std::string name = P.string(e, "objects");
-      if (std::find(names.begin(), names.end(), name) == names.end())
+      if (!objectNames.count(name)) {
+        std::vector<std::string_view> names;
+        for (const ObjectDesc& o : s.objects) names.push_back(o.name);
         P.fail(e.source(), "'objects' names '", name, "', which no [object.", name, "] defines",
                didYouMean(name, names));
-      if (std::find(s.rendered.begin(), s.rendered.end(), name) != s.rendered.end())
-        P.fail(e.source(), "'objects' names '", name, "' twice");
+      }
+      if (!rendered.insert(name).second) P.fail(e.source(), "'objects' names '", name, "' twice");
       s.rendered.push_back(name);
     }
   } else {
@@ -553,9 +557,10 @@ SceneDesc loadScene(const std::string& path) {
   std::ostringstream text;
   text << in.rdbuf();
   SceneDesc s = parseScene(text.str(), path);
+  const std::unordered_set<std::string_view> rendered(s.rendered.begin(), s.rendered.end());
   for (const ObjectDesc& o : s.objects) {
     if (o.path.empty()) continue;
-    if (std::find(s.rendered.begin(), s.rendered.end(), o.name) == s.rendered.end()) continue;
+    if (!rendered.count(o.name)) continue;
     std::error_code ec;
     if (!std::filesystem::is_regular_file(o.path, ec))
       throwInput(o.fileWhere, ": file '", o.file, "' not found",
@@ -567,12 +572,11 @@ SceneDesc loadScene(const std::string& path) {
       throwInput(t.where, ": file '", t.spec, "' not found",
                  t.path != t.spec ? cat(" (looked for ", t.path, ")") : "");
   };
+  std::unordered_set<std::string_view> usedMaterials;
+  for (const ObjectDesc& o : s.objects)
+    if (rendered.count(o.name)) usedMaterials.insert(o.material);
   for (const MaterialDesc& m : s.materials) {
-    const bool used = std::any_of(s.objects.begin(), s.objects.end(), [&](const ObjectDesc& o) {
-      return o.material == m.name &&
-             std::find(s.rendered.begin(), s.rendered.end(), o.name) != s.rendered.end();
-    });
-    if (!used) continue;
+    if (!usedMaterials.count(m.name)) continue;
     check(m.texture);
     check(m.bump);
   }

@@ -8,11 +8,15 @@
 
 namespace proc {
 
-/// Physical memory available to this process: the smaller of the machine's
-/// RAM and the cgroup limit (memory.max), in bytes.
+/// The machine's RAM in bytes.
 std::uint64_t physicalMemory();
 
-/// The process-wide limit (default: physicalMemory()).
+/// What this process may use: the machine's RAM, or less where its cgroup
+/// (memory.max, v1 memory.limit_in_bytes, ancestors included) or ulimit
+/// (RLIMIT_AS less the address space already mapped, RLIMIT_DATA) says so.
+std::uint64_t defaultMemoryLimit();
+
+/// The process-wide limit (default: defaultMemoryLimit()).
 std::uint64_t memoryLimit();
 void setMemoryLimit(std::uint64_t bytes);
 

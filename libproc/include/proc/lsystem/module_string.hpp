@@ -23,6 +23,10 @@ namespace detail {
 /// (page faults dominated parametric derivations on virtual machines).
 void* allocateLarge(std::size_t bytes);
 void freeLarge(void* p, std::size_t bytes) noexcept;
+/// Bytes held by freed blocks kept for reuse (at most a quarter of the
+/// memory limit), and a way to give them back before a large step.
+std::size_t cachedLargeBytes() noexcept;
+void releaseLargeCache() noexcept;
 }  // namespace detail
 
 template <class T>
@@ -70,6 +74,18 @@ struct ModuleString {
   const double* paramsOf(std::size_t i) const { return params.data() + paramStart[i]; }
   /// Bytes held (capacity-independent).
   std::uint64_t bytes() const { return words.size() * 4 + paramStart.size() * 4 + params.size() * 8; }
+  /// Bytes allocated (capacity, not size).
+  std::uint64_t capacityBytes() const {
+    return words.capacity() * 4 + paramStart.capacity() * 4 + params.capacity() * 8;
+  }
+  /// Frees each buffer whose capacity is below what is about to be stored in
+  /// it (`modules` words and start offsets, `parameters` values), so growing
+  /// it never holds the old and the new storage at once.
+  void releaseSmallerThan(std::size_t modules, std::size_t parameters) {
+    if (words.capacity() < modules) PodVector<std::uint32_t>().swap(words);
+    if (paramStart.capacity() < modules && parameters > 0) PodVector<std::uint32_t>().swap(paramStart);
+    if (params.capacity() < parameters) PodVector<double>().swap(params);
+  }
 };
 
 /// Number of modules per symbol.

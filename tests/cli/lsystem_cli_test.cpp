@@ -61,7 +61,8 @@ TEST(LsystemCli, ErrorsAndLimits) {
   EXPECT_EQ(bad.exitCode, 2);
   EXPECT_NE(bad.err.find(dir / "bad.lsys" + ":2:7: unbalanced brackets"), std::string::npos) << bad.err;
   const RunResult missing = runProc("lsystem " + (dir / "none.lsys"));
-  EXPECT_EQ(missing.exitCode, 1);
+  EXPECT_EQ(missing.exitCode, 2);  // a missing input is bad input (README, "Exit codes")
+  EXPECT_NE(missing.err.find(dir / "none.lsys" + ": file not found"), std::string::npos) << missing.err;
   const RunResult limit = runProc("lsystem " + grammar("abop-1.24a") + " -n 12 --max-modules 100000000");
   EXPECT_EQ(limit.exitCode, 1) << limit.err;
   EXPECT_NE(limit.err.find("step 11 would produce 122070311 modules"), std::string::npos) << limit.err;

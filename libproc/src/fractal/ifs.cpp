@@ -2,11 +2,10 @@
 
 #include <algorithm>
 #include <cmath>
-#include <fstream>
-#include <sstream>
 
 #include "proc/core/error.hpp"
 #include "proc/core/format.hpp"
+#include "proc/core/input_file.hpp"
 #include "proc/core/memory.hpp"
 #include "proc/core/rng.hpp"
 
@@ -15,6 +14,7 @@
 namespace proc::fractal {
 
 Ifs parseIfs(std::string_view text, const std::string& file) {
+  checkTextInput(text, file);  // a NUL byte would end a number early
   Ifs ifs;
   bool anyMissing = false, anyGiven = false;
   int line = 0;
@@ -82,11 +82,21 @@ Ifs parseIfs(std::string_view text, const std::string& file) {
   if (anyMissing) {
     // Barnsley's rule: proportional to the area each map keeps (|det|, at least 1%).
     double total = 0;
-    for (const AffineMap& m : ifs.maps) total += std::abs(m.det());
+    for (std::size_t i = 0; i < ifs.maps.size(); ++i) {
+      total += std::abs(ifs.maps[i].det());
+      if (!std::isfinite(total))
+        throwInput(file, ":", mapLines[i].first, ":", mapLines[i].second,
+                   ": the determinants of the maps (their weights when no probability is given) overflow");
+    }
     for (AffineMap& m : ifs.maps) m.p = std::max(std::abs(m.det()) / std::max(total, 1e-300), 0.01);
   }
   double sum = 0;
-  for (const AffineMap& m : ifs.maps) sum += m.p;
+  for (std::size_t i = 0; i < ifs.maps.size(); ++i) {
+    sum += ifs.maps[i].p;
+    if (!std::isfinite(sum))
+      throwInput(file, ":", mapLines[i].first, ":", mapLines[i].second, ": the probabilities sum to ",
+                 shortest(sum), " (too large to normalise)");
+  }
   if (!(sum > 0))
     throwInput(file, ":", mapLines[0].first, ":", mapLines[0].second, ": the probabilities sum to 0");
   if (std::abs(sum - 1) > 1e-9) {
@@ -97,13 +107,7 @@ Ifs parseIfs(std::string_view text, const std::string& file) {
   return ifs;
 }
 
-Ifs loadIfs(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throwInput(path, ": cannot open the IFS file");
-  std::ostringstream text;
-  text << in.rdbuf();
-  return parseIfs(text.str(), path);
-}
+Ifs loadIfs(const std::string& path) { return parseIfs(readInputFile(path), path); }
 
 dvec2 fixedPoint(const AffineMap& m) {
   // (I − A) p = (e, f)

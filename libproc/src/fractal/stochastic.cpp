@@ -2,7 +2,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <fstream>
 #include <sstream>
 
 #include <glm/common.hpp>
@@ -10,6 +9,7 @@
 #include "proc/core/enum_names.hpp"
 #include "proc/core/error.hpp"
 #include "proc/core/format.hpp"
+#include "proc/core/input_file.hpp"
 #include "proc/core/memory.hpp"
 #include "proc/core/rng.hpp"
 #include "proc/terrain/diamond_square.hpp"
@@ -61,6 +61,7 @@ std::string_view variationNames() {
 }
 
 Flame parseFlame(std::string_view text, const std::string& file) {
+  checkTextInput(text, file);
   // The affine part is an IFS file; `var` and `color` lines are ours. Strip
   // them (keeping line numbers) for parseIfs, then read them.
   std::string ifsText;
@@ -125,13 +126,7 @@ Flame parseFlame(std::string_view text, const std::string& file) {
   return f;
 }
 
-Flame loadFlame(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throwInput(path, ": cannot open the flame file");
-  std::ostringstream text;
-  text << in.rdbuf();
-  return parseFlame(text.str(), path);
-}
+Flame loadFlame(const std::string& path) { return parseFlame(readInputFile(path), path); }
 
 namespace {
 

@@ -3,12 +3,11 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdlib>
-#include <fstream>
-#include <sstream>
 
 #include <nlohmann/json.hpp>
 
 #include "proc/core/error.hpp"
+#include "proc/core/input_file.hpp"
 #include "proc/core/memory.hpp"
 #include "proc/io/atomic_file.hpp"
 
@@ -16,15 +15,11 @@ namespace proc::io {
 
 namespace {
 
+// An optional file (the sidecar) may be missing, but if it is there it is an
+// input like any other.
 std::string readFile(const std::string& path, bool required) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) {
-    if (required) throwIo(path, ": cannot read: no such file or not readable");
-    return {};
-  }
-  std::ostringstream buffer;
-  buffer << in.rdbuf();
-  return buffer.str();
+  if (!required && inputProblem(path) == "file not found") return {};
+  return readInputFile(path);
 }
 
 }  // namespace

@@ -347,7 +347,9 @@ double Expression::evaluate(const double* params, const RandomSource& random) co
     }
   }
   const double v = stack[0];
-  if (!std::isfinite(v)) runtimeError(*this, code_.size(), cat("expression gives ", shortest(v)));
+  // Named at the last operator: the one that overflowed (while folding
+  // constants, `code_` is that operator and its operands, and where_ is unset).
+  if (!std::isfinite(v)) runtimeError(*this, code_.size() - 1, cat("expression gives ", shortest(v)));
   return v;
 }
 

@@ -5,11 +5,11 @@
 #include <cerrno>
 #include <cmath>
 #include <cstdlib>
-#include <fstream>
 #include <set>
 #include <sstream>
 
 #include "proc/core/format.hpp"
+#include "proc/core/input_file.hpp"
 
 namespace proc::lsystem {
 
@@ -503,14 +503,11 @@ bool Grammar::hasParameters() const {
   return false;
 }
 
-Grammar parseGrammar(std::string_view text, const std::string& file) { return Parser(text, file).run(); }
-
-Grammar loadGrammar(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw Error(ErrorKind::kIo, cat(path, ": cannot read grammar (no such file or not readable)"));
-  std::ostringstream buffer;
-  buffer << in.rdbuf();
-  return parseGrammar(buffer.str(), path);
+Grammar parseGrammar(std::string_view text, const std::string& file) {
+  checkTextInput(text, file);
+  return Parser(text, file).run();
 }
+
+Grammar loadGrammar(const std::string& path) { return parseGrammar(readInputFile(path), path); }
 
 }  // namespace proc::lsystem

@@ -5,7 +5,6 @@
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
-#include <fstream>
 #include <limits>
 #include <map>
 #include <sstream>
@@ -15,6 +14,7 @@
 #include "proc/core/enum_names.hpp"
 #include "proc/core/error.hpp"
 #include "proc/core/format.hpp"
+#include "proc/core/input_file.hpp"
 #include "proc/io/image.hpp"
 #include "proc/io/mesh_io.hpp"
 #include "proc/noise/texture.hpp"
@@ -548,24 +548,23 @@ SceneDesc parseScene(std::string_view text, const std::string& path) {
 }
 
 SceneDesc loadScene(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throwInput(path, ": cannot open the scene file");
-  std::ostringstream text;
-  text << in.rdbuf();
-  SceneDesc s = parseScene(text.str(), path);
+  SceneDesc s = parseScene(readInputFile(path), path);
+  // Every file the scene names is an input like the scene itself (a regular
+  // file, proc::InputFile): refused here, at its key, before anything is built.
+  auto refuse = [](const std::string& where, const std::string& name, const std::string& resolved) {
+    const std::string problem = inputProblem(resolved);
+    if (problem.empty()) return;
+    const std::string looked = resolved != name ? cat(" (looked for ", resolved, ")") : "";
+    if (problem == "file not found") throwInput(where, ": file '", name, "' not found", looked);
+    throwInput(where, ": file '", name, "': ", problem, looked);
+  };
   for (const ObjectDesc& o : s.objects) {
     if (o.path.empty()) continue;
     if (std::find(s.rendered.begin(), s.rendered.end(), o.name) == s.rendered.end()) continue;
-    std::error_code ec;
-    if (!std::filesystem::is_regular_file(o.path, ec))
-      throwInput(o.fileWhere, ": file '", o.file, "' not found",
-                 o.path != o.file ? cat(" (looked for ", o.path, ")") : "");
+    refuse(o.fileWhere, o.file, o.path);
   }
-  auto check = [](const TextureDesc& t) {
-    std::error_code ec;
-    if (!t.path.empty() && !std::filesystem::is_regular_file(t.path, ec))
-      throwInput(t.where, ": file '", t.spec, "' not found",
-                 t.path != t.spec ? cat(" (looked for ", t.path, ")") : "");
+  auto check = [&](const TextureDesc& t) {
+    if (!t.path.empty()) refuse(t.where, t.spec, t.path);
   };
   for (const MaterialDesc& m : s.materials) {
     const bool used = std::any_of(s.objects.begin(), s.objects.end(), [&](const ObjectDesc& o) {

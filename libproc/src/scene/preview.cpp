@@ -6,6 +6,7 @@
 
 #include "proc/core/error.hpp"
 #include "proc/core/format.hpp"
+#include "proc/core/input_file.hpp"
 #include "proc/io/height_map.hpp"
 #include "proc/io/image.hpp"
 #include "proc/io/mesh_io.hpp"
@@ -21,6 +22,9 @@ SceneDesc sceneForFile(const std::string& path) {
   o.file = o.path = path;
   o.fileWhere = path;
   const std::string ext = std::filesystem::path(path).extension().string();
+  const bool known = ext == ".lsys" || io::meshFormatFromPath(path) || io::imageFormatFromPath(path);
+  // A FIFO or a device is refused before anything opens it for reading.
+  if (known) checkInputFile(path);
   if (ext == ".lsys") {
     o.type = ObjectType::kLsystem;
     o.as = "mesh";
@@ -34,8 +38,6 @@ SceneDesc sceneForFile(const std::string& path) {
     throwInput(path, ": cannot preview this file: expected a mesh (", io::meshExtensions(),
                "), a height map (", io::imageExtensions(), ") or a grammar (.lsys)");
   }
-  std::error_code ec;
-  if (!std::filesystem::is_regular_file(path, ec)) throwInput(path, ": file not found");
   s.objects.push_back(o);
   s.rendered.push_back(o.name);
   s.settings.width = 960;

@@ -16,6 +16,7 @@
 #include "oiio_plugin_api.hpp"
 #include "proc/core/enum_names.hpp"
 #include "proc/core/error.hpp"
+#include "proc/core/input_file.hpp"
 #include "proc/core/memory.hpp"
 #include "proc/io/atomic_file.hpp"
 #include "proc/io/raw.hpp"
@@ -166,6 +167,26 @@ bool reportProgress(void* opaque, float done) {
   throwIo(*path, ": PNG: ", message);
 }
 void pngWarning(png_structp, png_const_charp) {}
+// Reading decodes bytes already in memory: whatever fails is the file's data.
+[[noreturn]] void pngReadError(png_structp png, png_const_charp message) {
+  const std::string* path = static_cast<const std::string*>(png_get_error_ptr(png));
+  throwInput(*path, ": PNG: ", message);
+}
+
+struct PngSource {
+  const std::string& bytes;
+  std::size_t at = 0;
+};
+void pngReadBytes(png_structp png, png_bytep out, png_size_t count) {
+  auto* src = static_cast<PngSource*>(png_get_io_ptr(png));
+  if (count > src->bytes.size() - src->at) png_error(png, "the file ends early (truncated)");
+  std::memcpy(out, src->bytes.data() + src->at, count);
+  src->at += count;
+}
+
+// zlib's deflate expands at most about 1032:1, so a PNG whose pixels (with a
+// filter byte per row) are over 1100 times its file size lies about its size.
+constexpr std::uint64_t kMaxPngExpansion = 1100;
 
 struct PngWrite {
   png_structp png = nullptr;
@@ -254,16 +275,24 @@ void writePng(const std::string& path, const std::string& tempPath, const Image&
 }
 
 Image readPng(const std::string& path) {
-  CFile file;
-  file.f = std::fopen(path.c_str(), "rb");
-  if (!file.f) throwIo(path, ": cannot read image: ", std::strerror(errno));
+  const std::string bytes = readInputFile(path);
+  PngSource source{bytes};
   PngRead r;
-  r.png =
-      png_create_read_struct(PNG_LIBPNG_VER_STRING, const_cast<std::string*>(&path), pngError, pngWarning);
+  r.png = png_create_read_struct(PNG_LIBPNG_VER_STRING, const_cast<std::string*>(&path), pngReadError,
+                                 pngWarning);
   if (!r.png) throwIo(path, ": PNG: out of memory");
   r.info = png_create_info_struct(r.png);
-  png_init_io(r.png, file.f);
+  png_set_read_fn(r.png, &source, pngReadBytes);
   png_read_info(r.png, r.info);
+  {
+    // What the header claims, checked against the file before any decoding.
+    const std::uint64_t w = png_get_image_width(r.png, r.info), h = png_get_image_height(r.png, r.info);
+    const std::uint64_t rowBytes = png_get_rowbytes(r.png, r.info);
+    const std::uint64_t data = mulSat(addSat(rowBytes, 1), h);
+    if (data > addSat(mulSat(bytes.size(), kMaxPngExpansion), 4096))
+      throwInput(path, ": the PNG header claims ", w, "x", h, " pixels (", formatBytes(data),
+                 " of image data), more than its ", bytes.size(), " bytes can hold (truncated or forged)");
+  }
   png_set_expand(r.png);  // palette → RGB, gray < 8 bits → 8, tRNS → alpha
   png_set_swap(r.png);    // 16-bit samples little-endian
   png_read_update_info(r.png, r.info);
@@ -387,11 +416,14 @@ Image readImage(const std::string& path) {
   const auto format = imageFormatFromPath(path);
   if (format == ImageFormat::kRaw16) return readRaw16(path);
   if (format == ImageFormat::kPng) return readPng(path);
+  // OpenImageIO opens by name: the name is checked first (a regular file).
+  checkInputFile(path);
   Image image;
   ReadContext ctx{&image, path, {}};
   const char* err = plugin().read(path.c_str(), &ctx, allocatePixels, addMeta);
   if (!ctx.error.empty()) throw Error(ctx.kind, ctx.error);
-  if (err) throwIo(path, ": ", err);
+  // The file was there and readable a moment ago: a failure is its content.
+  if (err) throwInput(path, ": ", err);
   return image;
 }
 

@@ -273,14 +273,15 @@ TEST_F(HostileGlb, TypesStridesAndIndicesAreChecked) {
 TEST(MeshIo, OutOfRangeFaceIndexInAnObjIsAnInputError) {
   test::TempDir dir;
   std::ofstream(dir / "bad.obj") << "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 9\nf 1 2 3\n";
-  // OpenMesh's OBJ reader drops the face with the bad index before we see
-  // it; what reaches us must be exactly the valid face, or an input error.
+  // OpenMesh's OBJ reader would drop the face with the bad index and go on:
+  // the file is refused, at the index.
   try {
-    const mesh::TriMesh m = readMesh(dir / "bad.obj");
-    ASSERT_EQ(m.triangleCount(), 1u);
-    for (std::uint32_t i : m.indices) EXPECT_LT(i, 3u);
+    readMesh(dir / "bad.obj");
+    FAIL() << "accepted";
   } catch (const Error& e) {
     EXPECT_EQ(e.kind(), ErrorKind::kInput) << e.what();
+    EXPECT_EQ(std::string(e.what()),
+              dir / "bad.obj" + ":4:7: vertex index 9 is out of range (the file has 3 vertices)");
   }
 }
 

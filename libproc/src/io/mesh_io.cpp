@@ -1,6 +1,5 @@
 #include "proc/io/mesh_io.hpp"
 
-#include <sys/stat.h>
 #include <unistd.h>
 
 #include <algorithm>
@@ -10,9 +9,12 @@
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <iostream>
 #include <limits>
 #include <map>
+#include <mutex>
 #include <optional>
+#include <sstream>
 
 // GCC 12 reports a false -Wmaybe-uninitialized inside OpenMesh's property
 // vectors (instantiated here); the warning is in the library's template.
@@ -28,7 +30,9 @@
 
 #include <glm/geometric.hpp>
 
+#include "mesh_check.hpp"
 #include "proc/core/error.hpp"
+#include "proc/core/input_file.hpp"
 #include "proc/core/memory.hpp"
 #include "proc/core/signals.hpp"
 #include "proc/io/atomic_file.hpp"
@@ -529,19 +533,14 @@ vec3 loadVec3(const unsigned char* p) { return {load<float>(p), load<float>(p + 
 TriMesh readGlb(const std::string& path) {
   std::vector<unsigned char> file;
   {
-    std::ifstream in(path, std::ios::binary | std::ios::ate);
-    if (!in) throwIo(path, ": cannot read GLB");
-    const std::streamoff end = in.tellg();
-    if (end < 0) throwIo(path, ": cannot read GLB (its size is unknown)");
-    const std::uint64_t size = std::uint64_t(end);
+    InputFile in(path);
+    const std::uint64_t size = in.size();
     // The GLB header's length field is 32 bits; tinygltf takes an unsigned size.
     if (size > std::numeric_limits<std::uint32_t>::max())
       throwInput(path, ": ", size, " bytes is larger than a GLB can be (4 GiB)");
-    checkMemory(mulSat(size, 2), cat("reading ", path));  // the file and tinygltf's copy of its buffer
-    file.resize(size);
-    in.seekg(0);
-    if (!in.read(reinterpret_cast<char*>(file.data()), std::streamsize(size)))
-      throwIo(path, ": cannot read GLB");
+    checkMemory(mulSat(size, 3), cat("reading ", path));  // the bytes, their copy, tinygltf's buffer
+    const std::string bytes = in.readAll();
+    file.assign(bytes.begin(), bytes.end());
   }
   checkGlbJsonNesting(path, file);
   tinygltf::Model model;
@@ -638,8 +637,24 @@ struct ReadTraits : OpenMesh::DefaultTraits {
 };
 using ReadMesh = OpenMesh::PolyMesh_ArrayKernelT<ReadTraits>;
 
-TriMesh readWithOpenMesh(const std::string& path) {
+// OpenMesh's readers report on omerr (stderr) and its IO manager and
+// readers are shared singletons: one read at a time, its messages captured.
+std::mutex g_openMeshRead;
+
+TriMesh readWithOpenMesh(const std::string& path, MeshFormat format) {
   quietOpenMesh();
+  // The bytes come through InputFile and are checked before OpenMesh sees
+  // them; OpenMesh reads a stream, so it opens no file of its own (an OBJ's
+  // mtllib lines are made comments by checkObj).
+  std::string bytes = readInputFile(path);
+  detail::MeshExpectation expect;
+  std::string ext;
+  switch (format) {
+    case MeshFormat::kObj: expect = detail::checkObj(bytes, path), ext = "obj"; break;
+    case MeshFormat::kStl: expect = detail::checkStl(bytes, path), ext = "stl"; break;
+    case MeshFormat::kOff: expect = detail::checkOff(bytes, path), ext = "off"; break;
+    default: expect = detail::checkPly(bytes, path), ext = "ply"; break;
+  }
   ReadMesh om;
   om.request_vertex_normals();
   om.request_vertex_texcoords2D();
@@ -648,7 +663,39 @@ TriMesh readWithOpenMesh(const std::string& path) {
   opt += OpenMesh::IO::Options::VertexNormal;
   opt += OpenMesh::IO::Options::VertexTexCoord;
   opt += OpenMesh::IO::Options::VertexColor;
-  if (!OpenMesh::IO::read_mesh(om, path, opt)) throwIo(path, ": cannot read mesh");
+  if (expect.binary) opt += OpenMesh::IO::Options::Binary;
+  std::ostringstream messages;
+  bool ok = false;
+  {
+    const std::lock_guard<std::mutex> lock(g_openMeshRead);
+    std::istringstream in(std::move(bytes));
+    omerr().disconnect(std::cerr);
+    omerr().connect(messages);
+    try {
+      ok = OpenMesh::IO::read_mesh(om, in, ext, opt);
+    } catch (...) {
+      omerr().disconnect(messages);
+      omerr().connect(std::cerr);
+      throw;
+    }
+    omerr().disconnect(messages);
+    omerr().connect(std::cerr);
+  }
+  std::string said = messages.str();
+  said = said.substr(0, said.find('\n'));
+  const std::string why = said.empty() ? "" : cat(" (OpenMesh: ", said, ")");
+  if (!ok) throwInput(path, ": cannot read ", ext, why);
+  if (om.n_faces() == 0) throwInput(path, ": no faces", why);
+  if (expect.exactFaces && om.n_faces() != expect.faces)
+    throwInput(path, ": ", om.n_faces(), " of the ", expect.faces, " faces it declares could be read", why);
+  if (om.n_vertices() < expect.vertices)
+    throwInput(path, ": ", om.n_vertices(), " of the ", expect.vertices,
+               " vertices it declares could be read", why);
+  for (auto v : om.vertices()) {
+    const auto p = om.point(v);
+    if (!std::isfinite(p[0]) || !std::isfinite(p[1]) || !std::isfinite(p[2]))
+      throwInput(path, ": vertex ", v.idx(), " is not finite (", p[0], ", ", p[1], ", ", p[2], ")");
+  }
   TriMesh out;
   dvec3 lo(std::numeric_limits<double>::infinity()), hi(-std::numeric_limits<double>::infinity());
   for (auto v : om.vertices()) {
@@ -728,9 +775,7 @@ TriMesh readMesh(const std::string& path) {
   const auto format = meshFormatFromPath(path);
   if (!format)
     throw Error(ErrorKind::kUsage, cat(path, ": unknown mesh format (use ", meshExtensions(), ")"));
-  struct stat st;
-  if (::stat(path.c_str(), &st) != 0) throwIo(path, ": no such file");
-  TriMesh m = *format == MeshFormat::kGlb ? readGlb(path) : readWithOpenMesh(path);
+  TriMesh m = *format == MeshFormat::kGlb ? readGlb(path) : readWithOpenMesh(path, *format);
   // What validateMesh checks as invariants is, for a file, bad input.
   if (m.indices.size() % 3 != 0) throwInput(path, ": ", m.indices.size(), " indices, not whole triangles");
   for (std::size_t i = 0; i < m.indices.size(); ++i)
@@ -744,6 +789,19 @@ TriMesh readMesh(const std::string& path) {
   sameCount(m.normals.size(), "normals");
   sameCount(m.uvs.size(), "texture coordinates");
   sameCount(m.colors.size(), "colours");
+  if (m.indices.empty()) throwInput(path, ": no triangles");
+  // Positions are floats relative to the origin: a file's doubles may not fit.
+  for (std::size_t i = 0; i < m.positions.size(); ++i) {
+    const vec3 p = m.positions[i];
+    if (!std::isfinite(p.x) || !std::isfinite(p.y) || !std::isfinite(p.z))
+      throwInput(path, ": vertex ", i, " is not finite in single precision (", p.x, ", ", p.y, ", ", p.z,
+                 ")");
+  }
+  for (std::size_t i = 0; i < m.normals.size(); ++i) {
+    const vec3 n = m.normals[i];
+    if (!std::isfinite(n.x) || !std::isfinite(n.y) || !std::isfinite(n.z))
+      throwInput(path, ": the normal of vertex ", i, " is not finite");
+  }
   mesh::validateMesh(m);
   return m;
 }

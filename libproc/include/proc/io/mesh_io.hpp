@@ -36,8 +36,16 @@ void writeMesh(const std::string& path, const mesh::TriMesh& mesh, const Metadat
                ProgressSink* progress = nullptr);
 
 /// Reads OBJ/PLY/STL/OFF through OpenMesh (positions, and normals, UVs and
-/// colours where the file has them), GLB through tinygltf. The result has a
-/// zero origin (positions are absolute, in float).
+/// colours where the file has them), GLB through tinygltf. The file is opened
+/// as a proc::InputFile (a regular file, its size within the memory limit)
+/// and checked before OpenMesh parses it; OpenMesh reads from memory and
+/// opens no file itself, so an OBJ's `mtllib` is not followed and OBJ
+/// materials are not read. Every malformed file is Error(kInput), naming the
+/// file (and line:col where there are lines): empty, truncated, a binary STL
+/// whose triangle count does not match its size, indices out of range,
+/// coordinates that are not finite (also once converted to float), no faces
+/// (a text file named .obj). Positions are relative to the origin (the
+/// centre of the bounds) for OpenMesh's formats.
 mesh::TriMesh readMesh(const std::string& path);
 
 }  // namespace proc::io

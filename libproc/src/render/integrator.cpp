@@ -227,6 +227,10 @@ Frame Scene::render(const Camera& camera, const std::vector<Light>& lights, cons
   const Impl& s = *impl_;
   if (!s.committed) throwInternal("render::Scene::render before commit");
   validate(st);
+  // Checked here, not in validate(): a scene's settings are validated when
+  // the file is parsed, before its environment image is loaded.
+  if (st.environment.type == Environment::Type::kImage && !st.environment.image)
+    throwInput("an image environment needs an image");
   validate(camera);
   for (const Light& l : lights) validate(l);
   const int W = st.width, H = st.height;

@@ -74,7 +74,6 @@ void validate(const Settings& s) {
   checkColor(e.sunColor, "sun colour");
   if (!(e.intensity >= 0 && std::isfinite(e.intensity)))
     throwInput("environment intensity must be finite and >= 0");
-  if (e.type == Environment::Type::kImage && !e.image) throwInput("an image environment needs an image");
   if (e.type == Environment::Type::kSky && (!finite3(e.sunDirection) || glm::length(e.sunDirection) <= 0))
     throwInput("sky sun_direction must be a finite non-zero vector");
 }

@@ -157,7 +157,9 @@ struct Settings {
   Environment environment;
 };
 
-/// Throws Error(kInput) naming the first bad value.
+/// Throws Error(kInput) naming the first bad value. An image environment's
+/// image may still be missing (it is loaded after the settings are parsed);
+/// Scene::render refuses it if it still is.
 void validate(const Settings& settings);
 void validate(const Light& light);
 void validate(const Material& material);

@@ -5,6 +5,7 @@
 #include <cmath>
 #include <cstdlib>
 #include <cstring>
+#include <limits>
 #include <string_view>
 #include <vector>
 
@@ -100,9 +101,14 @@ void numbers(const std::string& path, int line, const std::vector<Token>& t, std
   if (t.size() < from + atLeast)
     failAt(path, line, t.back().column + t.back().text.size(),
            cat(what, " needs ", atLeast, " numbers, got ", t.size() - from));
-  for (std::size_t i = from; i < t.size(); ++i)
-    if (!finiteNumber(t[i].text))
+  // OpenMesh's readers store floats: a larger double would become inf.
+  for (std::size_t i = from; i < t.size(); ++i) {
+    double v = 0;
+    if (!finiteNumber(t[i].text, &v))
       failAt(path, line, t[i].column, cat("'", shown(t[i].text), "' is not a finite number"));
+    if (std::abs(v) > double(std::numeric_limits<float>::max()))
+      failAt(path, line, t[i].column, cat("'", shown(t[i].text), "' is beyond single precision (3.4e38)"));
+  }
 }
 
 std::uint32_t u32le(const std::string& b, std::size_t at) {

@@ -685,9 +685,9 @@ TriMesh readWithOpenMesh(const std::string& path, MeshFormat format) {
   said = said.substr(0, said.find('\n'));
   const std::string why = said.empty() ? "" : cat(" (OpenMesh: ", said, ")");
   if (!ok) throwInput(path, ": cannot read ", ext, why);
-  if (om.n_faces() == 0) throwInput(path, ": no faces", why);
   if (expect.exactFaces && om.n_faces() != expect.faces)
     throwInput(path, ": ", om.n_faces(), " of the ", expect.faces, " faces it declares could be read", why);
+  if (om.n_faces() == 0) throwInput(path, ": no faces", why);
   if (om.n_vertices() < expect.vertices)
     throwInput(path, ": ", om.n_vertices(), " of the ", expect.vertices,
                " vertices it declares could be read", why);

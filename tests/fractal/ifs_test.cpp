@@ -74,6 +74,14 @@ TEST(Ifs, FormatErrorsAndProbabilities) {
   EXPECT_EQ(errorOf("# nothing\n"), "t.ifs:2:1: no maps (expected lines 'map a b c d e f [p]')");
   EXPECT_EQ(errorOf("map 0.5 0 0 0.5 0 0 0\nmap 0.5 0 0 0.5 1 0 0\n"),
             "t.ifs:1:1: the probabilities sum to 0");
+  // Weights whose sum overflows were "normalised" to all zero.
+  EXPECT_EQ(errorOf("map 0.5 0 0 0.5 0 0 1e308\nmap 0.5 0 0 0.5 1 0 1e308\n"),
+            "t.ifs:2:1: the probabilities sum to inf (too large to normalise)");
+  EXPECT_EQ(errorOf("map 1e200 0 0 1e200 0 0\nmap 0.5 0 0 0.5 1 0\n"),
+            "t.ifs:1:1: the determinants of the maps (their weights when no probability is given) overflow");
+  // A NUL byte ended the number early ("0.5\09" was read as 0.5).
+  EXPECT_EQ(errorOf(std::string("map 0.5") + '\0' + "9 0 0 0.5 0 0\n"),
+            "t.ifs:1:8: a NUL byte (0x00): not a text file");
   // Probabilities that do not sum to 1 are normalised, with a warning.
   const Ifs ifs = parseIfs("map 0.5 0 0 0.5 0 0 1\nmap 0.5 0 0 0.5 1 0 3\n", "t.ifs");
   EXPECT_DOUBLE_EQ(ifs.maps[0].p, 0.25);

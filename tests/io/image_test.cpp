@@ -119,5 +119,69 @@ TEST(Image, FailedWriteLeavesNothing) {
   EXPECT_EQ(dir.listing(), "");
 }
 
+// PNG chunks need their CRC (ISO 3309, as in zlib's crc32).
+std::uint32_t crc32(const std::string& bytes) {
+  std::uint32_t c = 0xFFFFFFFFu;
+  for (unsigned char b : bytes) {
+    c ^= b;
+    for (int k = 0; k < 8; ++k) c = (c >> 1) ^ (0xEDB88320u & (0u - (c & 1u)));
+  }
+  return ~c;
+}
+std::string be32(std::uint32_t v) { return {char(v >> 24), char(v >> 16), char(v >> 8), char(v)}; }
+std::string chunk(const std::string& kind, const std::string& data) {
+  return be32(std::uint32_t(data.size())) + kind + data + be32(crc32(kind + data));
+}
+
+TEST(Image, PngHeaderClaimingMoreThanTheFileHoldsIsRefusedBeforeDecoding) {
+  test::TempDir dir;
+  // 30000 x 30000 RGB 8-bit in a ~70-byte file: 2.5 GiB of pixel data that
+  // deflate (at most ~1032:1) cannot have produced from a few bytes.
+  const std::string ihdr = be32(30000) + be32(30000) + std::string("\x08\x02\x00\x00\x00", 5);
+  const std::string idat = std::string("\x78\x01", 2) + std::string(10, '\0');
+  std::ofstream(dir / "liar.png", std::ios::binary)
+      << std::string("\x89PNG\r\n\x1a\n", 8) + chunk("IHDR", ihdr) + chunk("IDAT", idat) + chunk("IEND", "");
+  try {
+    readImage(dir / "liar.png");
+    FAIL();
+  } catch (const Error& e) {
+    EXPECT_EQ(e.kind(), ErrorKind::kInput);
+    EXPECT_NE(std::string(e.what()).find("liar.png: the PNG header claims 30000x30000 pixels"),
+              std::string::npos)
+        << e.what();
+  }
+  // A real, maximally compressible PNG of the same kind passes the rule.
+  Image flat;
+  flat.width = 2048, flat.height = 2048, flat.channels = 1;
+  flat.pixels.assign(std::size_t(2048 * 2048), 0.0f);
+  writeImage(dir / "flat.png", flat, PixelType::kUInt8);
+  EXPECT_LT(std::filesystem::file_size(dir / "flat.png"), 40000u);
+  EXPECT_EQ(readImage(dir / "flat.png").width, 2048);
+  // Truncated: an input error naming the file, not an I/O error.
+  std::string bytes = test::readText(dir / "flat.png");
+  std::ofstream(dir / "cut.png", std::ios::binary) << bytes.substr(0, bytes.size() / 2);
+  try {
+    readImage(dir / "cut.png");
+    FAIL();
+  } catch (const Error& e) {
+    EXPECT_EQ(e.kind(), ErrorKind::kInput) << e.what();
+    EXPECT_NE(std::string(e.what()).find("cut.png: PNG: "), std::string::npos) << e.what();
+  }
+}
+
+TEST(Image, InputsThatAreNotRegularFilesAreRefused) {
+  test::TempDir dir;
+  std::filesystem::create_symlink("/dev/zero", dir / "zero.png");
+  std::filesystem::create_symlink("/dev/zero", dir / "zero.exr");
+  for (const char* name : {"zero.png", "zero.exr"}) {
+    try {
+      readImage(dir / name);
+      FAIL() << name;
+    } catch (const Error& e) {
+      EXPECT_EQ(std::string(e.what()), dir / name + ": not a regular file (a character device)");
+    }
+  }
+}
+
 }  // namespace
 }  // namespace proc::io

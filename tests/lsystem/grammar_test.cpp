@@ -40,5 +40,42 @@ TEST(LsystemErrors, MalformedGrammarCorpus) {
   EXPECT_GE(files, 30);
 }
 
+std::string grammarError(std::string_view text) {
+  try {
+    parseGrammar(text, "g.lsys");
+  } catch (const Error& e) {
+    EXPECT_EQ(e.kind(), ErrorKind::kInput);
+    return e.what();
+  }
+  return "no error";
+}
+
+TEST(LsystemErrors, NulBytesAreNotModules) {
+  // Before: the NUL became a module symbol of its own.
+  EXPECT_EQ(grammarError(std::string("axiom: F") + '\0' + "G\n"),
+            "g.lsys:1:9: a NUL byte (0x00): not a text file");
+  EXPECT_EQ(grammarError("axiom: F\nF -> F\x02"
+                         "F\n"),
+            "g.lsys:2:7: control character 0x02 (not text)");
+}
+
+TEST(LsystemErrors, OverflowingDefineNamesItsOperator) {
+  // Before: ": expression gives inf", with no file at all.
+  EXPECT_EQ(grammarError("axiom: F\ndefine: a = 1e300\ndefine: b = a*a\n"),
+            "g.lsys:3:14: expression gives inf");
+  EXPECT_EQ(grammarError("axiom: F(2^2000)\n"), "g.lsys:1:11: expression gives inf");
+}
+
+TEST(LsystemErrors, MissingGrammarIsAnInputError) {
+  test::TempDir dir;
+  try {
+    loadGrammar(dir / "none.lsys");
+    FAIL();
+  } catch (const Error& e) {
+    EXPECT_EQ(e.exitCode(), 2);  // was kIo (exit 1)
+    EXPECT_EQ(std::string(e.what()), dir / "none.lsys" + ": file not found");
+  }
+}
+
 }  // namespace
 }  // namespace proc::lsystem

@@ -1,0 +1,80 @@
+"""Bad values inside inputs: NUL and control bytes in text inputs, IFS
+probabilities that overflow, a define chain that overflows, PNG headers that
+claim more pixels than the file can hold or the memory limit allows. And the
+image environment, which never worked: a valid 8×4 PNG renders."""
+
+import zlib
+
+from hostile import Case
+from _inputs import GRAMMAR, IFS, FLAME, OBJ, MESH_SCENE, png
+
+LSYSTEM = ["lsystem", "g.lsys", "--quiet"]
+IFS_ARGS = ["fractal", "ifs", "--file", "f.ifs", "-o", "f.png", "--points", "1000", "--quiet"]
+FLAME_ARGS = ["fractal", "flame", "--file", "f.ifs", "-o", "f.png", "--points", "1000", "--quiet"]
+PREVIEW = ["preview", "h.png", "-o", "p.png", "--quiet"]
+RENDER = ["render", "s.toml", "-o", "r.png", "--quiet"]
+
+# 30000 × 30000 RGB claimed by a PNG of about 70 bytes (the data is 100 zeros).
+LIAR = png(30000, 30000, idat=zlib.compress(b"\0" * 100, 9))
+SKY = png(8, 4, rows=b"".join(b"\0" + bytes([40 * y, 80, 200]) * 8 for y in range(4)))
+
+CASES = [
+    # NUL and control bytes.
+    Case("grammar_nul", LSYSTEM, files={"g.lsys": "axiom: F\x00G\nangle: 90\n"},
+         message=r"g\.lsys:1:9: a NUL byte \(0x00\): not a text file"),
+    Case("grammar_nul_in_rule", LSYSTEM, files={"g.lsys": GRAMMAR + "G -> F\x00\n"},
+         message=r"g\.lsys:5:7: a NUL byte"),
+    Case("grammar_control_byte", LSYSTEM, files={"g.lsys": "axiom: F\x01\nangle: 90\n"},
+         message=r"g\.lsys:1:9: control character 0x01"),
+    Case("scene_grammar_nul", RENDER,
+         files={"s.toml": MESH_SCENE.replace('"mesh"', '"lsystem"').replace("m.obj", "g.lsys"),
+                "g.lsys": "axiom: F\x00\n"}, message=r"g\.lsys:1:9: a NUL byte"),
+    # "0.5\09" was read as 0.5 (strtod stops at the NUL).
+    Case("ifs_nul_cuts_number", IFS_ARGS, files={"f.ifs": "map 0.5\x009 0 0 0.5 0 0 0.5\nmap 0.5 0 0 0.5 0.5 0 0.5\n"},
+         message=r"f\.ifs:1:8: a NUL byte"),
+    Case("flame_nul", FLAME_ARGS, files={"f.ifs": FLAME.replace("var linear 1", "var linear 1\x00")},
+         message=r"f\.ifs:2:13: a NUL byte"),
+    # IFS weights that overflow.
+    Case("ifs_probabilities_sum_inf", IFS_ARGS,
+         files={"f.ifs": "map 0.5 0 0 0.5 0 0 1e308\nmap 0.5 0 0 0.5 0.5 0 1e308\n"},
+         message=r"f\.ifs:2:1: the probabilities sum to inf"),
+    Case("ifs_probability_inf", IFS_ARGS, files={"f.ifs": "map 0.5 0 0 0.5 0 0 inf\nmap 0.5 0 0 0.5 0.5 0 1\n"},
+         message=r"f\.ifs:1:\d+: 'inf' is not a finite number"),
+    Case("ifs_probability_negative", IFS_ARGS,
+         files={"f.ifs": "map 0.5 0 0 0.5 0 0 -0.5\nmap 0.5 0 0 0.5 0.5 0 1\n"},
+         message=r"f\.ifs:1:\d+: probability -0.5 is negative"),
+    Case("ifs_determinants_overflow", IFS_ARGS,
+         files={"f.ifs": "map 1e200 0 0 1e200 0 0\nmap 0.5 0 0 0.5 0.5 0\n"},
+         message=r"f\.ifs:1:1: the determinants of the maps .* overflow"),
+    Case("flame_probabilities_sum_inf", FLAME_ARGS,
+         files={"f.ifs": "map 0.5 0 0 0.5 0 0 1e308\nvar linear 1\nmap 0.5 0 0 0.5 0.5 0 1e308\nvar linear 1\n"},
+         message=r"f\.ifs:3:1: the probabilities sum to inf"),
+    # define chains that overflow: the operator's position.
+    Case("define_overflow", LSYSTEM, files={"g.lsys": "axiom: F\ndefine: a = 1e300\ndefine: b = a*a\n"},
+         message=r"g\.lsys:3:14: expression gives inf"),
+    Case("define_overflow_power", LSYSTEM, files={"g.lsys": "axiom: F\ndefine: a = 10^400\n"},
+         message=r"g\.lsys:2:\d+: expression gives inf"),
+    # PNG headers that lie, everywhere a PNG is read.
+    Case("png_claims_30000_preview", PREVIEW, files={"h.png": LIAR}, memory_cap=256 << 20,
+         message=r"h\.png: the PNG header claims 30000x30000 pixels .* more than its \d+ bytes can hold"),
+    Case("png_claims_30000_heightmap", RENDER, memory_cap=256 << 20,
+         files={"s.toml": MESH_SCENE.replace('"mesh"', '"heightmap"').replace("m.obj", "h.png"), "h.png": LIAR},
+         message=r"h\.png: the PNG header claims 30000x30000"),
+    Case("png_claims_30000_texture", RENDER, memory_cap=256 << 20,
+         files={"s.toml": '[render]\nsize = [32, 24]\n\n[material.w]\ntexture = "h.png"\n\n'
+                          '[object.m]\ntype = "mesh"\nfile = "m.obj"\nmaterial = "w"\n',
+                "m.obj": OBJ, "h.png": LIAR},
+         message=r"h\.png: the PNG header claims 30000x30000"),
+    Case("png_claims_30000_environment", RENDER, memory_cap=256 << 20,
+         files={"s.toml": MESH_SCENE + '\n[environment]\ntype = "image"\nfile = "h.png"\n', "m.obj": OBJ,
+                "h.png": LIAR},
+         message=r"h\.png: the PNG header claims 30000x30000"),
+    Case("png_truncated", PREVIEW, files={"h.png": png(64, 64)[:60]}, message=r"h\.png: PNG: "),
+    # An honest, maximally compressed PNG passes the file-size rule and meets the memory limit.
+    Case("png_over_memory_limit", PREVIEW + ["--memory-limit", "4M"], files={"h.png": png(1000, 1000)},
+         message=r"reading h\.png needs .* more than the memory limit"),
+    # The image environment works (it never did).
+    Case("environment_image_renders", RENDER, exit=0, expect_files=["r.png"],
+         files={"s.toml": MESH_SCENE + '\n[environment]\ntype = "image"\nfile = "sky.png"\n', "m.obj": OBJ,
+                "sky.png": SKY}),
+]

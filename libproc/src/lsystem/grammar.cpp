@@ -5,12 +5,12 @@
 #include <cerrno>
 #include <cmath>
 #include <cstdlib>
-#include <fstream>
 #include <set>
 #include <sstream>
 #include <unordered_map>
 
 #include "proc/core/format.hpp"
+#include "proc/core/input_file.hpp"
 #include "proc/core/memory.hpp"
 
 namespace proc::lsystem {
@@ -543,15 +543,10 @@ Grammar parseGrammar(std::string_view text, const std::string& file) {
                 cat("grammar file of ", formatBytes(text.size()), " is larger than the ",
                     formatBytes(kMaxGrammarBytes), " grammar files may have"));
   checkMemory(mulSat(text.size(), 160), cat(file, ": parsing the grammar"));
+  checkTextInput(text, file);
   return Parser(text, file).run();
 }
 
-Grammar loadGrammar(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw Error(ErrorKind::kIo, cat(path, ": cannot read grammar (no such file or not readable)"));
-  std::ostringstream buffer;
-  buffer << in.rdbuf();
-  return parseGrammar(buffer.str(), path);
-}
+Grammar loadGrammar(const std::string& path) { return parseGrammar(readInputFile(path), path); }
 
 }  // namespace proc::lsystem

@@ -60,7 +60,28 @@ extern "C" __attribute__((visibility("default"))) const char* proc_oiio_write(
   if (!out->write_image(OIIO::TypeDesc::FLOAT, pixels, OIIO::AutoStride, OIIO::AutoStride, OIIO::AutoStride,
                         progress, opaque))
     return fail("cannot write: " + out->geterror());
-  if (!out->close()) return fail("cannot write: " + out->geterror());
+  // close() writes what is buffered (TIFF's directory, EXR's offset table):
+  // its result and every error raised on the way are checked — except the
+  // note OpenImageIO 2.4 leaves on every TIFF it writes (an empty Exif
+  // directory), which says nothing about the file.
+  const bool closed = out->close();
+  std::string why;
+  std::istringstream errors(out->geterror());
+  for (std::string line; std::getline(errors, line);)
+    if (!line.empty() && line != "failed TIFFWriteCustomDirectory() of the Exif data")
+      why += (why.empty() ? "" : "; ") + line;
+  if (!closed || !why.empty())
+    return fail("cannot write: " +
+                (why.empty() ? std::string("OpenImageIO could not finish the file") : why));
+  // libtiff does not report a failed directory write at close: read the
+  // header back (cheap: no pixels) so a truncated file is not taken for done.
+  auto back = OIIO::ImageInput::open(path);
+  if (!back || back->spec().width != width || back->spec().height != height ||
+      back->spec().nchannels != channels) {
+    OIIO::geterror();  // clear the global error of the failed open
+    return fail("cannot write: the file does not read back (disk full?)");
+  }
+  back->close();
   return nullptr;
 }
 

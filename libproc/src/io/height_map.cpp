@@ -14,7 +14,7 @@
 namespace proc::io {
 
 std::string writeHeightMap(const std::string& path, const Grid<float>& heights, Metadata metadata,
-                           const HeightMapWriteOptions& options, ProgressSink* progress) {
+                           const HeightMapWriteOptions& options, ProgressSink* progress, OutputSet* outputs) {
   const std::optional<ImageFormat> format = imageFormatFromPath(path);
   if (!format)
     throw Error(ErrorKind::kUsage, cat(path, ": unknown image format (use ", imageExtensions(), ")"));
@@ -43,14 +43,14 @@ std::string writeHeightMap(const std::string& path, const Grid<float>& heights, 
   if (*format == ImageFormat::kRaw16) {
     RawOptions raw;
     raw.flipVertical = options.rawFlip;
-    writeRaw16(path, image, raw);
+    writeRaw16(path, image, raw, outputs);
     return "16-bit RAW";
   }
   const PixelType type = floating             ? PixelType::kFloat
                          : options.bits == 8  ? PixelType::kUInt8
                          : options.bits == 32 ? PixelType::kFloat
                                               : PixelType::kUInt16;
-  writeImage(path, image, type, progress);
+  writeImage(path, image, type, progress, outputs);
   return floating ? cat("float ", imageFormatName(*format))
                   : cat(options.bits, "-bit ", imageFormatName(*format));
 }

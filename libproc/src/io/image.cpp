@@ -8,6 +8,7 @@
 
 #include <dlfcn.h>
 #include <png.h>
+#include <unistd.h>
 
 #include <cmath>
 #include <cstring>
@@ -18,6 +19,7 @@
 #include "proc/core/error.hpp"
 #include "proc/core/memory.hpp"
 #include "proc/io/atomic_file.hpp"
+#include "proc/io/output_set.hpp"
 #include "proc/io/raw.hpp"
 
 namespace proc::io {
@@ -184,14 +186,16 @@ struct CFile {
   }
 };
 
-void writePng(const std::string& path, const std::string& tempPath, const Image& image, PixelType type,
-              ProgressSink* sink) {
+void writePng(const std::string& path, int fd, const Image& image, PixelType type, ProgressSink* sink) {
   if (image.channels < 1 || image.channels > 4)
     throw Error(ErrorKind::kUsage, cat(path, ": PNG holds 1 to 4 channels"));
   if (image.width > 0x7FFFFFFF || image.height > 0x7FFFFFFF) throwInput(path, ": image too large for PNG");
   CFile file;
-  file.f = std::fopen(tempPath.c_str(), "wb");
-  if (!file.f) throwIo(path, ": cannot write: ", std::strerror(errno));
+  const int own = ::dup(fd);  // the FILE closes its own descriptor; the AtomicFile keeps fd
+  if (own < 0 || !(file.f = ::fdopen(own, "wb"))) {
+    if (own >= 0) ::close(own);
+    throwIo(path, ": cannot write: ", std::strerror(errno));
+  }
   PngWrite w;
   w.png =
       png_create_write_struct(PNG_LIBPNG_VER_STRING, const_cast<std::string*>(&path), pngError, pngWarning);
@@ -250,7 +254,12 @@ void writePng(const std::string& path, const std::string& tempPath, const Image&
     progress.advance();
   }
   png_write_end(w.png, nullptr);
-  if (std::fflush(file.f) != 0) throwIo(path, ": cannot write: ", std::strerror(errno));
+  // libpng's own fwrite calls are unchecked: the stream's error flag is not.
+  const bool failed = std::fflush(file.f) != 0 || std::ferror(file.f);
+  const int e = errno;
+  FILE* f = file.f;
+  file.f = nullptr;
+  if (std::fclose(f) != 0 || failed) throwIo(path, ": cannot write: ", std::strerror(failed ? e : errno));
 }
 
 Image readPng(const std::string& path) {
@@ -310,7 +319,8 @@ Image readPng(const std::string& path) {
 
 }  // namespace
 
-void writeImage(const std::string& path, const Image& image, PixelType requested, ProgressSink* sink) {
+void writeImage(const std::string& path, const Image& image, PixelType requested, ProgressSink* sink,
+                OutputSet* outputs) {
   const auto format = imageFormatFromPath(path);
   if (!format)
     throw Error(ErrorKind::kUsage, cat(path, ": unknown image format (use ", imageExtensions(), ")"));
@@ -327,7 +337,7 @@ void writeImage(const std::string& path, const Image& image, PixelType requested
   if (*format == ImageFormat::kRaw16) {
     if (type != PixelType::kUInt16 || image.channels != 1)
       throw Error(ErrorKind::kUsage, cat(path, ": RAW holds one 16-bit channel only"));
-    writeRaw16(path, image);
+    writeRaw16(path, image, {}, outputs);
     return;
   }
   if (*format == ImageFormat::kPng && (type == PixelType::kHalf || type == PixelType::kFloat))
@@ -336,13 +346,16 @@ void writeImage(const std::string& path, const Image& image, PixelType requested
   if (*format == ImageFormat::kExr && (type == PixelType::kUInt8 || type == PixelType::kUInt16))
     throw Error(ErrorKind::kUsage, cat(path, ": EXR holds half or float pixels"));
 
-  AtomicFile file(path);
+  OutputSet local;
+  OutputSet& set = outputSetOr(outputs, local);
   if (*format == ImageFormat::kPng) {
-    writePng(path, file.tempPath(), image, type, sink);
-    file.commit();
+    writePng(path, set.add(path, TempAccess::kDescriptor).fd(), image, type, sink);
+    if (!outputs) local.commit();
     return;
   }
   const Plugin& p = plugin();
+  // OpenImageIO opens its files by name: a named temporary.
+  AtomicFile& file = set.add(path, TempAccess::kPath);
   std::vector<const char*> keys, values;
   for (const auto& [k, v] : image.metadata) keys.push_back(k.c_str()), values.push_back(v.c_str());
   Progress progress(sink, "write", 1000);
@@ -352,7 +365,7 @@ void writeImage(const std::string& path, const Image& image, PixelType requested
                   typeCode(type), image.pixels.data(), image.colorSpace.c_str(), keys.data(), values.data(),
                   int(keys.size()), sink ? reportProgress : nullptr, &state))
     throwIo(path, ": ", err);
-  file.commit();
+  if (!outputs) local.commit();
 }
 
 namespace {

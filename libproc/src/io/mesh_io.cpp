@@ -1,5 +1,7 @@
 #include "proc/io/mesh_io.hpp"
 
+#include <fcntl.h>
+#include <sys/file.h>
 #include <sys/stat.h>
 #include <unistd.h>
 
@@ -13,6 +15,7 @@
 #include <limits>
 #include <map>
 #include <optional>
+#include <sstream>
 
 // GCC 12 reports a false -Wmaybe-uninitialized inside OpenMesh's property
 // vectors (instantiated here); the warning is in the library's template.
@@ -32,6 +35,8 @@
 #include "proc/core/memory.hpp"
 #include "proc/core/signals.hpp"
 #include "proc/io/atomic_file.hpp"
+#include "proc/io/fd_stream.hpp"
+#include "proc/io/output_set.hpp"
 
 namespace proc::io {
 
@@ -218,63 +223,95 @@ OpenMesh::IO::Options writeOptions(MeshFormat format, const TriMesh& m) {
   return opt;
 }
 
-void writeWithOpenMesh(const std::string& path, MeshFormat format, const TriMesh& m, ProgressSink* sink) {
+// OpenMesh's OBJ writer names the material file after the last OBJ it was
+// given by name and writes it itself (unchecked). So the OBJ goes through our
+// stream, the writer is first pointed (by a by-name write of an empty mesh) at
+// a private folder for its own material file, and the MTL that ships is ours:
+// the same materials, in the order the writer numbers them (distinct face
+// colours by first use).
+std::string objMaterials(const TriMesh& m) {
+  std::vector<OpenMesh::Vec3f> colours;
+  std::ostringstream out;
+  for (std::size_t t = 0; t < m.triangleCount(); ++t) {
+    const auto& mat = m.materials[m.materialIds[t]];
+    auto q = [](float v) { return static_cast<unsigned char>(std::lround(std::clamp(v, 0.f, 1.f) * 255.f)); };
+    const OpenMesh::Vec3f c(q(mat.diffuse.r) / 255.f, q(mat.diffuse.g) / 255.f, q(mat.diffuse.b) / 255.f);
+    if (std::find(colours.begin(), colours.end(), c) != colours.end()) continue;
+    out << "newmtl mat" << colours.size() << '\n';
+    out << "Ka 0.5000 0.5000 0.5000" << '\n';
+    out << "Kd " << c[0] << ' ' << c[1] << ' ' << c[2] << '\n';
+    out << "illum 1" << '\n';
+    colours.push_back(c);
+  }
+  return out.str();
+}
+
+// The private folder OpenMesh's OBJ writer puts its own material file in;
+// locked and removed like a temporary file.
+class ObjScratch {
+ public:
+  explicit ObjScratch(const std::string& path) : dir_(hiddenName(path, ".d")) {
+    if (::mkdir(dir_.c_str(), 0700) != 0) throwIo(path, ": cannot write: ", std::strerror(errno));
+    dirSlot_ = registerTempFile(dir_);
+    lock_ = ::open(dir_.c_str(), O_RDONLY | O_DIRECTORY | O_CLOEXEC);
+    if (lock_ >= 0) ::flock(lock_, LOCK_EX | LOCK_NB);
+    const std::string stem = fs::path(path).stem().string();
+    obj_ = (fs::path(dir_) / (stem + ".obj")).string();
+    mat_ = (fs::path(dir_) / (stem + ".mat")).string();
+    objSlot_ = registerTempFile(obj_);
+    matSlot_ = registerTempFile(mat_);
+  }
+  ~ObjScratch() {
+    ::unlink(obj_.c_str());
+    ::unlink(mat_.c_str());
+    ::rmdir(dir_.c_str());
+    unregisterTempFile(objSlot_);
+    unregisterTempFile(matSlot_);
+    unregisterTempFile(dirSlot_);
+    if (lock_ >= 0) ::close(lock_);
+  }
+  const std::string& obj() const { return obj_; }
+
+ private:
+  std::string dir_, obj_, mat_;
+  int lock_ = -1, dirSlot_ = -1, objSlot_ = -1, matSlot_ = -1;
+};
+
+void writeWithOpenMesh(const std::string& path, MeshFormat format, const TriMesh& m, ProgressSink* sink,
+                       OutputSet& set) {
   quietOpenMesh();
   // Writers may visit vertices and faces more than once (STL: 3 per face).
   Progress progress(sink, "write", std::int64_t(m.vertexCount() + m.triangleCount()));
   ArrayExporter exporter(m, &progress);
   const auto opt = writeOptions(format, m);
-  if (format == MeshFormat::kObj && !m.materialIds.empty()) {
-    // OpenMesh writes <name>.mtl beside the OBJ and names it inside: write both
-    // under their final names in a temporary folder, then move them out.
-    checkWritable(path);
-    const fs::path finalObj(path);
-    const fs::path folder = finalObj.parent_path().empty() ? fs::path(".") : finalObj.parent_path();
-    const fs::path tmpDir = folder / cat(".", finalObj.stem().string(), ".tmp-", ::getpid(), ".d");
-    fs::create_directory(tmpDir);
-    const int dirSlot = registerTempFile(tmpDir.string());
-    const fs::path tmpObj = tmpDir / finalObj.filename();
-    // OpenMesh names the material file <stem>.mat; we ship the usual .mtl.
-    const fs::path tmpMat = tmpDir / (finalObj.stem().string() + ".mat");
-    const fs::path finalMtl = folder / (finalObj.stem().string() + ".mtl");
-    const int objSlot = registerTempFile(tmpObj.string());
-    const int matSlot = registerTempFile(tmpMat.string());
-    auto cleanup = [&] {
-      std::error_code ec;
-      fs::remove_all(tmpDir, ec);
-      unregisterTempFile(objSlot);
-      unregisterTempFile(matSlot);
-      unregisterTempFile(dirSlot);
-    };
-    if (!OpenMesh::IO::IOManager().write(tmpObj.string(), exporter, opt, 17)) {
-      cleanup();
-      throwIo(path, ": cannot write OBJ");
-    }
-    // "mtllib <stem>.mat" → "mtllib <stem>.mtl": same length, patched in place.
-    {
-      std::fstream obj(tmpObj, std::ios::in | std::ios::out | std::ios::binary);
-      std::string head(4096, '\0');
-      obj.read(head.data(), std::streamsize(head.size()));
-      head.resize(std::size_t(obj.gcount()));
-      const std::string from = "mtllib " + tmpMat.filename().string();
-      const std::size_t at = head.find(from);
-      if (at != std::string::npos) {
-        obj.clear();
-        obj.seekp(std::streamoff(at + from.size() - 3));
-        obj.write("mtl", 3);
-      }
-    }
-    std::error_code ec;
-    fs::rename(tmpMat, finalMtl, ec);
-    if (!ec) fs::rename(tmpObj, finalObj, ec);
-    cleanup();
-    if (ec) throwIo(path, ": cannot write: ", ec.message());
-    return;
+  const bool materials = format == MeshFormat::kObj && !m.materialIds.empty();
+  std::optional<ObjScratch> scratch;
+  if (materials) {
+    scratch.emplace(path);
+    const TriMesh none;
+    ArrayExporter empty(none, nullptr);
+    OpenMesh::IO::IOManager().write(scratch->obj(), empty, opt, 17);  // only points the writer at scratch
   }
-  AtomicFile file(path);
-  if (!OpenMesh::IO::IOManager().write(file.tempPath(), exporter, opt, 17))
-    throwIo(path, ": cannot write ", lowerExtension(path).substr(1));
-  file.commit();
+  AtomicFile& file = set.add(path, TempAccess::kDescriptor);
+  FdOStream out(file.fd(), path);
+  if (format == MeshFormat::kObj) out << std::fixed;  // as OpenMesh's by-name OBJ writer does
+  const bool ok = OpenMesh::IO::IOManager().write(out, lowerExtension(path), exporter, opt, 17);
+  out.check();
+  if (!ok) throwIo(path, ": cannot write ", lowerExtension(path).substr(1));
+  if (!materials) return;
+  // "mtllib <stem>.mat" → "mtllib <stem>.mtl": same length, patched in place.
+  const fs::path finalObj(path);
+  std::string head(4096, '\0');
+  const ssize_t got = ::pread(file.fd(), head.data(), head.size(), 0);
+  head.resize(got > 0 ? std::size_t(got) : 0);
+  const std::string from = "mtllib " + finalObj.stem().string() + ".mat";
+  const std::size_t at = head.find(from);
+  if (at == std::string::npos) throwIo(path, ": cannot write the OBJ's materials");
+  if (::pwrite(file.fd(), "mtl", 3, off_t(at + from.size() - 3)) != 3)
+    throwIo(path, ": cannot write: ", std::strerror(errno));
+  const fs::path mtl = finalObj.parent_path() / (finalObj.stem().string() + ".mtl");
+  const std::string text = objMaterials(m);
+  writeAll(set.add(mtl.string(), TempAccess::kDescriptor).fd(), text.data(), text.size(), mtl.string());
 }
 
 // ---- glTF binary --------------------------------------------------------------
@@ -309,7 +346,7 @@ int addAccessor(tinygltf::Model& model, int view, int componentType, std::size_t
   return int(model.accessors.size() - 1);
 }
 
-void writeGlb(const std::string& path, const TriMesh& m, const Metadata& metadata) {
+void writeGlb(const std::string& path, const TriMesh& m, const Metadata& metadata, OutputSet& set) {
   checkGlbSize(m.vertexCount(), m.triangleCount(), !m.normals.empty(), !m.uvs.empty(), !m.colors.empty());
   tinygltf::Model model;
   model.asset.version = "2.0";
@@ -399,14 +436,11 @@ void writeGlb(const std::string& path, const TriMesh& m, const Metadata& metadat
   model.scenes.push_back(scene);
   model.defaultScene = 0;
 
-  AtomicFile file(path);
-  {
-    std::ofstream out(file.tempPath(), std::ios::binary);
-    tinygltf::TinyGLTF writer;
-    if (!writer.WriteGltfSceneToStream(&model, out, false, true) || !out.flush())
-      throwIo(path, ": cannot write GLB");
-  }
-  file.commit();
+  FdOStream out(set.add(path, TempAccess::kDescriptor).fd(), path);
+  tinygltf::TinyGLTF writer;
+  const bool ok = writer.WriteGltfSceneToStream(&model, out, false, true);
+  out.check();
+  if (!ok) throwIo(path, ": cannot write GLB");
 }
 
 // tinygltf converts `extras` to its Value type recursively: deeper JSON
@@ -712,16 +746,19 @@ void checkGlbSize(std::uint64_t vertices, std::uint64_t triangles, bool normals,
                "or write .ply/.obj");
 }
 
-void writeMesh(const std::string& path, const TriMesh& mesh, const Metadata& metadata,
-               ProgressSink* progress) {
+void writeMesh(const std::string& path, const TriMesh& mesh, const Metadata& metadata, ProgressSink* progress,
+               OutputSet* outputs) {
   const auto format = meshFormatFromPath(path);
   if (!format)
     throw Error(ErrorKind::kUsage, cat(path, ": unknown mesh format (use ", meshExtensions(), ")"));
   mesh::validateMesh(mesh);
+  OutputSet local;
+  OutputSet& set = outputSetOr(outputs, local);
   if (*format == MeshFormat::kGlb)
-    writeGlb(path, mesh, metadata);
+    writeGlb(path, mesh, metadata, set);
   else
-    writeWithOpenMesh(path, *format, mesh, progress);
+    writeWithOpenMesh(path, *format, mesh, progress, set);
+  if (!outputs) local.commit();
 }
 
 TriMesh readMesh(const std::string& path) {

@@ -10,7 +10,8 @@
 
 #include "proc/core/error.hpp"
 #include "proc/core/memory.hpp"
-#include "proc/io/atomic_file.hpp"
+#include "proc/io/fd_stream.hpp"
+#include "proc/io/output_set.hpp"
 
 namespace proc::io {
 
@@ -29,7 +30,7 @@ std::string readFile(const std::string& path, bool required) {
 
 }  // namespace
 
-void writeRaw16(const std::string& path, const Image& image, const RawOptions& options) {
+void writeRaw16(const std::string& path, const Image& image, const RawOptions& options, OutputSet* outputs) {
   PROC_CHECK(image.channels == 1);
   std::string bytes(std::size_t(image.width * image.height) * 2, '\0');
   for (std::int64_t y = 0; y < image.height; ++y) {
@@ -50,9 +51,13 @@ void writeRaw16(const std::string& path, const Image& image, const RawOptions& o
   side["flip_vertical"] = options.flipVertical;
   side["metadata"] = nlohmann::ordered_json::object();
   for (const auto& [k, v] : image.metadata) side["metadata"][k] = v;
-  // Sidecar first: a reader never finds data without its description.
-  writeFileAtomic(path + ".json", side.dump(2) + "\n");
-  writeFileAtomic(path, bytes);
+  // Both in one set: a reader never finds data without its description.
+  OutputSet local;
+  OutputSet& set = outputSetOr(outputs, local);
+  const std::string sidecar = side.dump(2) + "\n";
+  writeAll(set.add(path + ".json").fd(), sidecar.data(), sidecar.size(), path + ".json");
+  writeAll(set.add(path).fd(), bytes.data(), bytes.size(), path);
+  if (!outputs) local.commit();
 }
 
 Image parseRaw16(std::string_view data, std::string_view sidecarJson, const std::string& name) {

@@ -9,6 +9,8 @@
 
 #include "proc/core/error.hpp"
 #include "proc/io/atomic_file.hpp"
+#include "proc/io/fd_stream.hpp"
+#include "proc/io/output_set.hpp"
 
 namespace proc::io {
 
@@ -38,7 +40,7 @@ std::string escape(const std::string& s) {
 }  // namespace
 
 void writeSvg(const std::string& path, const std::vector<SvgPath>& paths, const SvgOptions& o,
-              const Metadata& metadata) {
+              const Metadata& metadata, OutputSet* outputs) {
   checkWritable(path);
   dvec2 lo(0), hi(0);
   bool any = false;
@@ -101,7 +103,10 @@ void writeSvg(const std::string& path, const std::vector<SvgPath>& paths, const 
              "\"/>\n";
   }
   out += "</g>\n</svg>\n";
-  writeFileAtomic(path, out);
+  OutputSet local;
+  OutputSet& set = outputSetOr(outputs, local);
+  writeAll(set.add(path).fd(), out.data(), out.size(), path);
+  if (!outputs) local.commit();
 }
 
 }  // namespace proc::io

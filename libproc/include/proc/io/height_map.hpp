@@ -41,9 +41,11 @@ struct HeightMapWriteOptions {
 /// normalises. Returns what was written, for reports: "16-bit PNG", "float
 /// EXR", "16-bit RAW" …. Costs one pass over the grid (parallel) plus the
 /// encoder. Throws Error(kUsage) for an unknown extension or a pixel type the
-/// format cannot hold, Error(kIo) on write failure.
+/// format cannot hold, Error(kIo) on write failure. With `outputs`, the file
+/// (and a RAW's sidecar) is committed with the run's other outputs.
 std::string writeHeightMap(const std::string& path, const Grid<float>& heights, Metadata metadata,
-                           const HeightMapWriteOptions& options = {}, ProgressSink* progress = nullptr);
+                           const HeightMapWriteOptions& options = {}, ProgressSink* progress = nullptr,
+                           OutputSet* outputs = nullptr);
 
 struct HeightMap {
   Grid<float> heights;             ///< world heights, row 0 at the top

@@ -20,6 +20,8 @@
 
 namespace proc::io {
 
+class OutputSet;
+
 enum class ImageFormat { kPng, kExr, kTiff, kRaw16 };
 enum class PixelType { kAuto, kUInt8, kUInt16, kHalf, kFloat };
 
@@ -52,11 +54,13 @@ std::string_view imageExtensions();
 /// kAuto resolves to: PNG/TIFF/RAW → uint16, EXR → float.
 PixelType resolvePixelType(ImageFormat format, PixelType requested);
 
-/// Writes atomically (temp file + rename). Throws Error(kUsage) for an
-/// unknown extension or a pixel type the format cannot hold (PNG float, RAW
-/// other than 16-bit or more than one channel), Error(kIo) on failure.
+/// Writes atomically (temp file + rename), every write checked: into
+/// `outputs` (committed with the run's other outputs) if given, else
+/// committed at once. Throws Error(kUsage) for an unknown extension or a
+/// pixel type the format cannot hold (PNG float, RAW other than 16-bit or
+/// more than one channel), Error(kIo) on failure (e.g. a full disk).
 void writeImage(const std::string& path, const Image& image, PixelType type = PixelType::kAuto,
-                ProgressSink* progress = nullptr);
+                ProgressSink* progress = nullptr, OutputSet* outputs = nullptr);
 
 /// Reads any format OpenImageIO knows, plus RAW (with its sidecar).
 Image readImage(const std::string& path);

@@ -30,10 +30,12 @@ std::uint64_t glbBytes(std::uint64_t vertices, std::uint64_t triangles, bool nor
 /// length field is 32-bit). Call before generating the mesh.
 void checkGlbSize(std::uint64_t vertices, std::uint64_t triangles, bool normals, bool uvs, bool colors);
 
-/// Writes atomically. Throws Error(kUsage) for an unknown extension,
-/// Error(kInput) for a GLB over 4 GiB, Error(kIo) on failure.
+/// Writes atomically, every write checked (an OBJ with materials and its
+/// .mtl together): into `outputs` if given, else committed at once. Throws
+/// Error(kUsage) for an unknown extension, Error(kInput) for a GLB over 4 GiB,
+/// Error(kIo) on failure (e.g. a full disk).
 void writeMesh(const std::string& path, const mesh::TriMesh& mesh, const Metadata& metadata = {},
-               ProgressSink* progress = nullptr);
+               ProgressSink* progress = nullptr, OutputSet* outputs = nullptr);
 
 /// Reads OBJ/PLY/STL/OFF through OpenMesh (positions, and normals, UVs and
 /// colours where the file has them), GLB through tinygltf. The result has a

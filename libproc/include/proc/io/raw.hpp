@@ -22,8 +22,10 @@ struct RawOptions {
   bool flipVertical = false;  ///< write the bottom row first (Unity's default orientation)
 };
 
-/// Writes a one-channel image as RAW16 plus its sidecar, both atomically.
-void writeRaw16(const std::string& path, const Image& image, const RawOptions& options = {});
+/// Writes a one-channel image as RAW16 plus its sidecar (<path>.json), both
+/// atomically and together: into `outputs` if given, else committed at once.
+void writeRaw16(const std::string& path, const Image& image, const RawOptions& options = {},
+                OutputSet* outputs = nullptr);
 
 /// Reads RAW16 (values in [0, 1]); rows come back top row first whatever the
 /// file's orientation. Throws Error(kInput) with the file name for a bad

@@ -20,9 +20,10 @@ struct SvgOptions {
   vec3 background{1.0f};  ///< sRGB; drawn as a full rectangle
 };
 
-/// Writes `paths` atomically; metadata goes into a <metadata> element as
-/// key="value" attributes. Error(kInput) if a coordinate is not finite.
+/// Writes `paths` atomically (into `outputs` if given, else committed at
+/// once); metadata goes into a <metadata> element as key="value" attributes.
+/// Error(kInput) if a coordinate is not finite, Error(kIo) on write failure.
 void writeSvg(const std::string& path, const std::vector<SvgPath>& paths, const SvgOptions& options = {},
-              const Metadata& metadata = {});
+              const Metadata& metadata = {}, OutputSet* outputs = nullptr);
 
 }  // namespace proc::io

@@ -8,7 +8,6 @@
 
 #include <dlfcn.h>
 #include <png.h>
-#include <unistd.h>
 
 #include <cmath>
 #include <cstring>
@@ -19,6 +18,7 @@
 #include "proc/core/error.hpp"
 #include "proc/core/memory.hpp"
 #include "proc/io/atomic_file.hpp"
+#include "proc/io/fd_stream.hpp"
 #include "proc/io/output_set.hpp"
 #include "proc/io/raw.hpp"
 
@@ -190,18 +190,21 @@ void writePng(const std::string& path, int fd, const Image& image, PixelType typ
   if (image.channels < 1 || image.channels > 4)
     throw Error(ErrorKind::kUsage, cat(path, ": PNG holds 1 to 4 channels"));
   if (image.width > 0x7FFFFFFF || image.height > 0x7FFFFFFF) throwInput(path, ": image too large for PNG");
-  CFile file;
-  const int own = ::dup(fd);  // the FILE closes its own descriptor; the AtomicFile keeps fd
-  if (own < 0 || !(file.f = ::fdopen(own, "wb"))) {
-    if (own >= 0) ::close(own);
-    throwIo(path, ": cannot write: ", std::strerror(errno));
-  }
+  // libpng writes through us, so a failed write(2) (a full disk) stops it
+  // with its errno instead of being dropped by an unchecked fwrite.
+  FdOStream out(fd, path);
   PngWrite w;
   w.png =
       png_create_write_struct(PNG_LIBPNG_VER_STRING, const_cast<std::string*>(&path), pngError, pngWarning);
   if (!w.png) throwIo(path, ": PNG: out of memory");
   w.info = png_create_info_struct(w.png);
-  png_init_io(w.png, file.f);
+  png_set_write_fn(
+      w.png, &out,
+      [](png_structp png, png_bytep data, png_size_t size) {
+        auto* stream = static_cast<FdOStream*>(png_get_io_ptr(png));
+        if (!stream->write(reinterpret_cast<const char*>(data), std::streamsize(size))) stream->check();
+      },
+      [](png_structp png) { static_cast<FdOStream*>(png_get_io_ptr(png))->flush(); });
   const bool sixteen = type == PixelType::kUInt16;
   const int colorType = image.channels == 1   ? PNG_COLOR_TYPE_GRAY
                         : image.channels == 2 ? PNG_COLOR_TYPE_GRAY_ALPHA
@@ -254,12 +257,7 @@ void writePng(const std::string& path, int fd, const Image& image, PixelType typ
     progress.advance();
   }
   png_write_end(w.png, nullptr);
-  // libpng's own fwrite calls are unchecked: the stream's error flag is not.
-  const bool failed = std::fflush(file.f) != 0 || std::ferror(file.f);
-  const int e = errno;
-  FILE* f = file.f;
-  file.f = nullptr;
-  if (std::fclose(f) != 0 || failed) throwIo(path, ": cannot write: ", std::strerror(failed ? e : errno));
+  out.check();
 }
 
 Image readPng(const std::string& path) {

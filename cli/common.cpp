@@ -1,11 +1,14 @@
 #include "common.hpp"
 
+#include <sys/stat.h>
 #include <unistd.h>
 
+#include <cerrno>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <iostream>
@@ -16,6 +19,7 @@
 #include "proc/core/memory.hpp"
 #include "proc/core/simd.hpp"
 #include "proc/io/atomic_file.hpp"
+#include "proc/io/fd_stream.hpp"
 #include "proc/io/mesh_io.hpp"
 
 namespace proc::cli {
@@ -139,12 +143,67 @@ std::vector<std::int64_t> parseIntegers(const std::string& text, const char* fla
   return values;
 }
 
-void checkOutputs(const std::vector<OutputPlan>& outputs) {
-  std::set<std::string> seen;
+namespace {
+
+// What a path names: an existing file by device and inode (links, "./" and
+// symlinks all lead there), a file yet to be created by its canonical folder
+// and name.
+struct FileIdentity {
+  bool exists = false;
+  dev_t device = 0;
+  ino_t inode = 0;
+  std::string resolved;
+  bool operator==(const FileIdentity& o) const {
+    return exists == o.exists && (exists ? device == o.device && inode == o.inode : resolved == o.resolved);
+  }
+};
+
+FileIdentity identify(const std::string& path) {
+  FileIdentity id;
+  struct stat st;
+  if (::stat(path.c_str(), &st) == 0) {
+    id.exists = true;
+    id.device = st.st_dev;
+    id.inode = st.st_ino;
+    return id;
+  }
+  const std::filesystem::path p(path);
+  std::error_code ec;
+  const std::filesystem::path parent =
+      std::filesystem::weakly_canonical(p.parent_path().empty() ? "." : p.parent_path(), ec);
+  id.resolved = ((ec ? p.parent_path() : parent) / p.filename()).lexically_normal().string();
+  return id;
+}
+
+bool isImageFormatFree(const std::string& kind) {
+  return kind == "json" || kind == "scene" || kind == "sidecar" || kind == "materials";
+}
+
+}  // namespace
+
+void checkOutputs(std::vector<OutputPlan> outputs, const std::vector<std::string>& inputs,
+                  const CommonOptions* common) {
+  if (common && !common->jsonFile.empty()) outputs.push_back({"json", common->jsonFile});
+  // The files a write adds beside its output.
+  const std::size_t given = outputs.size();
+  for (std::size_t i = 0; i < given; ++i) {
+    const OutputPlan o = outputs[i];
+    if (o.path.empty() || isImageFormatFree(o.kind)) continue;
+    if (o.kind == "mesh") {
+      if (io::meshFormatFromPath(o.path) == io::MeshFormat::kObj) {
+        const std::filesystem::path p(o.path);
+        outputs.push_back({"materials", (p.parent_path() / (p.stem().string() + ".mtl")).string()});
+      }
+    } else if (o.kind != "svg" && io::imageFormatFromPath(o.path) == io::ImageFormat::kRaw16) {
+      outputs.push_back({"sidecar", o.path + ".json"});
+    }
+  }
+  std::vector<std::pair<const OutputPlan*, FileIdentity>> seen;
   for (const auto& o : outputs) {
     if (o.path.empty()) continue;
     if (std::filesystem::is_directory(o.path)) usage(cat(o.path, ": is a directory, expected a file name"));
-    if (o.kind == "mesh") {
+    if (isImageFormatFree(o.kind)) {
+    } else if (o.kind == "mesh") {
       if (!io::meshFormatFromPath(o.path))
         usage(cat(o.path, ": unknown mesh format (use ", io::meshExtensions(), ")"));
     } else if (o.kind == "svg") {
@@ -154,9 +213,23 @@ void checkOutputs(const std::vector<OutputPlan>& outputs) {
     } else if (!io::imageFormatFromPath(o.path)) {
       usage(cat(o.path, ": unknown image format for the ", o.kind, " map (use ", io::imageExtensions(), ")"));
     }
-    if (!seen.insert(o.path).second) usage(cat(o.path, ": given for two outputs"));
     io::checkWritable(o.path);
+    const FileIdentity id = identify(o.path);
+    for (const auto& [other, otherId] : seen)
+      if (otherId == id)
+        usage(cat(o.path, ": given for two outputs (the ", other->kind, " output ", other->path, " and the ",
+                  o.kind, " output are the same file)"));
+    for (const std::string& in : inputs)
+      if (!in.empty() && identify(in) == id)
+        usage(cat(o.path, ": the ", o.kind, " output would overwrite the input ", in));
+    seen.emplace_back(&o, id);
   }
+}
+
+void checkStdout() {
+  std::cout.flush();
+  const bool failed = !std::cout || std::fflush(stdout) != 0 || std::ferror(stdout);
+  if (failed) throwIo("stdout: cannot write: ", std::strerror(errno != 0 ? errno : EIO));
 }
 
 Report::Report(std::string command, const CommonOptions& options)
@@ -164,7 +237,8 @@ Report::Report(std::string command, const CommonOptions& options)
 
 void Report::addOutput(const std::string& kind, const std::string& path, const std::string& detail,
                        std::int64_t width, std::int64_t height) {
-  const std::uint64_t bytes = io::fileSize(path);
+  // Not committed yet: the size of its temporary.
+  const std::uint64_t bytes = outputs_.size(path);
   nlohmann::ordered_json o;
   o["kind"] = kind;
   o["path"] = path;
@@ -174,7 +248,7 @@ void Report::addOutput(const std::string& kind, const std::string& path, const s
     o["height"] = height;
   }
   o["detail"] = detail;
-  outputs_.push_back(o);
+  outputList_.push_back(o);
   lines_.push_back(cat("  wrote ", path, " (", kind, ", ", detail, ", ", formatBytes(bytes), ")"));
 }
 
@@ -183,28 +257,30 @@ void Report::note(const std::string& message) {
 }
 
 void Report::finish(double seconds) {
+  if (options_.json) {
+    nlohmann::ordered_json j;
+    j["schema"] = Stats::kSchema;
+    j["command"] = command_;
+    j["version"] = kVersion;
+    j["parameters"] = parameters_;
+    j["outputs"] = outputList_;
+    if (!results_.empty()) j["results"] = results_;
+    j["stats"] = nlohmann::ordered_json::parse(stats_.toJson());
+    j["seconds"] = seconds;
+    const std::string text = j.dump(2) + "\n";
+    if (options_.jsonFile.empty()) {
+      std::cout << text;
+      checkStdout();
+    } else {
+      io::writeAll(outputs_.add(options_.jsonFile).fd(), text.data(), text.size(), options_.jsonFile);
+    }
+  }
+  // Only now, with everything written, do the outputs replace earlier ones.
+  outputs_.commit();
   if (!options_.quiet) {
     std::cerr << command_ << ": done in " << formatSeconds(seconds) << "\n";
     for (const auto& l : lines_) std::cerr << l << "\n";
     std::cerr << stats_.toText();
-  }
-  if (!options_.json) return;
-  nlohmann::ordered_json j;
-  j["schema"] = Stats::kSchema;
-  j["command"] = command_;
-  j["version"] = kVersion;
-  j["parameters"] = parameters_;
-  j["outputs"] = outputs_;
-  if (!results_.empty()) j["results"] = results_;
-  j["stats"] = nlohmann::ordered_json::parse(stats_.toJson());
-  j["seconds"] = seconds;
-  const std::string text = j.dump(2) + "\n";
-  if (options_.jsonFile.empty()) {
-    std::cout << text << std::flush;
-  } else {
-    std::ofstream out(options_.jsonFile);
-    out << text;
-    if (!out) throwIo(options_.jsonFile, ": cannot write JSON report");
   }
 }
 

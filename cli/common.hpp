@@ -16,6 +16,7 @@
 #include "proc/core/progress.hpp"
 #include "proc/core/stats.hpp"
 #include "proc/io/image.hpp"
+#include "proc/io/output_set.hpp"
 
 namespace proc::cli {
 
@@ -48,13 +49,25 @@ std::vector<std::int64_t> parseIntegers(const std::string& text, const char* fla
 
 /// A file the verb will write.
 struct OutputPlan {
-  std::string kind;  ///< "height", "normal", "mesh", …
+  std::string kind;  ///< "height", "normal", "mesh", …; "json", "scene", "sidecar" and "materials" are not
+                     ///< checked for an extension
   std::string path;
 };
 
 /// Checks every output before any work: known extension for its kind (images
-/// or meshes), not a directory, folder writable, no path twice.
-void checkOutputs(const std::vector<OutputPlan>& outputs);
+/// or meshes), not a directory, folder writable, and no two files the same —
+/// compared by identity (device and inode of an existing file, else the
+/// canonical folder + name), not as strings, so `./h.png` is `h.png`. The
+/// files a write adds (a RAW's .json sidecar, an OBJ's .mtl) and --json=FILE
+/// (from `common`) are outputs too; no output may be one of `inputs` (the
+/// grammar, the scene and what it refers to, the previewed file). Throws
+/// Error(kUsage) (exit 2) with one line naming both files.
+void checkOutputs(std::vector<OutputPlan> outputs, const std::vector<std::string>& inputs = {},
+                  const CommonOptions* common = nullptr);
+
+/// Flushes stdout and throws Error(kIo) "stdout: cannot write: …" if any
+/// write to it failed (a full disk, /dev/full, a closed pipe).
+void checkStdout();
 
 /// The report a verb builds as it runs: printed as text on stderr (unless
 /// quiet) and as one JSON object with --json.
@@ -68,17 +81,21 @@ class Report {
                  std::int64_t width = 0, std::int64_t height = 0);
   void note(const std::string& message);  ///< to stderr now, unless quiet
   Stats& stats() { return stats_; }
-  /// Prints the summary and emits the JSON.
+  /// The run's outputs: every writer writes into this set, committed by finish().
+  io::OutputSet* outputs() { return &outputs_; }
+  /// Emits the JSON (to its file, in the set, or to stdout, checked), then
+  /// commits every output together, then prints the summary on stderr.
   void finish(double seconds);
 
  private:
   std::string command_;
   const CommonOptions& options_;
   nlohmann::ordered_json parameters_ = nlohmann::ordered_json::object();
-  nlohmann::ordered_json outputs_ = nlohmann::ordered_json::array();
+  nlohmann::ordered_json outputList_ = nlohmann::ordered_json::array();
   nlohmann::ordered_json results_ = nlohmann::ordered_json::object();
   std::vector<std::string> lines_;
   Stats stats_;
+  io::OutputSet outputs_;
 };
 
 /// A progress sink for stderr: a redrawn bar on a terminal, coarse

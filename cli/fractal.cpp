@@ -72,7 +72,7 @@ int run(FractalOptions& o) {
   }
   if (plan.empty())
     throw Error(ErrorKind::kUsage, "nothing to write: give -o IMAGE and/or --iterations-out FILE.exr");
-  checkOutputs(plan);
+  checkOutputs(plan, {}, &o.common);
   const auto [re, im] = splitComplex(o.center, "--center");
   fractal::ViewText text{re, im, o.radius};
   const fractal::View view = fractal::parseView(text, w, h);
@@ -116,7 +116,7 @@ int run(FractalOptions& o) {
     });
     t.stop();
     StageTimer tw(&stats, "write image");
-    io::writeImage(o.out, img, io::PixelType::kUInt8);
+    io::writeImage(o.out, img, io::PixelType::kUInt8, nullptr, report.outputs());
     tw.stop();
     report.addOutput("image", o.out, cat(w, "x", h, ", ", n * n, " samples per pixel"), w, h);
   }
@@ -126,7 +126,7 @@ int run(FractalOptions& o) {
     img.width = w, img.height = h, img.channels = 1;
     img.pixels.assign(counts.count.data(), counts.count.data() + counts.count.size());
     img.metadata = meta;
-    io::writeImage(o.iterationsOut, img, io::PixelType::kFloat);
+    io::writeImage(o.iterationsOut, img, io::PixelType::kFloat, nullptr, report.outputs());
     report.addOutput("iterations", o.iterationsOut, "escape count per pixel centre (-1 inside)", w, h);
   }
   auto& res = report.results();

@@ -50,7 +50,7 @@ int runGeometric(FractalOptions& o) {
   if (!solid && !o.mesh.empty() && o.kind != "snowflake")
     throw Error(ErrorKind::kUsage,
                 cat(o.kind, " is drawn, not meshed: use --svg or -o (snowflake extrudes with --mesh)"));
-  checkOutputs(plan);
+  checkOutputs(plan, {}, &o.common);
   Report report("fractal", o.common);
   report.parameters()["kind"] = o.kind;
   report.parameters()["level"] = o.level;
@@ -62,7 +62,7 @@ int runGeometric(FractalOptions& o) {
     mesh::TriMesh m = o.kind == "menger" ? fractal::mengerSponge(o.level, &stats)
                                          : fractal::sierpinskiTetrahedron(o.level, &stats);
     StageTimer t(&stats, "write mesh");
-    io::writeMesh(o.mesh, m, meta);
+    io::writeMesh(o.mesh, m, meta, nullptr, report.outputs());
     t.stop();
     report.addOutput("mesh", o.mesh, cat(m.triangleCount(), " triangles, ", m.vertexCount(), " vertices"));
     report.results()["triangles"] = m.triangleCount();
@@ -74,7 +74,7 @@ int runGeometric(FractalOptions& o) {
     // The snowflake's outline extruded into a solid tile (height 0.1 of its side).
     mesh::TriMesh m = mesh::extrudePolygon(fractal::kochSnowflake(o.level), 0.1);
     StageTimer t(&stats, "write mesh");
-    io::writeMesh(o.mesh, m, meta);
+    io::writeMesh(o.mesh, m, meta, nullptr, report.outputs());
     t.stop();
     report.addOutput("mesh", o.mesh, cat(m.triangleCount(), " triangles"));
     report.results()["triangles"] = m.triangleCount();
@@ -86,7 +86,7 @@ int runGeometric(FractalOptions& o) {
   const fractal::Drawing drawing = *fractal::drawGeometric(o.kind, o.level);
   if (!o.svg.empty()) {
     StageTimer t(&stats, "write svg");
-    io::writeSvg(o.svg, drawing.paths, {}, meta);
+    io::writeSvg(o.svg, drawing.paths, {}, meta, report.outputs());
     report.addOutput("svg", o.svg, cat(drawing.paths.size(), " paths"));
   }
   if (!o.out.empty()) {
@@ -98,7 +98,7 @@ int runGeometric(FractalOptions& o) {
     img.pixels.assign(grey.data(), grey.data() + grey.size());
     StageTimer t(&stats, "write image");
     img.metadata = meta;
-    io::writeImage(o.out, img, io::PixelType::kUInt8);
+    io::writeImage(o.out, img, io::PixelType::kUInt8, nullptr, report.outputs());
     report.addOutput("image", o.out, cat(w, "x", h), w, h);
   }
   if (const auto check = fractal::checkDimension(o.kind, o.level, drawing)) {
@@ -117,7 +117,7 @@ int runIfs(FractalOptions& o) {
   applyCommonOptions(o.common);
   if (o.file.empty()) throw Error(ErrorKind::kUsage, "ifs needs --file FILE.ifs (see grammars/ifs/)");
   if (o.out.empty()) throw Error(ErrorKind::kUsage, "nothing to write: give -o IMAGE");
-  checkOutputs({{"image", o.out}});
+  checkOutputs({{"image", o.out}}, {o.file}, &o.common);
   const fractal::Ifs ifs = fractal::loadIfs(o.file);
   for (const std::string& w : ifs.warnings) std::cerr << w << "\n";
   const auto wh = parseSize(o.size, "--size", 1, 65536);
@@ -156,7 +156,7 @@ int runIfs(FractalOptions& o) {
   img.metadata = baseMetadata("fractal");
   img.metadata.emplace_back("proc:ifs", o.file);
   StageTimer t(&stats, "write image");
-  io::writeImage(o.out, img, io::PixelType::kUInt8);
+  io::writeImage(o.out, img, io::PixelType::kUInt8, nullptr, report.outputs());
   t.stop();
   report.addOutput("image", o.out,
                    cat(w, "x", h, o.depth > 0 ? ", deterministic" : ", chaos game log density"), w, h);

@@ -24,7 +24,7 @@ int runStochastic(FractalOptions& o) {
   if (plan.empty())
     throw Error(ErrorKind::kUsage, o.kind == "coastline" ? "nothing to write: give --svg FILE"
                                                          : "nothing to write: give -o IMAGE");
-  checkOutputs(plan);
+  checkOutputs(plan, {o.file}, &o.common);
   Report report("fractal", o.common);
   report.parameters()["kind"] = o.kind;
   Stats& stats = report.stats();
@@ -38,7 +38,7 @@ int runStochastic(FractalOptions& o) {
     const auto line = fractal::coastline(o.level, o.hurst, 0.15, seed);
     io::SvgPath p;
     p.points = line;
-    if (!o.svg.empty()) io::writeSvg(o.svg, {p}, {}, img.metadata);
+    if (!o.svg.empty()) io::writeSvg(o.svg, {p}, {}, img.metadata, report.outputs());
     report.results()["segments"] = line.size() - 1;
     if (!o.svg.empty()) report.addOutput("svg", o.svg, cat(line.size() - 1, " segments"));
     if (!o.out.empty()) throw Error(ErrorKind::kUsage, "a coastline is drawn as SVG: use --svg");
@@ -68,7 +68,7 @@ int runStochastic(FractalOptions& o) {
         fractal::massRadiusDimension(g, {double(side / 2), double(side / 2)}, 4, double(side) / 8);
   }
   StageTimer t(&stats, "write image");
-  io::writeImage(o.out, img, io::PixelType::kUInt8);
+  io::writeImage(o.out, img, io::PixelType::kUInt8, nullptr, report.outputs());
   t.stop();
   report.addOutput("image", o.out, cat(w, "x", h), w, h);
   report.finish(total.seconds());

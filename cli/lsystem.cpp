@@ -64,7 +64,7 @@ nlohmann::ordered_json vec(const dvec3& v) { return {v.x, v.y, v.z}; }
 int runDerive(LsystemOptions& o) {
   Timer total;
   applyCommonOptions(o.common);
-  checkOutputs({{"mesh", o.mesh}, {"svg", o.svg}});
+  checkOutputs({{"mesh", o.mesh}, {"svg", o.svg}}, {o.file}, &o.common);
   lsystem::PlantMeshOptions parts;
   parts.tubes = parts.polygons = parts.surfaces = false;
   for (const std::string& part : splitList(o.parts)) {
@@ -110,14 +110,16 @@ int runDerive(LsystemOptions& o) {
     report.stats().setMetric("modules_per_second", double(result.string.size()) / seconds, "1/s");
   if (o.emit == "string") {
     lsystem::writeString(std::cout, g, result.string);
-    std::cout << "\n" << std::flush;
+    std::cout << "\n";
+    checkStdout();
   } else if (o.emit == "interpreted") {
     std::vector<std::string> warnings;
     const lsystem::ModuleString drawn =
         lsystem::interpret(g, result.string, d.seed.value_or(g.seed), &warnings, o.maxModules);
     for (const std::string& w : warnings) std::cerr << w << "\n";
     lsystem::writeString(std::cout, g, drawn);
-    std::cout << "\n" << std::flush;
+    std::cout << "\n";
+    checkStdout();
   }
   if (!o.mesh.empty() || !o.svg.empty()) {
     const lsystem::TurtleSettings settings = lsystem::TurtleSettings::from(g);
@@ -150,7 +152,7 @@ int runDerive(LsystemOptions& o) {
           1e-9 * std::max(1.0, turtle.boundsMax.y - turtle.boundsMin.y))
         report.note(cat(o.svg, ": the drawing is 3D; the SVG shows its projection onto the XY plane"));
       StageTimer t(&report.stats(), "write svg");
-      io::writeSvg(o.svg, lsystem::turtleDrawing(turtle, settings), {}, meta);
+      io::writeSvg(o.svg, lsystem::turtleDrawing(turtle, settings), {}, meta, report.outputs());
       t.stop();
       report.addOutput("svg", o.svg,
                        cat(turtle.segments, " segments, ", turtle.polygons.size(), " polygons"));
@@ -173,7 +175,7 @@ int runDerive(LsystemOptions& o) {
       if (io::meshFormatFromPath(o.mesh) == io::MeshFormat::kGlb)
         io::checkGlbSize(m.vertexCount(), m.triangleCount(), true, true, true);
       StageTimer t(&report.stats(), "write mesh");
-      io::writeMesh(o.mesh, m, meta, progress2.get());
+      io::writeMesh(o.mesh, m, meta, progress2.get(), report.outputs());
       t.stop();
       report.addOutput("mesh", o.mesh,
                        cat(m.vertexCount(), " vertices, ", m.triangleCount(), " triangles, ",
@@ -188,6 +190,7 @@ int runCheck(const CheckOptions& o) {
   const lsystem::Grammar g = lsystem::loadGrammar(o.file);
   const auto warnings = lsystem::lint(g);
   for (const std::string& w : warnings) std::cout << w << "\n";
+  checkStdout();
   if (warnings.empty()) std::cerr << o.file << ": no problems found\n";
   return o.strict && !warnings.empty() ? 1 : 0;
 }

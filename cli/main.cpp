@@ -1,10 +1,14 @@
 // proc: the command-line front end of libproc. main() wires the verbs, maps
 // errors to exit codes (0 ok, 1 runtime failure, 2 bad usage or input,
 // 128+N after signal N) and prints each error once, on stderr.
+#include <cerrno>
+#include <cstdio>
+#include <cstring>
 #include <iostream>
 #include <new>
 #include <vector>
 
+#include "common.hpp"
 #include "proc/core/error.hpp"
 #include "proc/core/signals.hpp"
 #include "proc/core/types.hpp"
@@ -36,7 +40,14 @@ int main(int argc, char** argv) {
     if (!verb.command->parsed()) continue;
     const std::string name = "proc " + verb.command->get_name();
     try {
-      return verb.run();
+      const int code = verb.run();
+      // Data on stdout counts as an output: a failed flush or close is an error.
+      proc::cli::checkStdout();
+      if (std::fclose(stdout) != 0) {
+        std::cerr << name << ": error: stdout: cannot write: " << std::strerror(errno) << "\n";
+        return 1;
+      }
+      return code;
     } catch (const proc::Error& e) {
       std::cerr << name << ": error: " << e.what() << "\n";
       return e.exitCode();

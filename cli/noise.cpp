@@ -94,7 +94,8 @@ int runNoise(NoiseOptions& o) {
     params.tile[0] = step * double(width);
     params.tile[1] = step * double(height);
   }
-  checkOutputs({{"image", o.out}, {"height", o.height}, {"normal", o.normal}, {"bump", o.bump}});
+  checkOutputs({{"image", o.out}, {"height", o.height}, {"normal", o.normal}, {"bump", o.bump}}, {},
+               &o.common);
   if (o.out.empty() && o.height.empty() && o.normal.empty() && o.bump.empty() && !o.common.json)
     report.note("no output requested (use -o, --height, --normal or --bump)");
   const std::uint64_t samples = mulSat(std::uint64_t(width), std::uint64_t(height));
@@ -166,7 +167,7 @@ int runNoise(NoiseOptions& o) {
       image.metadata = meta;
       image.metadata.emplace_back("proc:kind", ramp ? "colour" : "value");
       image.metadata.emplace_back("proc:range", cat(shortest(lo), ",", shortest(hi)));
-      io::writeImage(o.out, image, pixelType(o.out, o.bits), progress.get());
+      io::writeImage(o.out, image, pixelType(o.out, o.bits), progress.get(), report.outputs());
       report.addOutput(ramp ? "colour" : "value", o.out, ramp && !exr ? "sRGB" : "linear", width, height);
     }
     if (!o.height.empty()) {
@@ -176,7 +177,7 @@ int runNoise(NoiseOptions& o) {
       m.emplace_back("proc:kind", "height");
       io::HeightMapWriteOptions hw;
       hw.range = std::pair(lo, hi);
-      io::writeHeightMap(o.height, field, std::move(m), hw, progress.get());
+      io::writeHeightMap(o.height, field, std::move(m), hw, progress.get(), report.outputs());
       report.addOutput("height", o.height, floating ? "float" : cat("16-bit, ", o.range, " mapped to [0,1]"),
                        width, height);
     }
@@ -187,7 +188,7 @@ int runNoise(NoiseOptions& o) {
       io::HeightMapWriteOptions hw;
       hw.range = std::pair(lo, hi);
       hw.normaliseFloat = true;
-      io::writeHeightMap(o.bump, field, std::move(m), hw, progress.get());
+      io::writeHeightMap(o.bump, field, std::move(m), hw, progress.get(), report.outputs());
       report.addOutput("bump", o.bump, "16-bit", width, height);
     }
     if (!o.normal.empty()) {
@@ -202,7 +203,7 @@ int runNoise(NoiseOptions& o) {
       image.metadata.emplace_back("proc:kind", "normal");
       image.metadata.emplace_back("proc:normal_convention", o.convention);
       image.metadata.emplace_back("proc:height_scale", shortest(o.heightScale));
-      io::writeImage(o.normal, image, pixelType(o.normal, 16), progress.get());
+      io::writeImage(o.normal, image, pixelType(o.normal, 16), progress.get(), report.outputs());
       report.addOutput("normal", o.normal, o.convention + ", analytic gradient", width, height);
     }
   });

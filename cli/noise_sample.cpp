@@ -4,6 +4,7 @@
 #include <memory>
 #include <sstream>
 
+#include "common.hpp"
 #include "noise_options.hpp"
 #include "proc/core/error.hpp"
 #include "proc/core/format.hpp"
@@ -59,7 +60,9 @@ int runSample(SampleOptions& o) {
     out = shortest(s.value);
     for (int i = 0; i < d; ++i) out += " " + shortest(s.gradient[i]);
     std::cout << out << "\n";
+    if (!std::cout) checkStdout();  // stop at the first failed write
   }
+  checkStdout();
   return 0;
 }
 

@@ -10,7 +10,7 @@
 #include "proc/core/error.hpp"
 #include "proc/core/format.hpp"
 #include "proc/core/parallel.hpp"
-#include "proc/io/atomic_file.hpp"
+#include "proc/io/fd_stream.hpp"
 #include "proc/io/image.hpp"
 #include "proc/io/srgb.hpp"
 #include "proc/render/renderer.hpp"
@@ -64,6 +64,20 @@ io::Image colorImage(render::Frame& f, bool linear, bool eightBit) {
   img.pixels = std::move(f.color);
   if (!linear) io::encodeSrgb(img, eightBit ? io::SrgbPrecision::kCode8 : io::SrgbPrecision::kFloat);
   return img;
+}
+
+// Every file the scene reads: the scene itself, meshes, height maps,
+// grammars, textures, the environment image.
+std::vector<std::string> sceneInputs(const scene::SceneDesc& desc) {
+  std::vector<std::string> in = {desc.path, desc.environmentImage.path};
+  for (const auto& obj : desc.objects) in.push_back(obj.path);
+  for (const auto& m : desc.materials) {
+    in.push_back(m.texture.path);
+    in.push_back(m.bump.path);
+  }
+  for (const auto& obj : desc.objects)
+    if (io::imageFormatFromPath(obj.path) == io::ImageFormat::kRaw16) in.push_back(obj.path + ".json");
+  return in;
 }
 
 io::Image aovImage(const render::Frame& f, const std::vector<float>& data, int channels) {
@@ -120,9 +134,11 @@ int run(scene::SceneDesc desc, RenderOptions& o, const std::string& command) {
     const std::string ext = std::filesystem::path(o.saveScene).extension().string();
     if (ext != ".toml")
       throw Error(ErrorKind::kUsage, cat(o.saveScene, ": --save-scene writes TOML: use a .toml name"));
-    io::checkWritable(o.saveScene);
+    plan.push_back({"scene", o.saveScene});
   }
-  checkOutputs(plan);
+  std::vector<std::string> inputs = sceneInputs(desc);
+  inputs.push_back(o.input);
+  checkOutputs(plan, inputs, &o.common);
 
   Report report(command, o.common);
   auto& p = report.parameters();
@@ -140,7 +156,8 @@ int run(scene::SceneDesc desc, RenderOptions& o, const std::string& command) {
     rs.commit(desc.quality, &stats);
     if (!o.saveScene.empty()) {
       const render::Bounds b = rs.bounds();
-      io::writeFileAtomic(o.saveScene, scene::saveScene(desc, &b));
+      const std::string text = scene::saveScene(desc, &b);
+      io::writeAll(report.outputs()->add(o.saveScene).fd(), text.data(), text.size(), o.saveScene);
     }
     const render::Camera camera = scene::resolveCamera(desc, rs.bounds());
     frame =
@@ -154,12 +171,13 @@ int run(scene::SceneDesc desc, RenderOptions& o, const std::string& command) {
     io::writeImage(o.output, colorImage(frame, linear, format == io::ImageFormat::kPng),
                    linear
                        ? io::PixelType::kFloat
-                       : (format == io::ImageFormat::kPng ? io::PixelType::kUInt8 : io::PixelType::kUInt16));
+                       : (format == io::ImageFormat::kPng ? io::PixelType::kUInt8 : io::PixelType::kUInt16),
+                   nullptr, report.outputs());
     for (const std::string& a : aovs) {
       const std::string path = aovPath(o.output, a);
-      if (a == "depth") io::writeImage(path, aovImage(frame, frame.depth, 1), io::PixelType::kFloat);
-      if (a == "normal") io::writeImage(path, aovImage(frame, frame.normal, 3), io::PixelType::kFloat);
-      if (a == "id") io::writeImage(path, aovImage(frame, frame.id, 1), io::PixelType::kFloat);
+      const std::vector<float>& data = a == "depth" ? frame.depth : a == "normal" ? frame.normal : frame.id;
+      io::writeImage(path, aovImage(frame, data, a == "normal" ? 3 : 1), io::PixelType::kFloat, nullptr,
+                     report.outputs());
     }
   }
   report.addOutput("image", o.output, cat(frame.width, "x", frame.height, ", ", desc.settings.spp, " spp"),

@@ -91,7 +91,7 @@ int run(TerrainOptions& o) {
   const std::vector<OutputPlan> outputs = {{"height", o.height},       {"normal", o.normal},
                                            {"bump", o.bump},           {"slope", o.slope},
                                            {"curvature", o.curvature}, {"mesh", o.mesh}};
-  checkOutputs(outputs);
+  checkOutputs(outputs, {}, &o.common);
   const bool anyOutput =
       std::any_of(outputs.begin(), outputs.end(), [](const OutputPlan& x) { return !x.path.empty(); });
   if (!anyOutput && !o.analyze && !o.common.json)
@@ -167,17 +167,19 @@ int run(TerrainOptions& o) {
       StageTimer t(&stats, "write height");
       auto m = meta;
       m.emplace_back("proc:kind", "height");
-      report.addOutput("height", o.height,
-                       io::writeHeightMap(o.height, height, m, mapOptions(o, range), progress.get()),
-                       height.width(), height.height());
+      report.addOutput(
+          "height", o.height,
+          io::writeHeightMap(o.height, height, m, mapOptions(o, range), progress.get(), report.outputs()),
+          height.width(), height.height());
     }
     if (!o.bump.empty()) {
       StageTimer t(&stats, "write bump");
       auto m = meta;
       m.emplace_back("proc:kind", "bump");
-      report.addOutput("bump", o.bump,
-                       io::writeHeightMap(o.bump, height, m, mapOptions(o, range, true), progress.get()),
-                       height.width(), height.height());
+      report.addOutput(
+          "bump", o.bump,
+          io::writeHeightMap(o.bump, height, m, mapOptions(o, range, true), progress.get(), report.outputs()),
+          height.width(), height.height());
     }
     if (!o.normal.empty()) {
       StageTimer t(&stats, "normal map");
@@ -199,7 +201,7 @@ int run(TerrainOptions& o) {
         throw Error(ErrorKind::kUsage, "--normal: RAW holds one channel; use .png, .exr or .tif");
       const io::PixelType type =
           format == io::ImageFormat::kExr ? io::PixelType::kFloat : integerType(o.bits);
-      io::writeImage(o.normal, image, type, progress.get());
+      io::writeImage(o.normal, image, type, progress.get(), report.outputs());
       report.addOutput("normal", o.normal,
                        cat(maps::conventionName(no.convention), ", ",
                            format == io::ImageFormat::kExr ? "float" : cat(o.bits, "-bit")),
@@ -218,7 +220,7 @@ int run(TerrainOptions& o) {
           "slope", o.slope,
           io::writeHeightMap(o.slope, slope, m,
                              mapOptions(o, floating ? std::nullopt : std::optional(std::pair(0.0f, 90.0f))),
-                             progress.get()),
+                             progress.get(), report.outputs()),
           slope.width(), slope.height());
     }
     if (!o.curvature.empty()) {
@@ -233,7 +235,7 @@ int run(TerrainOptions& o) {
           "curvature", o.curvature,
           io::writeHeightMap(o.curvature, curvature, m,
                              mapOptions(o, std::pair(-std::max(bound, 1e-30f), std::max(bound, 1e-30f))),
-                             progress.get()),
+                             progress.get(), report.outputs()),
           curvature.width(), curvature.height());
     }
     if (!o.mesh.empty()) {
@@ -253,7 +255,7 @@ int run(TerrainOptions& o) {
       StageTimer t(&stats, "write mesh");
       io::Metadata m = meta;
       if (o.decimate) m.emplace_back("proc:decimate", shortest(*o.decimate));
-      io::writeMesh(o.mesh, tri, m, progress.get());
+      io::writeMesh(o.mesh, tri, m, progress.get(), report.outputs());
       report.addOutput("mesh", o.mesh,
                        cat(tri.vertexCount(), " vertices, ", tri.triangleCount(), " triangles"));
     }

@@ -12,6 +12,11 @@ Each case must:
   * leave no new file and no temporary file in its folder, and leave every
     file that was there before (inputs and "previous outputs") unchanged.
 
+A case may name follow-up runs (`then`): each runs in the same folder after
+the main run, without the case's `env`, and must exit 0; the folder checks
+apply after the last one (e.g. a run killed with SIGKILL, then a run that must
+remove the temporary file the killed one left).
+
 Cases live in cases/<class>.py, each a list CASES of Case objects; ctest runs
 one test per class (`hostile.<class>`). Large inputs are generated here at run
 time, so the repository holds no large files.
@@ -66,12 +71,14 @@ class Case:
     tmpfs: str = ""  # mount a tmpfs of this size on the case folder (root only)
     env: dict[str, str] = field(default_factory=dict)
     # A signal sent `kill_after` seconds after start (e.g. SIGKILL); the
-    # expected exit code is then -signal.
+    # expected exit code is then -signal (or 128 + signal from a handler).
     kill: int = 0
     kill_after: float = 0.0
     # Extra check on the folder after the run: fn(folder) -> error text or "".
     check: Callable[[Path], str] | None = None
     lines: int = 1  # stderr lines expected for a failure (warnings may add some)
+    # Follow-up runs in the same folder ("{d}" replaced), each must exit 0.
+    then: list[list[str]] = field(default_factory=list)
 
 
 def load_classes() -> dict[str, list[Case]]:
@@ -198,7 +205,6 @@ def run_case(proc: str, case: Case, verbose: bool) -> tuple[str, str]:
         if case.stdout:
             stdout.close()
         peak = usage.ru_maxrss * 1024
-        after = snapshot(folder)
         err_text = err.decode(errors="replace")
         lines = [l for l in err_text.splitlines() if l.strip()]
         problems = []
@@ -206,7 +212,7 @@ def run_case(proc: str, case: Case, verbose: bool) -> tuple[str, str]:
             problems.append(f"did not finish in {case.timeout:g} s")
         expected = case.exit if isinstance(case.exit, tuple) else (case.exit,)
         if case.kill:
-            expected = (-case.kill,)
+            expected = (-case.kill, 128 + case.kill)
         if not timed_out and child.returncode not in expected:
             problems.append(f"exit {child.returncode}, expected {' or '.join(map(str, expected))}")
         if child.returncode not in (0,) and not case.kill and not timed_out:
@@ -216,6 +222,17 @@ def run_case(proc: str, case: Case, verbose: bool) -> tuple[str, str]:
                 problems.append(f"no stderr line matches /{case.message}/")
         if peak > case.memory_cap:
             problems.append(f"peak RSS {peak / 2**20:.0f} MiB over the cap of {case.memory_cap / 2**20:.0f} MiB")
+        for follow in case.then:
+            follow_args = [a.replace("{d}", str(folder)) for a in follow]
+            try:
+                r = subprocess.run([proc] + follow_args, cwd=folder, stdin=subprocess.DEVNULL,
+                                   capture_output=True, timeout=case.timeout)
+                if r.returncode != 0:
+                    problems.append(f"follow-up {' '.join(follow)}: exit {r.returncode}: "
+                                    + r.stderr.decode(errors="replace").strip()[-300:])
+            except subprocess.TimeoutExpired:
+                problems.append(f"follow-up {' '.join(follow)}: did not finish in {case.timeout:g} s")
+        after = snapshot(folder)
         for name, digest in before.items():
             if after.get(name) != digest:
                 problems.append(f"'{name}' was changed or removed")

@@ -19,6 +19,8 @@
 #include "proc/core/input_file.hpp"
 #include "proc/core/memory.hpp"
 #include "proc/io/atomic_file.hpp"
+#include "proc/io/fd_stream.hpp"
+#include "proc/io/output_set.hpp"
 #include "proc/io/raw.hpp"
 
 namespace proc::io {
@@ -205,20 +207,25 @@ struct CFile {
   }
 };
 
-void writePng(const std::string& path, const std::string& tempPath, const Image& image, PixelType type,
-              ProgressSink* sink) {
+void writePng(const std::string& path, int fd, const Image& image, PixelType type, ProgressSink* sink) {
   if (image.channels < 1 || image.channels > 4)
     throw Error(ErrorKind::kUsage, cat(path, ": PNG holds 1 to 4 channels"));
   if (image.width > 0x7FFFFFFF || image.height > 0x7FFFFFFF) throwInput(path, ": image too large for PNG");
-  CFile file;
-  file.f = std::fopen(tempPath.c_str(), "wb");
-  if (!file.f) throwIo(path, ": cannot write: ", std::strerror(errno));
+  // libpng writes through us, so a failed write(2) (a full disk) stops it
+  // with its errno instead of being dropped by an unchecked fwrite.
+  FdOStream out(fd, path);
   PngWrite w;
   w.png =
       png_create_write_struct(PNG_LIBPNG_VER_STRING, const_cast<std::string*>(&path), pngError, pngWarning);
   if (!w.png) throwIo(path, ": PNG: out of memory");
   w.info = png_create_info_struct(w.png);
-  png_init_io(w.png, file.f);
+  png_set_write_fn(
+      w.png, &out,
+      [](png_structp png, png_bytep data, png_size_t size) {
+        auto* stream = static_cast<FdOStream*>(png_get_io_ptr(png));
+        if (!stream->write(reinterpret_cast<const char*>(data), std::streamsize(size))) stream->check();
+      },
+      [](png_structp png) { static_cast<FdOStream*>(png_get_io_ptr(png))->flush(); });
   const bool sixteen = type == PixelType::kUInt16;
   const int colorType = image.channels == 1   ? PNG_COLOR_TYPE_GRAY
                         : image.channels == 2 ? PNG_COLOR_TYPE_GRAY_ALPHA
@@ -271,7 +278,7 @@ void writePng(const std::string& path, const std::string& tempPath, const Image&
     progress.advance();
   }
   png_write_end(w.png, nullptr);
-  if (std::fflush(file.f) != 0) throwIo(path, ": cannot write: ", std::strerror(errno));
+  out.check();
 }
 
 Image readPng(const std::string& path) {
@@ -339,7 +346,8 @@ Image readPng(const std::string& path) {
 
 }  // namespace
 
-void writeImage(const std::string& path, const Image& image, PixelType requested, ProgressSink* sink) {
+void writeImage(const std::string& path, const Image& image, PixelType requested, ProgressSink* sink,
+                OutputSet* outputs) {
   const auto format = imageFormatFromPath(path);
   if (!format)
     throw Error(ErrorKind::kUsage, cat(path, ": unknown image format (use ", imageExtensions(), ")"));
@@ -356,7 +364,7 @@ void writeImage(const std::string& path, const Image& image, PixelType requested
   if (*format == ImageFormat::kRaw16) {
     if (type != PixelType::kUInt16 || image.channels != 1)
       throw Error(ErrorKind::kUsage, cat(path, ": RAW holds one 16-bit channel only"));
-    writeRaw16(path, image);
+    writeRaw16(path, image, {}, outputs);
     return;
   }
   if (*format == ImageFormat::kPng && (type == PixelType::kHalf || type == PixelType::kFloat))
@@ -365,13 +373,16 @@ void writeImage(const std::string& path, const Image& image, PixelType requested
   if (*format == ImageFormat::kExr && (type == PixelType::kUInt8 || type == PixelType::kUInt16))
     throw Error(ErrorKind::kUsage, cat(path, ": EXR holds half or float pixels"));
 
-  AtomicFile file(path);
+  OutputSet local;
+  OutputSet& set = outputSetOr(outputs, local);
   if (*format == ImageFormat::kPng) {
-    writePng(path, file.tempPath(), image, type, sink);
-    file.commit();
+    writePng(path, set.add(path, TempAccess::kDescriptor).fd(), image, type, sink);
+    if (!outputs) local.commit();
     return;
   }
   const Plugin& p = plugin();
+  // OpenImageIO opens its files by name: a named temporary.
+  AtomicFile& file = set.add(path, TempAccess::kPath);
   std::vector<const char*> keys, values;
   for (const auto& [k, v] : image.metadata) keys.push_back(k.c_str()), values.push_back(v.c_str());
   Progress progress(sink, "write", 1000);
@@ -381,7 +392,7 @@ void writeImage(const std::string& path, const Image& image, PixelType requested
                   typeCode(type), image.pixels.data(), image.colorSpace.c_str(), keys.data(), values.data(),
                   int(keys.size()), sink ? reportProgress : nullptr, &state))
     throwIo(path, ": ", err);
-  file.commit();
+  if (!outputs) local.commit();
 }
 
 namespace {

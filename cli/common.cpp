@@ -4,6 +4,7 @@
 #include <unistd.h>
 
 #include <cerrno>
+#include <charconv>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -12,8 +13,10 @@
 #include <filesystem>
 #include <fstream>
 #include <iostream>
+#include <limits>
 #include <mutex>
 #include <set>
+#include <system_error>
 
 #include "proc/core/error.hpp"
 #include "proc/core/memory.hpp"
@@ -344,6 +347,57 @@ std::unique_ptr<ProgressSink> makeProgressSink(const CommonOptions& options) {
 
 io::Metadata baseMetadata(const std::string& command) {
   return {{"proc:version", kVersion}, {"proc:command", command}};
+}
+
+namespace {
+
+std::string optionName(const CLI::Option& opt) {
+  if (!opt.get_lnames().empty()) return "--" + opt.get_lnames().front();
+  return opt.get_name();
+}
+
+void checkNumber(const CLI::Option& opt, const std::string& text) {
+  const std::string type = opt.get_type_name();
+  const bool isFloat = type.rfind("FLOAT", 0) == 0;
+  const bool isInt = type.rfind("INT", 0) == 0 || type.rfind("UINT", 0) == 0;
+  if (!isFloat && !isInt) return;
+  const std::string name = optionName(opt);
+  const char* begin = text.data();
+  const char* end = text.data() + text.size();
+  if (text.empty()) throw Error(ErrorKind::kUsage, cat(name, ": an empty value is not a number"));
+  if (isFloat) {
+    double v = 0;
+    const auto [stop, ec] = std::from_chars(begin, end, v);
+    if (ec == std::errc::result_out_of_range)
+      throw Error(ErrorKind::kUsage, cat(name, ": '", text, "' is out of the range of a double"));
+    if (ec == std::errc() && stop == end && !std::isfinite(v))
+      throw Error(ErrorKind::kUsage, cat(name, ": '", text, "' is not a finite number"));
+    if (ec != std::errc() || stop != end)
+      throw Error(ErrorKind::kUsage, cat(name, ": '", text, "' is not a number"));
+    return;
+  }
+  if (text[0] == '-')
+    throw Error(ErrorKind::kUsage, cat(name, ": '", text, "' is negative (a count or size, 0 or more)"));
+  std::uint64_t v = 0;
+  const auto [stop, ec] = std::from_chars(begin, end, v);
+  if (ec == std::errc::result_out_of_range)
+    throw Error(ErrorKind::kUsage,
+                cat(name, ": '", text.size() > 40 ? text.substr(0, 40) + "…" : text,
+                    "' is out of range (at most ", std::numeric_limits<std::uint64_t>::max(), ")"));
+  if (ec != std::errc() || stop != end)
+    throw Error(ErrorKind::kUsage, cat(name, ": '", text.size() > 40 ? text.substr(0, 40) + "…" : text,
+                                       "' is not a whole number"));
+}
+
+}  // namespace
+
+void checkNumericOptions(const CLI::App& app) {
+  for (const CLI::Option* opt : app.get_options()) {
+    if (opt->count() == 0) continue;
+    for (const std::string& text : opt->results()) checkNumber(*opt, text);
+  }
+  for (const CLI::App* sub : app.get_subcommands())
+    if (sub->parsed()) checkNumericOptions(*sub);
 }
 
 }  // namespace proc::cli

@@ -69,6 +69,13 @@ void checkOutputs(std::vector<OutputPlan> outputs, const std::vector<std::string
 /// write to it failed (a full disk, /dev/full, a closed pipe).
 void checkStdout();
 
+/// Every numeric option given on the command line, of `app` and its parsed
+/// subcommands, read again strictly: not empty, the whole text a number,
+/// floating values finite, integer options non-negative and within 64 bits.
+/// CLI11 alone lets "" through as 0 and a huge or negative count wrap into
+/// "no limit". Throws Error(kUsage) naming the option.
+void checkNumericOptions(const CLI::App& app);
+
 /// The report a verb builds as it runs: printed as text on stderr (unless
 /// quiet) and as one JSON object with --json.
 class Report {

@@ -6,6 +6,7 @@
 #include <cstring>
 #include <iostream>
 #include <new>
+#include <string>
 #include <vector>
 
 #include "common.hpp"
@@ -33,13 +34,24 @@ int main(int argc, char** argv) {
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
-    const int code = app.exit(e);
-    return code == 0 ? 0 : 2;
+    // --help and --version print and succeed; a usage error is one line
+    // naming the verb, with where to look.
+    if (e.get_exit_code() == 0) return app.exit(e);
+    std::string verb = "proc";
+    for (const CLI::App* sub = &app;;) {
+      const auto parsed = sub->get_subcommands();
+      if (parsed.empty()) break;
+      sub = parsed.front();
+      verb += " " + sub->get_name();
+    }
+    std::cerr << verb << ": error: " << e.what() << " (see '" << verb << " --help')\n";
+    return 2;
   }
   for (const auto& verb : verbs) {
     if (!verb.command->parsed()) continue;
     const std::string name = "proc " + verb.command->get_name();
     try {
+      proc::cli::checkNumericOptions(*verb.command);
       const int code = verb.run();
       // Data on stdout counts as an output: a failed flush or close is an error.
       proc::cli::checkStdout();

@@ -10,6 +10,7 @@
 #include <tbb/parallel_reduce.h>
 
 #include "proc/core/enum_names.hpp"
+#include "proc/core/error.hpp"
 #include "proc/core/grid_derivatives.hpp"
 
 namespace proc::maps {
@@ -63,9 +64,8 @@ Grid<vec3> normalMap(const Grid<float>& h, const NormalMapOptions& o) {
     vec3* row = out.row(y);
     for (int64_t x = 0; x < h.width(); ++x) {
       const HeightGradient g = gradient(h, x, y, o);
-      const double nx = -g.dx, ny = ySign * g.dy, nz = 1.0;
-      const double inv = 1.0 / std::sqrt(nx * nx + ny * ny + nz * nz);
-      row[x] = vec3(float(nx * inv), float(ny * inv), float(nz * inv));
+      const UnitVector n = unitVector(-g.dx, ySign * g.dy, 1.0);
+      row[x] = vec3(float(n.x), float(n.y), float(n.z));
     }
   });
   return out;
@@ -80,9 +80,8 @@ Grid<vec3> normalMapFromGradient(const Grid<vec2>& gradient, double heightScale,
     const vec2* g = gradient.row(y);
     vec3* row = out.row(y);
     for (int64_t x = 0; x < gradient.width(); ++x) {
-      const double nx = -heightScale * g[x].x, ny = ySign * heightScale * g[x].y;
-      const double inv = 1.0 / std::sqrt(nx * nx + ny * ny + 1.0);
-      row[x] = vec3(float(nx * inv), float(ny * inv), float(inv));
+      const UnitVector n = unitVector(-heightScale * g[x].x, ySign * heightScale * g[x].y, 1.0);
+      row[x] = vec3(float(n.x), float(n.y), float(n.z));
     }
   });
   return out;
@@ -159,6 +158,14 @@ Grid<float> curvatureMap(const Grid<float>& h, const DerivativeOptions& o) {
   out.setOrigin(h.origin());
   const double s = h.cellSpacing();
   const double k = o.heightScale;
+  // The differences must stay finite: a height scale or cell size that takes
+  // them past double's range has no curvature to report.
+  double highest = 0;
+  for (int64_t i = 0; i < h.size(); ++i) highest = std::max(highest, std::abs(double(h.data()[i])));
+  if (!std::isfinite(4.0 * highest * std::abs(k) / (s * s)) ||
+      !std::isfinite(2.0 * highest * std::abs(k) / s))
+    throwInput("height scale ", k, " with cell size ", s,
+               " takes the height differences past double's range: no curvature can be computed");
   forRows(h.height(), [&](int64_t y) {
     float* row = out.row(y);
     const Stencil sy = stencil(y, h.height(), o.border);
@@ -176,10 +183,14 @@ Grid<float> curvatureMap(const Grid<float>& h, const DerivativeOptions& o) {
                                 double(h(sx.minus, sy.plus)) + double(h(sx.minus, sy.minus))) *
                                    k / (sx.span * sy.span * s * s)
                              : 0.0;
-      const double hx = g.dx, hy = g.dy;
-      const double q = 1.0 + hx * hx + hy * hy;
-      row[x] = float(((1.0 + hy * hy) * hxx - 2.0 * hx * hy * hxy + (1.0 + hx * hx) * hyy) /
-                     (2.0 * q * std::sqrt(q)));
+      // Scaled by m = |∇h| on slopes so steep that |∇h|² could overflow, so
+      // they still give H ≈ O(1/m) instead of ∞/∞.
+      const double steepest = std::max(std::abs(g.dx), std::abs(g.dy));
+      const double m = steepest > 1e100 ? steepest : 1.0;  // 1: the plain formula, bit for bit
+      const double hx = g.dx / m, hy = g.dy / m, e = 1.0 / (m * m);
+      const double q = e + hx * hx + hy * hy;
+      row[x] = float(((e + hy * hy) * hxx - 2.0 * hx * hy * hxy + (e + hx * hx) * hyy) /
+                     (2.0 * m * q * std::sqrt(q)));
     }
   });
   return out;

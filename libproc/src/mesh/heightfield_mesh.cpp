@@ -1,11 +1,14 @@
 #include "proc/mesh/heightfield_mesh.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
 
+#include "proc/core/error.hpp"
+#include "proc/core/format.hpp"
 #include "proc/core/grid_derivatives.hpp"
 #include "proc/core/memory.hpp"
 
@@ -30,6 +33,19 @@ TriMesh heightfieldToMesh(const Grid<float>& h, const HeightfieldMeshOptions& op
   StageTimer timer(stats, "mesh");
   const int64_t w = h.width(), ht = h.height();
   const double s = h.cellSpacing();
+  // Vertices are floats: a scale that takes the heights (or the extent) past
+  // float's range would write inf vertices, so it is refused.
+  double highest = 0;
+  for (int64_t i = 0; i < h.size(); ++i) highest = std::max(highest, std::abs(double(h.data()[i])));
+  const double top = highest * std::abs(options.heightScale);
+  constexpr double kFloatMax = double(std::numeric_limits<float>::max());
+  if (!(top <= kFloatMax))
+    throwInput("height scale ", options.heightScale, " makes heights ",
+               std::isfinite(top) ? cat("up to ", top) : std::string("overflow a double"),
+               ", past the range of float mesh vertices (", kFloatMax, ")");
+  if (!(double(std::max(w, ht)) * s <= kFloatMax))
+    throwInput("cell size ", s, " makes the mesh ", double(std::max(w, ht)) * s,
+               " units wide, past the range of float mesh vertices (", kFloatMax, ")");
   TriMesh mesh;
   mesh.origin = dvec3(h.origin().x, 0.0, h.origin().y);
   mesh.positions.resize(static_cast<std::size_t>(w * ht));
@@ -48,8 +64,8 @@ TriMesh heightfieldToMesh(const Grid<float>& h, const HeightfieldMeshOptions& op
         if (options.normals) {
           const HeightGradient g = centralGradient(h, x, y, options.heightScale, false);
           // Y up, rows along +Z: n ∝ (−∂h/∂x, 1, −∂h/∂z).
-          const double inv = 1.0 / std::sqrt(g.dx * g.dx + 1.0 + g.dy * g.dy);
-          mesh.normals[i] = vec3(float(-g.dx * inv), float(inv), float(-g.dy * inv));
+          const UnitVector n = unitVector(-g.dx, 1.0, -g.dy);
+          mesh.normals[i] = vec3(float(n.x), float(n.y), float(n.z));
         }
         if (options.uvs)
           mesh.uvs[i] = vec2(w > 1 ? float(double(x) / double(w - 1)) : 0.5f,

@@ -5,6 +5,7 @@
 #pragma once
 
 #include <algorithm>
+#include <cmath>
 #include <cstdint>
 
 #include "proc/core/grid.hpp"
@@ -42,6 +43,32 @@ inline HeightGradient centralGradient(const Grid<float>& h, std::int64_t x, std:
   const double dy =
       sy.span > 0 ? (double(h(x, sy.plus)) - double(h(x, sy.minus))) * heightScale / (sy.span * s) : 0.0;
   return {dx, dy};
+}
+
+/// (x, y, z) / |(x, y, z)| for any finite or infinite components, without
+/// overflow: scaled by the largest magnitude first (an infinite component
+/// becomes ±1, the finite ones 0), so a gradient of 1e200 gives the nearly
+/// horizontal normal it means instead of 0·∞ = NaN. A zero or NaN vector
+/// gives fallbackZ along z.
+struct UnitVector {
+  double x, y, z;
+};
+inline UnitVector unitVector(double x, double y, double z, double fallbackZ = 1.0) {
+  double m = std::max({std::abs(x), std::abs(y), std::abs(z)});
+  if (!(m > 0)) return {0.0, 0.0, fallbackZ};
+  if (m > 1e-100 && m < 1e100) {  // no overflow possible: the plain formula, bit for bit
+    const double inv = 1.0 / std::sqrt(x * x + y * y + z * z);
+    return {x * inv, y * inv, z * inv};
+  }
+  if (std::isinf(m)) {
+    x = std::isinf(x) ? std::copysign(1.0, x) : 0.0;
+    y = std::isinf(y) ? std::copysign(1.0, y) : 0.0;
+    z = std::isinf(z) ? std::copysign(1.0, z) : 0.0;
+    m = 1.0;
+  }
+  x /= m, y /= m, z /= m;
+  const double inv = 1.0 / std::sqrt(x * x + y * y + z * z);
+  return {x * inv, y * inv, z * inv};
 }
 
 }  // namespace proc

@@ -1,0 +1,66 @@
+"""Bad numbers on the command line: empty, not finite, negative counts,
+digits past 64 bits, and scales that overflow what the outputs can hold.
+Each is one usage error (exit 2) naming the option, before any work."""
+
+from hostile import Case
+
+GRAMMAR = "axiom: F\niterations: 1\nF -> F+F\n"
+
+# (verb arguments, option) for numeric options of every verb: each gets "".
+OPTIONS = [
+    (["terrain", "-o", "h.png", "--size", "33"], "--amplitude"),
+    (["terrain", "-o", "h.png", "--size", "33"], "--roughness"),
+    (["terrain", "-o", "h.png", "--size", "33"], "--cell-size"),
+    (["terrain", "-o", "h.png", "--size", "33"], "--height-scale"),
+    (["terrain", "--mesh", "t.obj", "--size", "33"], "--decimate"),
+    (["noise", "-o", "n.png", "--size", "32"], "--frequency"),
+    (["noise", "-o", "n.png", "--size", "32"], "--octaves"),
+    (["noise", "-o", "n.png", "--size", "32"], "--lacunarity"),
+    (["noise", "-o", "n.png", "--size", "32"], "--z"),
+    (["noise", "-o", "n.png", "--size", "32"], "--w"),
+    (["noise", "-o", "n.png", "--size", "32"], "--warp"),
+    (["noise", "sample"], "--frequency"),
+    (["lsystem", "g.lsys"], "--iterations"),
+    (["lsystem", "g.lsys"], "--max-modules"),
+    (["lsystem", "g.lsys"], "--trace"),
+    (["lsystem", "g.lsys", "--mesh", "p.obj"], "--sides"),
+    (["fractal", "mandelbrot", "-o", "m.png", "--size", "32"], "--iterations"),
+    (["fractal", "mandelbrot", "-o", "m.png", "--size", "32"], "--spp"),
+    (["fractal", "menger", "--mesh", "m.obj"], "--level"),
+    (["fractal", "ifs", "--file", "f.ifs", "-o", "i.png", "--size", "32"], "--points"),
+    (["fractal", "ifs", "--file", "f.ifs", "-o", "i.png", "--size", "32"], "--depth"),
+]
+IFS = "ifs: square\nmap 0.5 0 0 0.5 0 0 1\nmap 0.5 0 0 0.5 0.5 0 1\n"
+FILES = {"g.lsys": GRAMMAR, "f.ifs": IFS}
+
+
+def bad(name: str, args: list[str], option: str, value: str, message: str) -> Case:
+    return Case(name, args + [option, value, "--quiet"], files=FILES,
+                message=option + ": .*" + message)
+
+
+CASES = []
+for args, option in OPTIONS:
+    CASES.append(bad(f"{args[0]}{'_' + args[1] if args[1] in ('sample', 'mandelbrot', 'menger', 'ifs') else ''}"
+                     f"{option.replace('-', '_')}_empty", args, option, "", "an empty value is not a number"))
+CASES += [
+    bad("noise_z_nan", ["noise", "-o", "n.png", "--size", "32"], "--z", "nan", "'nan' is not a finite number"),
+    bad("noise_w_inf", ["noise", "-o", "n.png", "--size", "32"], "--w", "inf", "'inf' is not a finite number"),
+    bad("terrain_amplitude_overflow", ["terrain", "-o", "h.png", "--size", "33"], "--amplitude", "1e400",
+        "out of the range of a double"),
+    bad("lsystem_max_modules_negative", ["lsystem", "g.lsys"], "--max-modules", "-1", "negative"),
+    bad("lsystem_max_modules_huge", ["lsystem", "g.lsys"], "--max-modules", "9" * 100_000, "out of range"),
+    bad("lsystem_trace_negative", ["lsystem", "g.lsys"], "--trace", "-1", "negative"),
+    bad("ifs_depth_negative", ["fractal", "ifs", "--file", "f.ifs", "-o", "i.png", "--size", "32"], "--depth", "-1",
+        "negative"),
+    Case("noise_octaves_words", ["noise", "-o", "n.png", "--size", "32", "--octaves", "eight", "--quiet"],
+         message=r"^proc noise: error: Could not convert: --octaves = eight \(see 'proc noise --help'\)$"),
+    Case("terrain_amplitude_trailing", ["terrain", "-o", "h.png", "--size", "33", "--amplitude", "1.5x", "--quiet"],
+         message=r"Could not convert: --amplitude = 1\.5x"),
+    # Scales that overflow float vertices or the curvature's differences.
+    Case("terrain_mesh_height_scale_1e308", ["terrain", "--size", "33", "--height-scale", "1e308", "--mesh", "t.obj",
+                                             "--quiet"], message=r"height scale 1e\+308 makes heights overflow"),
+    Case("terrain_curvature_height_scale_1e308", ["terrain", "--size", "33", "--height-scale", "1e308",
+                                                  "--curvature", "c.exr", "--quiet"],
+         message=r"no curvature can be computed"),
+]

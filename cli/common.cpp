@@ -260,6 +260,11 @@ void Report::note(const std::string& message) {
   if (!options_.quiet) std::cerr << "note: " << message << "\n";
 }
 
+void Report::warn(const std::string& message) {
+  std::cerr << "proc " << command_ << ": warning: " << message << "\n";
+  warnings_.push_back(message);
+}
+
 void Report::finish(double seconds) {
   if (options_.json) {
     nlohmann::ordered_json j;
@@ -269,6 +274,7 @@ void Report::finish(double seconds) {
     j["parameters"] = parameters_;
     j["outputs"] = outputList_;
     if (!results_.empty()) j["results"] = results_;
+    if (!warnings_.empty()) j["warnings"] = warnings_;
     j["stats"] = nlohmann::ordered_json::parse(stats_.toJson());
     j["seconds"] = seconds;
     const std::string text = j.dump(2) + "\n";

@@ -87,6 +87,9 @@ class Report {
   void addOutput(const std::string& kind, const std::string& path, const std::string& detail,
                  std::int64_t width = 0, std::int64_t height = 0);
   void note(const std::string& message);  ///< to stderr now, unless quiet
+  /// A result that may be wrong or is not what was asked: "proc VERB:
+  /// warning: …" on stderr (even with --quiet) and in the JSON's "warnings".
+  void warn(const std::string& message);
   Stats& stats() { return stats_; }
   /// The run's outputs: every writer writes into this set, committed by finish().
   io::OutputSet* outputs() { return &outputs_; }
@@ -101,6 +104,7 @@ class Report {
   nlohmann::ordered_json outputList_ = nlohmann::ordered_json::array();
   nlohmann::ordered_json results_ = nlohmann::ordered_json::object();
   std::vector<std::string> lines_;
+  std::vector<std::string> warnings_;
   Stats stats_;
   io::OutputSet outputs_;
 };

@@ -154,7 +154,10 @@ Verb registerFractal(CLI::App& app) {
   cmd->add_option("--svg", o->svg, "Drawing of a geometric fractal (SVG)");
   cmd->add_option("--mesh", o->mesh, "Mesh of a solid fractal (.glb .obj .ply .stl .off)");
   cmd->add_option("--file", o->file, "ifs: the .ifs file of affine maps (grammars/ifs/)");
-  cmd->add_option("--points", o->points, "ifs: chaos-game points")->capture_default_str();
+  cmd->add_option("--points", o->points,
+                  "ifs, flame: chaos-game points; dla: particles (default (side/3)^1.7, what the grid holds)")
+      ->capture_default_str()
+      ->each([o](const std::string&) { o->pointsGiven = true; });
   cmd->add_option("--burn-in", o->burnIn, "ifs: orbit points dropped before plotting")->capture_default_str();
   cmd->add_option("--depth", o->depth, "ifs: deterministic iteration of a seed point to this depth instead");
   cmd->add_option("--seed", o->seed,

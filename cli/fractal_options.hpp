@@ -26,6 +26,7 @@ struct FractalOptions {
   int level = 4;
   std::string file;
   std::int64_t points = 2000000;
+  bool pointsGiven = false;  ///< --points on the command line (DLA has its own default)
   int burnIn = 100;
   int depth = 0;
   std::string seed = "1";

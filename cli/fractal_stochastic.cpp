@@ -1,6 +1,9 @@
 // proc fractal KIND for the stochastic fractals: plasma (diamond-square
 // through a ramp), fBm clouds, coastlines (SVG), flames, diffusion-limited
 // aggregation.
+#include <algorithm>
+#include <cmath>
+
 #include "fractal_options.hpp"
 #include "proc/core/error.hpp"
 #include "proc/core/format.hpp"
@@ -61,7 +64,24 @@ int runStochastic(FractalOptions& o) {
     io::encodeSrgb(img, io::SrgbPrecision::kFloat);
   } else {  // dla
     const std::int64_t side = std::min(w, h);
-    const Grid<std::uint8_t> g = fractal::diffusionLimitedAggregation(o.points, side, seed, &stats);
+    // The chaos-game default (2·10^6 points) is no particle count: DLA's own
+    // default fills a sixteenth of the grid, as far as it grows in seconds.
+    // A cluster of N particles spans a radius of about N^(1/1.71); the
+    // default fills about two thirds of the grid's half-width.
+    const std::int64_t fits = std::int64_t(std::pow(0.33 * double(side), 1.7));
+    const std::int64_t requested =
+        o.pointsGiven ? o.points
+                      : std::clamp<std::int64_t>(fits, 1, std::max<std::int64_t>(1, side * side / 4));
+    const auto sink = makeProgressSink(o.common);
+    const Grid<std::uint8_t> g =
+        fractal::diffusionLimitedAggregation(requested, side, seed, &stats, sink.get());
+    const std::int64_t placed = stats.count("particles");
+    report.results()["particles_requested"] = requested;
+    report.results()["particles_placed"] = placed;
+    if (placed < requested)
+      report.warn(cat("DLA stopped at ", placed, " of ", requested,
+                      " particles: the cluster reached the edge of the ", side, "×", side,
+                      " grid (use a larger --size or fewer --points)"));
     img.pixels = fractal::clusterImage(g, w, h);
     img.colorSpace = "sRGB";
     report.results()["mass_radius_dimension"] =

@@ -116,6 +116,25 @@ int runNoise(NoiseOptions& o) {
   pj["seed"] = params.referencePermutation ? "reference" : std::to_string(params.seed);
   pj["size"] = {width, height};
   pj["tileable"] = o.tileable;
+  if (o.tileable) {
+    // Tiling rounds every octave to a whole number of lattice cells per tile:
+    // report the frequencies used and warn where they differ from the ones
+    // asked for (1e-9 relative).
+    const auto& octaves = fractal.octaves();
+    double worst = 0;
+    for (const auto& oct : octaves)
+      for (int i = 0; i < 2; ++i)
+        if (oct.frequency > 0)
+          worst = std::max(worst, std::abs(oct.scale[i] - oct.frequency) / oct.frequency);
+    pj["frequency_used"] = {octaves.front().scale[0], octaves.front().scale[1]};
+    pj["tile_rounding_max_relative"] = worst;
+    if (worst > 1e-9)
+      report.warn(cat("--tileable rounds each octave to whole lattice cells per tile: frequency ",
+                      shortest(params.frequency), " became ", shortest(octaves.front().scale[0]), " × ",
+                      shortest(octaves.front().scale[1]),
+                      " (octave 0); the largest change over all octaves is ",
+                      shortest(std::round(1000 * worst) / 10), "%"));
+  }
   pj["bound"] = {fractal.boundMin(), fractal.boundMax()};
 
   io::Metadata meta = baseMetadata("noise");

@@ -34,6 +34,26 @@ TEST(FractalCli, IterationsOutHoldsTheCountOfEveryPixelCentre) {
   EXPECT_EQ(io::readImage(dir / "m.png").storedType, io::PixelType::kUInt8);
 }
 
+// DLA's defaults work (the chaos-game default of 2·10^6 points was taken
+// as the particle count and refused), and a cluster that reaches the edge of
+// its grid says so: placed vs requested in --json and a warning.
+TEST(FractalCli, DlaDefaultsWorkAndAnEarlyStopIsReported) {
+  TempDir dir;
+  const RunResult ok = runProc("fractal dla --size 160 -o " + (dir / "d.png") + " --json -q");
+  ASSERT_EQ(ok.exitCode, 0) << ok.err;
+  const auto j = nlohmann::json::parse(ok.out);
+  EXPECT_EQ(j["results"]["particles_placed"], j["results"]["particles_requested"]);
+  EXPECT_GT(j["results"]["particles_placed"].get<int>(), 100);
+  EXPECT_FALSE(j.contains("warnings"));
+  EXPECT_TRUE(std::filesystem::exists(dir / "d.png"));
+  const RunResult full = runProc("fractal dla --size 100 --points 2000 -o " + (dir / "e.png") + " --json -q");
+  ASSERT_EQ(full.exitCode, 0) << full.err;
+  const auto k = nlohmann::json::parse(full.out);
+  EXPECT_LT(k["results"]["particles_placed"].get<int>(), 2000);
+  ASSERT_EQ(k["warnings"].size(), 1u);
+  EXPECT_NE(full.err.find("warning: DLA stopped at "), std::string::npos) << full.err;
+}
+
 TEST(FractalCli, TooDeepAViewIsRefusedWithNoOutput) {
   TempDir dir;
   const RunResult r = runProc("fractal mandelbrot --center -0.75,0.1 --radius 1e-1000 -o " + (dir / "d.png"));

@@ -29,6 +29,29 @@ TEST(NoiseCli, WritesTextureNormalAndHeight) {
   EXPECT_EQ(h.get("proc:seed"), "1");
 }
 
+// --tileable rounds each octave to whole cells per tile: the frequency used
+// is reported, and a warning says when it is not the one asked for (0.4 cells
+// across a 1-unit tile can only be 1 cell; 4 with lacunarity 2 stays exact).
+TEST(NoiseCli, TileableReportsTheFrequencyItUses) {
+  TempDir dir;
+  const RunResult rounded =
+      runProc("noise --tileable --frequency 0.4 --size 32 -o " + (dir / "a.png") + " --json -q");
+  ASSERT_EQ(rounded.exitCode, 0) << rounded.err;
+  const auto a = nlohmann::json::parse(rounded.out);
+  EXPECT_EQ(a["parameters"]["frequency_used"][0], 1.0);
+  EXPECT_EQ(a["parameters"]["frequency_used"][1], 1.0);
+  ASSERT_EQ(a["warnings"].size(), 1u);
+  EXPECT_NE(rounded.err.find("warning: --tileable rounds"), std::string::npos) << rounded.err;
+  const RunResult exact =
+      runProc("noise --tileable --frequency 4 --octaves 6 --size 32 -o " + (dir / "b.png") + " --json -q");
+  ASSERT_EQ(exact.exitCode, 0) << exact.err;
+  const auto b = nlohmann::json::parse(exact.out);
+  EXPECT_EQ(b["parameters"]["frequency_used"][0], 4.0);
+  EXPECT_EQ(b["parameters"]["tile_rounding_max_relative"], 0.0);
+  EXPECT_FALSE(b.contains("warnings"));
+  EXPECT_EQ(exact.err, "");
+}
+
 // A tileable texture shifted by one whole tile is the same image.
 TEST(NoiseCli, TileableShiftedByATileIsIdentical) {
   TempDir dir;

@@ -87,10 +87,18 @@ int run(FractalOptions& o) {
   auto progress = makeProgressSink(o.common);
   Stats& stats = report.stats();
   fractal::EscapeImage counts, samples;
+  // Raw counts are exact for every pixel: solid guessing fills a rectangle
+  // from its border, which may be wrong inside (a pixel guessed outside with
+  // count n can be inside), so it never writes --iterations-out.
+  fractal::EscapeParams exact = p;
+  exact.guess = false;
+  if (o.guess && !o.iterationsOut.empty())
+    report.note(o.spp == 1 ? "--guess is off: --iterations-out needs the exact count of every pixel"
+                           : "--guess applies to the colour image only: --iterations-out counts every pixel");
   withThreads(o.common.threads, [&] {
     // The raw counts: one sample at each pixel centre.
     if (!o.iterationsOut.empty() || o.spp == 1)
-      counts = fractal::renderEscape(view, p, &stats, progress.get());
+      counts = fractal::renderEscape(view, o.iterationsOut.empty() ? p : exact, &stats, progress.get());
     if (!o.out.empty() && o.spp > 1) {
       fractal::View fine = view;
       fine.width = w * o.spp, fine.height = h * o.spp;

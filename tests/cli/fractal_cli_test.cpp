@@ -54,6 +54,29 @@ TEST(FractalCli, DlaDefaultsWorkAndAnEarlyStopIsReported) {
   EXPECT_NE(full.err.find("warning: DLA stopped at "), std::string::npos) << full.err;
 }
 
+// --guess never writes guessed counts: on the seahorse valley and a
+// mini-brot, the raw counts with --guess equal those without it, pixel for
+// pixel (a second, unguessed run is the reference).
+TEST(FractalCli, GuessLeavesTheRawCountsExact) {
+  TempDir dir;
+  for (const char* view :
+       {"--center -0.7436,0.1318 --radius 0.003", "--center -1.7687,0.0017 --radius 0.004"}) {
+    const std::string common =
+        std::string("fractal mandelbrot ") + view + " --iterations 2000 --size 96x64 -q";
+    ASSERT_EQ(runProc(common + " --iterations-out " + (dir / "a.exr")).exitCode, 0);
+    for (const char* extra : {"", " --spp 1", " --spp 2"}) {  // alone, with the colour image, supersampled
+      const std::string image = *extra ? std::string(extra) + " -o " + (dir / "c.png") : std::string();
+      const RunResult r = runProc(common + " --guess --iterations-out " + (dir / "b.exr") + image);
+      ASSERT_EQ(r.exitCode, 0) << r.err;
+      const io::Image a = io::readImage(dir / "a.exr"), b = io::readImage(dir / "b.exr");
+      ASSERT_EQ(a.pixels.size(), b.pixels.size());
+      std::size_t differ = 0;
+      for (std::size_t i = 0; i < a.pixels.size(); ++i) differ += a.pixels[i] != b.pixels[i];
+      EXPECT_EQ(differ, 0u) << view << extra;
+    }
+  }
+}
+
 TEST(FractalCli, TooDeepAViewIsRefusedWithNoOutput) {
   TempDir dir;
   const RunResult r = runProc("fractal mandelbrot --center -0.75,0.1 --radius 1e-1000 -o " + (dir / "d.png"));

@@ -99,7 +99,17 @@ int runNoise(NoiseOptions& o) {
   if (o.out.empty() && o.height.empty() && o.normal.empty() && o.bump.empty() && !o.common.json)
     report.note("no output requested (use -o, --height, --normal or --bump)");
   const std::uint64_t samples = mulSat(std::uint64_t(width), std::uint64_t(height));
-  checkMemory(mulSat(samples, 4 + 8 + 12 + 12), cat("noise ", width, "x", height));
+  // The field, its gradient and a normal map, plus the largest encoder's
+  // buffers (OpenEXR's grow with the width).
+  std::uint64_t writer = 0;
+  for (const auto& [path, channels] : {std::pair(o.out, ramp ? 3 : 1), std::pair(o.height, 1),
+                                       std::pair(o.bump, 1), std::pair(o.normal, 3)}) {
+    const auto format = io::imageFormatFromPath(path);
+    if (!path.empty() && format)
+      writer = std::max(writer, io::imageWriteBytes(*format, width, height, channels,
+                                                    pixelType(path, path == o.normal ? 16 : o.bits)));
+  }
+  checkMemory(addSat(mulSat(samples, 4 + 8 + 12 + 12), writer), cat("noise ", width, "x", height));
 
   const noise::Fractal fractal(params);
   const std::optional<noise::Texture> texture =

@@ -98,23 +98,41 @@ int run(TerrainOptions& o) {
     report.note("no output requested (use -o/--height, --normal, --bump, --slope, --curvature or --mesh)");
 
   // Peak memory: the height grid stays; each output stage comes and goes.
+  // A stage that writes an image holds what it computed, writeHeightMap's
+  // copy and the encoder's buffers (OpenEXR's grow with the width).
   const std::uint64_t samples = mulSat(std::uint64_t(window.width), std::uint64_t(window.height));
   const std::uint64_t heightBytes = mulSat(samples, sizeof(float));
+  auto writerBytes = [&](const std::string& path, int channels) -> std::uint64_t {
+    const auto format = io::imageFormatFromPath(path);
+    if (!format) return 0;
+    const io::PixelType type = *format == io::ImageFormat::kExr ? io::PixelType::kFloat
+                               : o.bits == 32                   ? io::PixelType::kFloat
+                                                                : integerType(o.bits);
+    return io::imageWriteBytes(*format, window.width, window.height, channels, type);
+  };
   std::uint64_t stage = terrain::estimateMemory(p, window);
-  if (!o.normal.empty()) stage = std::max(stage, addSat(heightBytes, mulSat(samples, 12 + 12 + 6)));
-  if (!o.height.empty() || !o.bump.empty() || !o.slope.empty() || !o.curvature.empty())
-    stage = std::max(stage, addSat(heightBytes, mulSat(samples, 4 + 4 + 2)));
+  if (!o.normal.empty()) {
+    stage = std::max(stage, addSat(heightBytes, mulSat(samples, 12 + 12 + 6)));
+    stage = std::max(stage, addSat(addSat(heightBytes, mulSat(samples, 12)), writerBytes(o.normal, 3)));
+  }
+  for (const std::string& path : {o.height, o.bump, o.slope, o.curvature})
+    if (!path.empty())
+      stage = std::max(stage, addSat(addSat(heightBytes, mulSat(samples, 4 + 4)), writerBytes(path, 1)));
   if (!o.mesh.empty()) {
     mesh::HeightfieldMeshOptions mo;
     mo.heightScale = o.heightScale;
     std::uint64_t meshStage = mesh::heightfieldMeshBytes(window.width, window.height, mo);
+    const std::uint64_t tris = 2 * std::uint64_t(std::max<std::int64_t>(window.width - 1, 0)) *
+                               std::uint64_t(std::max<std::int64_t>(window.height - 1, 0));
+    const auto meshFormat = io::meshFormatFromPath(o.mesh);
     if (o.decimate)
       meshStage = addSat(meshStage, mesh::decimationBytes(samples));
-    else if (io::meshFormatFromPath(o.mesh) == io::MeshFormat::kGlb) {
-      const std::uint64_t tris = 2 * std::uint64_t(window.width - 1) * std::uint64_t(window.height - 1);
+    else if (meshFormat == io::MeshFormat::kGlb)
       io::checkGlbSize(samples, tris, true, true, false);
-      meshStage = addSat(meshStage, io::glbBytes(samples, tris, true, true, false));
-    }
+    // The writer's buffers (a GLB's binary chunk twice): at most those of
+    // the undecimated mesh.
+    if (meshFormat)
+      meshStage = addSat(meshStage, io::meshWriteBytes(*meshFormat, samples, tris, true, true, false));
     stage = std::max(stage, addSat(heightBytes, meshStage));
   }
   checkMemory(stage, cat("terrain ", window.width, "x", window.height, " with the requested outputs"));

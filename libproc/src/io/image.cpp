@@ -12,6 +12,7 @@
 #include <cmath>
 #include <cstring>
 #include <mutex>
+#include <thread>
 
 #include "oiio_plugin_api.hpp"
 #include "proc/core/enum_names.hpp"
@@ -89,6 +90,36 @@ std::string_view imageExtensions() { return ".png, .exr, .tif, .tiff, .r16, .raw
 PixelType resolvePixelType(ImageFormat format, PixelType requested) {
   if (requested != PixelType::kAuto) return requested;
   return format == ImageFormat::kExr ? PixelType::kFloat : PixelType::kUInt16;
+}
+
+std::uint64_t imageWriteBytes(ImageFormat format, std::int64_t width, std::int64_t height, int channels,
+                              PixelType requested) {
+  const PixelType type = resolvePixelType(format, requested);
+  const std::uint64_t sampleBytes = type == PixelType::kUInt8    ? 1
+                                    : type == PixelType::kUInt16 ? 2
+                                    : type == PixelType::kHalf   ? 2
+                                                                 : 4;
+  const std::uint64_t w = std::uint64_t(std::max<std::int64_t>(width, 0));
+  const std::uint64_t h = std::uint64_t(std::max<std::int64_t>(height, 0));
+  const std::uint64_t c = std::uint64_t(std::max(channels, 0));
+  const std::uint64_t storedRow = mulSat(mulSat(w, c), sampleBytes);
+  const std::uint64_t stored = mulSat(storedRow, h);
+  // What loading OpenImageIO (the plugin and its libraries' static state)
+  // allocates: measured 39 MiB of anonymous memory for a 3x3 EXR.
+  constexpr std::uint64_t kOiioState = std::uint64_t{40} << 20;
+  switch (format) {
+    case ImageFormat::kPng: return addSat(mulSat(addSat(storedRow, 1), 6), std::uint64_t{1} << 20);
+    case ImageFormat::kRaw16: return mulSat(mulSat(w, h), 2);
+    case ImageFormat::kExr: {
+      // OpenEXR's ZIP line buffers: 16 rows each, 2 per thread, each held
+      // three times (the rows, the compressor's copy, its output).
+      const std::uint64_t threads = std::max(1u, std::thread::hardware_concurrency());
+      const std::uint64_t buffered = std::min(stored, mulSat(mulSat(storedRow, 16), 2 * threads));
+      return addSat(kOiioState, mulSat(buffered, 3));
+    }
+    case ImageFormat::kTiff: return addSat(kOiioState, mulSat(mulSat(w, c), 4 * 8));
+  }
+  return 0;
 }
 
 namespace {
@@ -361,6 +392,9 @@ void writeImage(const std::string& path, const Image& image, PixelType requested
     PROC_CHECK(image.pixels.size() == std::size_t(image.width * image.height * image.channels));
   }
   const PixelType type = byteImage ? PixelType::kUInt8 : resolvePixelType(*format, requested);
+  checkMemory(addSat(byteImage ? image.bytes.size() : mulSat(image.pixels.size(), sizeof(float)),
+                     imageWriteBytes(*format, image.width, image.height, image.channels, type)),
+              cat("writing ", path));
   if (*format == ImageFormat::kRaw16) {
     if (type != PixelType::kUInt16 || image.channels != 1)
       throw Error(ErrorKind::kUsage, cat(path, ": RAW holds one 16-bit channel only"));

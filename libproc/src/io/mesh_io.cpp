@@ -793,12 +793,33 @@ void checkGlbSize(std::uint64_t vertices, std::uint64_t triangles, bool normals,
                "or write .ply/.obj");
 }
 
+std::uint64_t meshWriteBytes(MeshFormat format, std::uint64_t vertices, std::uint64_t triangles, bool normals,
+                             bool uvs, bool colors) {
+  constexpr std::uint64_t kStream = std::uint64_t{1} << 20;
+  switch (format) {
+    case MeshFormat::kGlb:
+      return addSat(
+          addSat(mulSat(glbBytes(vertices, triangles, normals, uvs, colors), 2), mulSat(triangles, 12)),
+          uvs ? mulSat(vertices, 8) : 0);
+    case MeshFormat::kObj: return addSat(kStream, normals || uvs ? mulSat(vertices, 96) : 0);
+    default: return kStream;
+  }
+}
+
 void writeMesh(const std::string& path, const TriMesh& mesh, const Metadata& metadata, ProgressSink* progress,
                OutputSet* outputs) {
   const auto format = meshFormatFromPath(path);
   if (!format)
     throw Error(ErrorKind::kUsage, cat(path, ": unknown mesh format (use ", meshExtensions(), ")"));
   mesh::validateMesh(mesh);
+  if (*format == MeshFormat::kGlb)
+    checkGlbSize(mesh.vertexCount(), mesh.triangleCount(), !mesh.normals.empty(), !mesh.uvs.empty(),
+                 !mesh.colors.empty());
+  const bool normals = !mesh.normals.empty(), uvs = !mesh.uvs.empty(), colors = !mesh.colors.empty();
+  checkMemory(addSat(mesh::meshBytes(mesh.vertexCount(), mesh.triangleCount(), normals, uvs, colors,
+                                     !mesh.materialIds.empty()),
+                     meshWriteBytes(*format, mesh.vertexCount(), mesh.triangleCount(), normals, uvs, colors)),
+              cat("writing ", path));
   OutputSet local;
   OutputSet& set = outputSetOr(outputs, local);
   if (*format == MeshFormat::kGlb)

@@ -54,11 +54,28 @@ std::string_view imageExtensions();
 /// kAuto resolves to: PNG/TIFF/RAW → uint16, EXR → float.
 PixelType resolvePixelType(ImageFormat format, PixelType requested);
 
+/// Bytes writeImage allocates beyond the image itself to write a width ×
+/// height × channels image as `format` with pixel type `type` (kAuto as
+/// resolvePixelType says), for estimates made before the image exists:
+///   - PNG: libpng's rows (about 6 rows of the stored width) and zlib, 1 MiB;
+///   - RAW: the 16-bit copy of the samples (2 bytes each);
+///   - EXR: OpenImageIO's own state once loaded (40 MiB) and OpenEXR's line
+///     buffers: 3 × 16 rows per buffer, 2 buffers per hardware thread, at
+///     most 3 × the stored image (measured 2.5 × for a 10^6 × 16 map: the
+///     cost of thin, wide images);
+///   - TIFF: OpenImageIO's state and 8 float rows (strips, conversion).
+/// Saturates instead of overflowing. writeImage checks the image plus this
+/// against the memory limit before it writes.
+std::uint64_t imageWriteBytes(ImageFormat format, std::int64_t width, std::int64_t height, int channels,
+                              PixelType type = PixelType::kAuto);
+
 /// Writes atomically (temp file + rename), every write checked: into
 /// `outputs` (committed with the run's other outputs) if given, else
 /// committed at once. Throws Error(kUsage) for an unknown extension or a
 /// pixel type the format cannot hold (PNG float, RAW other than 16-bit or
-/// more than one channel), Error(kIo) on failure (e.g. a full disk).
+/// more than one channel), Error(kIo) on failure (e.g. a full disk), and
+/// the memory-limit error of checkMemory when the image's pixels plus
+/// imageWriteBytes exceed it (before anything is written).
 void writeImage(const std::string& path, const Image& image, PixelType type = PixelType::kAuto,
                 ProgressSink* progress = nullptr, OutputSet* outputs = nullptr);
 

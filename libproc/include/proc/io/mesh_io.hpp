@@ -30,10 +30,20 @@ std::uint64_t glbBytes(std::uint64_t vertices, std::uint64_t triangles, bool nor
 /// length field is 32-bit). Call before generating the mesh.
 void checkGlbSize(std::uint64_t vertices, std::uint64_t triangles, bool normals, bool uvs, bool colors);
 
+/// Bytes writeMesh allocates beyond the mesh itself, for estimates made
+/// before the mesh exists: GLB twice glbBytes (the binary chunk, and
+/// tinygltf's copy of it as it writes) plus the indices grouped by material
+/// (12 bytes a triangle) and the flipped UVs (8 a vertex); OBJ 96 bytes a
+/// vertex with normals or UVs (OpenMesh's writer indexes them: measured 64)
+/// plus 1 MiB; PLY, STL and OFF stream from the arrays, 1 MiB.
+std::uint64_t meshWriteBytes(MeshFormat format, std::uint64_t vertices, std::uint64_t triangles, bool normals,
+                             bool uvs, bool colors);
+
 /// Writes atomically, every write checked (an OBJ with materials and its
 /// .mtl together): into `outputs` if given, else committed at once. Throws
-/// Error(kUsage) for an unknown extension, Error(kInput) for a GLB over 4 GiB,
-/// Error(kIo) on failure (e.g. a full disk).
+/// Error(kUsage) for an unknown extension, Error(kInput) for a GLB over 4 GiB
+/// or when the mesh plus meshWriteBytes exceed the memory limit (before
+/// anything is written), Error(kIo) on failure (e.g. a full disk).
 void writeMesh(const std::string& path, const mesh::TriMesh& mesh, const Metadata& metadata = {},
                ProgressSink* progress = nullptr, OutputSet* outputs = nullptr);
 

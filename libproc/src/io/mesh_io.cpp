@@ -703,17 +703,15 @@ TriMesh readWithOpenMesh(const std::string& path, MeshFormat format) {
   {
     const std::lock_guard<std::mutex> lock(g_openMeshRead);
     std::istringstream in(std::move(bytes));
-    omerr().disconnect(std::cerr);
-    omerr().connect(messages);
-    try {
-      ok = OpenMesh::IO::read_mesh(om, in, ext, opt);
-    } catch (...) {
-      omerr().disconnect(messages);
-      omerr().connect(std::cerr);
-      throw;
-    }
-    omerr().disconnect(messages);
-    omerr().connect(std::cerr);
+    // omerr's buffer swapped for ours while it reads. (Not disconnect and
+    // connect: OpenMesh's disconnect drops a target without freeing it,
+    // 16 bytes lost on every read; fuzz_mesh found it.)
+    struct Capture {
+      std::streambuf* old;
+      explicit Capture(std::ostringstream& to) : old(omerr().rdbuf(to.rdbuf())) {}
+      ~Capture() { omerr().rdbuf(old); }
+    } capture(messages);
+    ok = OpenMesh::IO::read_mesh(om, in, ext, opt);
   }
   std::string said = messages.str();
   said = said.substr(0, said.find('\n'));

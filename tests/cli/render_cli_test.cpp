@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <filesystem>
 #include <fstream>
+#include <iterator>
 
 #include <nlohmann/json.hpp>
 
@@ -108,18 +109,26 @@ TEST(RenderCli, PreviewFramesAGrammarAndAHeightMap) {
 }
 
 // The hostile GLB seeds of fuzz_mesh: one line naming the accessor, exit 2
-// (counts and offsets past the buffer read out of bounds before).
+// (counts and offsets past the buffer read out of bounds before). A seed is
+// the format byte (4, GLB) followed by the file.
 TEST(PreviewCli, HostileGlbIsOneLineAndExitTwo) {
   TempDir dir;
   const std::string corpus = std::string(PROC_GRAMMARS) + "/../tests/fuzz/corpus/mesh/";
+  auto unseed = [&](const std::string& name) {
+    std::ifstream in(corpus + name, std::ios::binary);
+    const std::string seed((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    EXPECT_EQ(seed.substr(0, 5), std::string("\x04glTF")) << name;
+    std::ofstream(dir / name, std::ios::binary) << seed.substr(1);
+    return dir / name;
+  };
   for (const char* name : {"count-4e9.glb", "offset-2-62.glb", "stride-4.glb", "index-7.glb"}) {
-    const RunResult r = runProc("preview " + corpus + name + " -o " + (dir / "p.png") + " -q");
+    const RunResult r = runProc("preview " + unseed(name) + " -o " + (dir / "p.png") + " -q");
     EXPECT_EQ(r.exitCode, 2) << name << ": " << r.err;
     EXPECT_NE(r.err.find(std::string(name) + ": accessor "), std::string::npos) << r.err;
     EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
   }
   const RunResult ok =
-      runProc("preview " + corpus + "triangle.glb -o " + (dir / "p.png") + " --size 32x24 -q");
+      runProc("preview " + unseed("triangle.glb") + " -o " + (dir / "p.png") + " --size 32x24 -q");
   EXPECT_EQ(ok.exitCode, 0) << ok.err;
 }
 

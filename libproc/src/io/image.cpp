@@ -2,8 +2,11 @@
 
 #include <algorithm>
 #include <cctype>
+#include <cstdint>
 #include <filesystem>
+#include <fstream>
 #include <memory>
+#include <optional>
 #include <sstream>
 
 #include <dlfcn.h>
@@ -455,6 +458,50 @@ float* allocatePixels(void* ctx, std::int64_t w, std::int64_t h, int channels, i
 void addMeta(void* ctx, const char* key, const char* value) {
   static_cast<ReadContext*>(ctx)->image->metadata.emplace_back(key, value);
 }
+
+// OpenEXR allocates each header attribute at the size the file claims before
+// it finds the file too short (a 468-byte file claiming a huge attribute took
+// seconds and hundreds of MB): the attribute sizes are walked here first and
+// each must fit in what is left of the file. Only the first MiB is walked;
+// attributes past it are left to OpenEXR.
+void checkExrHeader(const std::string& path, std::uint64_t fileSize) {
+  std::ifstream in(path, std::ios::binary);
+  std::string head(std::size_t(std::min<std::uint64_t>(fileSize, std::uint64_t{1} << 20)), '\0');
+  in.read(head.data(), std::streamsize(head.size()));
+  head.resize(std::size_t(in.gcount()));
+  auto bad = [&](const std::string& why) { throwInput(path, ": not a valid OpenEXR file (", why, ")"); };
+  if (head.size() < 8 || head.compare(0, 4, "\x76\x2f\x31\x01") != 0) bad("no OpenEXR magic number");
+  const bool multipart = (static_cast<unsigned char>(head[5]) & 0x10) != 0;
+  std::size_t p = 8;
+  auto cstring = [&](std::size_t limit) -> std::optional<std::size_t> {  // length, or none if past the buffer
+    const std::size_t end = head.find('\0', p);
+    if (end == std::string::npos) return std::nullopt;
+    if (end - p > limit) bad("an attribute name longer than 255 characters");
+    return end - p;
+  };
+  for (int parts = 0; parts < 1 << 16; ++parts) {
+    while (true) {
+      const auto name = cstring(255);
+      if (!name) return;
+      p += *name + 1;
+      if (*name == 0) break;  // end of this header
+      const auto type = cstring(255);
+      if (!type) return;
+      p += *type + 1;
+      if (p + 4 > head.size()) return;
+      std::int32_t size = 0;
+      std::memcpy(&size, head.data() + p, 4);
+      p += 4;
+      if (size < 0 || std::uint64_t(size) > fileSize - std::min<std::uint64_t>(fileSize, p))
+        bad(cat("an attribute of ", size, " bytes in a file of ", fileSize));
+      p += std::size_t(size);
+      if (p >= head.size()) return;
+    }
+    // A multi-part file's headers end with an empty header (a lone NUL).
+    if (!multipart || p >= head.size() || head[p] == '\0') return;
+  }
+}
+
 }  // namespace
 
 Image readImage(const std::string& path) {
@@ -462,7 +509,8 @@ Image readImage(const std::string& path) {
   if (format == ImageFormat::kRaw16) return readRaw16(path);
   if (format == ImageFormat::kPng) return readPng(path);
   // OpenImageIO opens by name: the name is checked first (a regular file).
-  checkInputFile(path);
+  const std::uint64_t size = checkInputFile(path);
+  if (format == ImageFormat::kExr) checkExrHeader(path, size);
   Image image;
   ReadContext ctx{&image, path, {}};
   const char* err = plugin().read(path.c_str(), &ctx, allocatePixels, addMeta);

@@ -6,6 +6,8 @@ image environment, which never worked: a valid 8×4 PNG renders."""
 import zlib
 
 from hostile import Case
+import struct
+
 from _inputs import GRAMMAR, IFS, FLAME, OBJ, MESH_SCENE, png
 
 LSYSTEM = ["lsystem", "g.lsys", "--quiet"]
@@ -55,6 +57,12 @@ CASES = [
     Case("define_overflow_power", LSYSTEM, files={"g.lsys": "axiom: F\ndefine: a = 10^400\n"},
          message=r"g\.lsys:2:\d+: expression gives inf"),
     # PNG headers that lie, everywhere a PNG is read.
+    # An EXR header attribute claiming 2 GB in a 40-byte file: OpenEXR would
+    # allocate it before noticing (found by fuzz_mesh).
+    Case("exr_attribute_claims_2gb", ["preview", "h.exr", "-o", "p.png", "--quiet"],
+         files={"h.exr": b"\x76\x2f\x31\x01\x02\0\0\0channels\0chlist\0" + struct.pack("<i", 0x7fffffff) + b"AB"},
+         message=r"h\.exr: not a valid OpenEXR file \(an attribute of 2147483647 bytes", memory_cap=256 << 20,
+         timeout=5),
     Case("png_claims_30000_preview", PREVIEW, files={"h.png": LIAR}, memory_cap=256 << 20,
          message=r"h\.png: the PNG header claims 30000x30000 pixels .* more than its \d+ bytes can hold"),
     Case("png_claims_30000_heightmap", RENDER, memory_cap=256 << 20,

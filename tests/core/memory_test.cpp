@@ -54,6 +54,11 @@ std::uint64_t vmSize() {
 // ulimit -v: the default limit is what the address-space limit leaves after
 // what is mapped already (in a child process, so the limit does not stay).
 TEST(Memory, DefaultLimitHonoursUlimitV) {
+#if defined(__SANITIZE_ADDRESS__)
+  // ASan reserves terabytes of address space (its shadow memory): under an
+  // address-space or data limit its own allocations fail and the child hangs.
+  GTEST_SKIP() << "address-space limits cannot be tested under AddressSanitizer";
+#endif
   EXPECT_EXIT(
       {
         // The limit keeps room for the worker threads (72 MiB each, cores + 2).

@@ -87,6 +87,8 @@ TEST_F(MeshCheck, ObjErrorsHaveLineAndColumn) {
             ":5:5: texture coordinate index 1 is out of range (the file has 0 texture coordinates)");
   EXPECT_EQ(error("a.obj", "v nan 0 0\n" + kObj), ":1:3: 'nan' is not a finite number");
   EXPECT_EQ(error("a.obj", "v 1e39 0 0\n" + kObj), ":1:3: '1e39' is beyond single precision (3.4e38)");
+  // Vertex colours outside 0 … 1 would overflow OpenMesh's byte cast (UB).
+  EXPECT_EQ(error("a.obj", "v 0 0 0 0 8 0\n" + kObj), ":1:11: vertex colour '8' is outside 0 … 1");
   EXPECT_EQ(error("a.obj", kObj + "f 1 2 three\n"),
             ":5:7: 'three' is not a vertex index (1, 2, … or -1, -2, …)");
 }

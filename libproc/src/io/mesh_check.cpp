@@ -140,6 +140,16 @@ MeshExpectation checkObj(std::string& text, const std::string& path) {
       text[l.start() + t[0].column] = '#';  // never opened: see the header
     } else if (key == "v") {
       numbers(path, l.number(), t, 1, 3, "a vertex");
+      // "v x y z r g b": OpenMesh casts each colour × 255 to a byte, which
+      // is undefined outside 0 … 1 (found by fuzz_mesh under UBSan).
+      if (t.size() >= 7)
+        for (std::size_t i = 4; i < 7; ++i) {
+          double c = 0;
+          finiteNumber(t[i].text, &c);
+          if (!(c >= 0 && c <= 1))
+            failAt(path, l.number(), t[i].column,
+                   cat("vertex colour '", shown(t[i].text), "' is outside 0 … 1"));
+        }
       ++counts[0];
     } else if (key == "vt") {
       numbers(path, l.number(), t, 1, 2, "a texture coordinate");

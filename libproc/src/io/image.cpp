@@ -315,6 +315,29 @@ void writePng(const std::string& path, int fd, const Image& image, PixelType typ
   out.check();
 }
 
+// libpng allocates (and clears) each chunk at its declared length before it
+// reads it: a 60-byte file declaring a 2 GB tEXt chunk cost 2 GB and 7 s
+// (found by fuzz_mesh). So the chunk lengths are walked here first, and each
+// chunk must fit in what is left of the file. The walk stops at IEND; what
+// follows it, or a file that ends between chunks, is libpng's to judge.
+void checkPngChunks(const std::string& path, const std::string& bytes) {
+  std::size_t p = 8;  // past the signature (libpng checks it)
+  while (bytes.size() - std::min(bytes.size(), p) >= 8) {
+    const auto* b = reinterpret_cast<const unsigned char*>(bytes.data()) + p;
+    const std::uint64_t length = (std::uint64_t(b[0]) << 24) | (std::uint64_t(b[1]) << 16) |
+                                 (std::uint64_t(b[2]) << 8) | std::uint64_t(b[3]);
+    std::string type(bytes, p + 4, 4);
+    for (char& c : type)
+      if (!std::isalpha(static_cast<unsigned char>(c))) c = '?';
+    const std::uint64_t left = bytes.size() - p - 8;
+    if (length > left || left - length < 4)
+      throwInput(path, ": PNG: the ", type, " chunk at byte ", p, " claims ", length,
+                 " bytes, more than the ", left, " left in the file (truncated or forged)");
+    if (type == "IEND") return;
+    p += std::size_t(length) + 12;
+  }
+}
+
 Image readPng(const std::string& path) {
   const std::string bytes = readInputFile(path);
   PngSource source{bytes};
@@ -324,6 +347,7 @@ Image readPng(const std::string& path) {
   if (!r.png) throwIo(path, ": PNG: out of memory");
   r.info = png_create_info_struct(r.png);
   png_set_read_fn(r.png, &source, pngReadBytes);
+  checkPngChunks(path, bytes);
   png_read_info(r.png, r.info);
   {
     // What the header claims, checked against the file before any decoding.

@@ -77,6 +77,11 @@ CASES = [
          files={"s.toml": MESH_SCENE + '\n[environment]\ntype = "image"\nfile = "h.png"\n', "m.obj": OBJ,
                 "h.png": LIAR},
          message=r"h\.png: the PNG header claims 30000x30000"),
+    # A chunk declaring 2 GB in a 57-byte file: libpng would allocate and clear
+    # it before reading (2 GB, 7 s; found by fuzz_mesh under a 2 s limit).
+    Case("png_chunk_claims_2gb", PREVIEW, files={"h.png": png(4, 4)[:33] + struct.pack(">I", 0x7ffffff0) + b"tEXt" + b"x" * 20},
+         message=r"h\.png: PNG: the tEXt chunk at byte 33 claims 2147483632 bytes, more than the 20 left",
+         memory_cap=256 << 20, timeout=5),
     Case("png_truncated", PREVIEW, files={"h.png": png(64, 64)[:60]}, message=r"h\.png: PNG: "),
     # An honest, maximally compressed PNG passes the file-size rule and meets the memory limit.
     Case("png_over_memory_limit", PREVIEW + ["--memory-limit", "4M"], files={"h.png": png(1000, 1000)},

@@ -486,8 +486,43 @@ void addMeta(void* ctx, const char* key, const char* value) {
 // OpenEXR allocates each header attribute at the size the file claims before
 // it finds the file too short (a 468-byte file claiming a huge attribute took
 // seconds and hundreds of MB): the attribute sizes are walked here first and
-// each must fit in what is left of the file. Only the first MiB is walked;
-// attributes past it are left to OpenEXR.
+// each must fit in what is left of the file. OpenEXR reads a fixed-size
+// attribute (compression, box2i, …) and a channel list by their own layout,
+// not by the declared size, so a size that disagrees with the layout would
+// let the two walks part ways (an 807-byte file whose "compression" declared
+// 245 bytes then reached a string claiming 2 GB: found by fuzz_mesh); such a
+// size is refused, as is a preview image larger than the file. Only the
+// first MiB is walked; attributes past it are left to OpenEXR.
+std::optional<std::uint64_t> exrFixedSize(std::string_view type) {
+  static constexpr std::pair<std::string_view, std::uint64_t> kSizes[] = {{"box2i", 16},
+                                                                          {"box2f", 16},
+                                                                          {"compression", 1},
+                                                                          {"lineOrder", 1},
+                                                                          {"envmap", 1},
+                                                                          {"deepImageState", 1},
+                                                                          {"float", 4},
+                                                                          {"double", 8},
+                                                                          {"int", 4},
+                                                                          {"v2i", 8},
+                                                                          {"v2f", 8},
+                                                                          {"v2d", 16},
+                                                                          {"v3i", 12},
+                                                                          {"v3f", 12},
+                                                                          {"v3d", 24},
+                                                                          {"m33f", 36},
+                                                                          {"m33d", 72},
+                                                                          {"m44f", 64},
+                                                                          {"m44d", 128},
+                                                                          {"rational", 8},
+                                                                          {"timecode", 8},
+                                                                          {"keycode", 28},
+                                                                          {"chromaticities", 32},
+                                                                          {"tiledesc", 9}};
+  for (const auto& [name, size] : kSizes)
+    if (name == type) return size;
+  return std::nullopt;
+}
+
 void checkExrHeader(const std::string& path, std::uint64_t fileSize) {
   std::ifstream in(path, std::ios::binary);
   std::string head(std::size_t(std::min<std::uint64_t>(fileSize, std::uint64_t{1} << 20)), '\0');
@@ -497,27 +532,56 @@ void checkExrHeader(const std::string& path, std::uint64_t fileSize) {
   if (head.size() < 8 || head.compare(0, 4, "\x76\x2f\x31\x01") != 0) bad("no OpenEXR magic number");
   const bool multipart = (static_cast<unsigned char>(head[5]) & 0x10) != 0;
   std::size_t p = 8;
-  auto cstring = [&](std::size_t limit) -> std::optional<std::size_t> {  // length, or none if past the buffer
-    const std::size_t end = head.find('\0', p);
+  auto cstring = [&](std::size_t at,
+                     std::size_t limit) -> std::optional<std::size_t> {  // none: past the buffer
+    const std::size_t end = head.find('\0', at);
     if (end == std::string::npos) return std::nullopt;
-    if (end - p > limit) bad("an attribute name longer than 255 characters");
-    return end - p;
+    if (end - at > limit) bad("an attribute name longer than 255 characters");
+    return end - at;
+  };
+  auto int32 = [&](std::size_t at) {
+    std::int32_t v = 0;
+    std::memcpy(&v, head.data() + at, 4);
+    return v;
   };
   for (int parts = 0; parts < 1 << 16; ++parts) {
     while (true) {
-      const auto name = cstring(255);
+      const auto name = cstring(p, 255);
       if (!name) return;
+      std::string attribute = head.substr(p, std::min<std::size_t>(*name, 40));  // for messages: one line
+      for (char& c : attribute)
+        if (!std::isprint(static_cast<unsigned char>(c))) c = '?';
       p += *name + 1;
       if (*name == 0) break;  // end of this header
-      const auto type = cstring(255);
+      const auto type = cstring(p, 255);
       if (!type) return;
+      const std::string typeName = head.substr(p, *type);
       p += *type + 1;
       if (p + 4 > head.size()) return;
-      std::int32_t size = 0;
-      std::memcpy(&size, head.data() + p, 4);
+      const std::int32_t size = int32(p);
       p += 4;
       if (size < 0 || std::uint64_t(size) > fileSize - std::min<std::uint64_t>(fileSize, p))
         bad(cat("an attribute of ", size, " bytes in a file of ", fileSize));
+      const auto fixed = exrFixedSize(typeName);
+      if (fixed && std::uint64_t(size) != *fixed)
+        bad(cat("attribute '", attribute, "' of type ", typeName, " declares ", size, " bytes; the type has ",
+                *fixed));
+      if (p + std::size_t(size) <= head.size()) {
+        if (typeName == "chlist") {  // channels: name, 16 bytes, …, an empty name
+          std::size_t q = p;
+          while (q < p + std::size_t(size) && head[q] != '\0') {
+            const auto channel = cstring(q, 255);
+            if (!channel) break;
+            q += *channel + 1 + 16;
+          }
+          if (q + 1 != p + std::size_t(size))
+            bad(cat("attribute '", attribute, "': its channel list does not fill its ", size, " bytes"));
+        } else if (typeName == "preview" && size >= 8) {
+          const std::uint64_t w = std::uint32_t(int32(p)), h = std::uint32_t(int32(p + 4));
+          if (8 + 4 * w * h != std::uint64_t(size))
+            bad(cat("a ", w, "x", h, " preview image in an attribute of ", size, " bytes"));
+        }
+      }
       p += std::size_t(size);
       if (p >= head.size()) return;
     }

@@ -63,6 +63,19 @@ CASES = [
          files={"h.exr": b"\x76\x2f\x31\x01\x02\0\0\0channels\0chlist\0" + struct.pack("<i", 0x7fffffff) + b"AB"},
          message=r"h\.exr: not a valid OpenEXR file \(an attribute of 2147483647 bytes", memory_cap=256 << 20,
          timeout=5),
+    # OpenEXR reads a fixed-size attribute by its type's layout, not by its
+    # declared size: a "compression" declaring 245 bytes made the two walks part
+    # ways and OpenEXR reached a string claiming 2 GB (found by fuzz_mesh).
+    Case("exr_fixed_attribute_size_lie", ["preview", "h.exr", "-o", "p.png", "--quiet"],
+         files={"h.exr": b"\x76\x2f\x31\x01\x02\0\0\0compression\0compression\0" + struct.pack("<i", 200)
+                + b"\0" + b"capDate\0string\0" + struct.pack("<i", 0x7ffffff0) + b"x" * 200},
+         message=r"h\.exr: not a valid OpenEXR file \(attribute 'compression' of type compression declares 200 bytes; "
+                 r"the type has 1\)", memory_cap=256 << 20, timeout=5),
+    Case("exr_preview_larger_than_file", ["preview", "h.exr", "-o", "p.png", "--quiet"],
+         files={"h.exr": b"\x76\x2f\x31\x01\x02\0\0\0preview\0preview\0" + struct.pack("<iII", 40, 60000, 60000)
+                + b"\0" * 32 + b"\0"},
+         message=r"h\.exr: not a valid OpenEXR file \(a 60000x60000 preview image in an attribute of 40 bytes\)",
+         memory_cap=256 << 20, timeout=5),
     Case("png_claims_30000_preview", PREVIEW, files={"h.png": LIAR}, memory_cap=256 << 20,
          message=r"h\.png: the PNG header claims 30000x30000 pixels .* more than its \d+ bytes can hold"),
     Case("png_claims_30000_heightmap", RENDER, memory_cap=256 << 20,

@@ -196,6 +196,51 @@ TEST(Render, ShadowOfASphereFallsWhereGeometryPutsIt) {
   EXPECT_EQ(mismatches, 0);
 }
 
+// The same scene scaled by 1e-6, 1e-3, 1, 1e3 and 1e6 (geometry, camera and
+// all): the shadow mask is the analytic one at every scale. With a fixed
+// offset near the origin (1/65536 world units) the 1e-6 scene had no shadow
+// at all (215 shadowed pixels → 0) and shadows moved from 1e-4 on.
+class ScaledShadow : public ::testing::TestWithParam<double> {};
+
+TEST_P(ScaledShadow, ShadowMaskIsTheAnalyticOneAtEveryScale) {
+  const double k = GetParam();
+  Scene scene;
+  Material m;
+  m.ambient = vec3(1.0f);
+  m.diffuse = vec3(1.0f);
+  scene.addMesh(quad(20 * k), dmat4(1.0), {m});
+  const dvec3 c = k * dvec3(0, 3, 0);
+  scene.addSpheres({glm::dvec4(c, k)}, dmat4(1.0), m);
+  scene.commit();
+  Light sun;
+  const dvec3 l = glm::normalize(dvec3(-1, 1, 0));
+  sun.direction = -l;
+  sun.ambient = vec3(0.25f);
+  Settings st = settings(120, 60);
+  const double height = 6 * k;
+  const Frame f =
+      scene.render(orthoCamera({0, 1, 0}, height, {0, 0, -1}, k * dvec3(1.5, 0, 0), 10 * k), {sun}, st);
+  const double lit = 0.25 + std::sqrt(0.5), dark = 0.25;
+  int shadowed = 0, mismatches = 0;
+  for (int j = 0; j < st.height; ++j)
+    for (int i = 0; i < st.width; ++i) {
+      const dvec2 q = viewPlane(i, j, st.width, st.height, 6.0);  // in units of k
+      const dvec3 x(1.5 + q.x, 0, -q.y);
+      if (glm::length(dvec2(x.x, x.z)) < 1.05) continue;
+      const dvec3 cx = dvec3(0, 3, 0) - x;
+      const double t = glm::dot(cx, l);
+      const double dist = glm::length(cx - t * l);
+      if (std::abs(dist - 1.0) < 0.06) continue;
+      const bool inShadow = dist < 1.0 && t > 0;
+      shadowed += inShadow;
+      if (std::abs(double(pixel(f, i, j).x) - (inShadow ? dark : lit)) > 1e-4) ++mismatches;
+    }
+  EXPECT_GT(shadowed, 200);
+  EXPECT_EQ(mismatches, 0) << "scale " << k;
+}
+
+INSTANTIATE_TEST_SUITE_P(Scales, ScaledShadow, ::testing::Values(1e-6, 1e-4, 1e-3, 1.0, 1e3, 1e6));
+
 TEST(Render, NoShadowRaysForLightsThatCastNone) {
   Scene scene;
   scene.addMesh(quad(4), dmat4(1.0));

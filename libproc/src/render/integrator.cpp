@@ -78,14 +78,14 @@ vec3 shade(const Ctx& ctx, Surface& s, const vec3& dir, const vec3& v, int depth
     c = vec3(0.0f);
     for (int i = 0; i < 3; ++i) {
       const vec3 vi = viewDir(ctx, s.tri.v[i]);
-      c +=
-          s.tri.b[i] * light(ctx, s.tri.v[i], s.tri.n[i], vi, m, s.tri.c[i] * s.texTint, s.tri.v[i], s.ng, k);
+      c += s.tri.b[i] *
+           light(ctx, s.tri.v[i], s.tri.n[i], vi, m, s.tri.c[i] * s.texTint, s.tri.v[i], s.ng, s.errMag, k);
     }
   } else {
     vec3 from = s.p;
     if (s.mode == Shading::kPhong && s.hasTri && ctx.settings->terminatorFix)
       from = terminatorOrigin(s.tri, s.p);
-    c = light(ctx, s.p, s.ns, v, m, s.tint, from, s.ng, k);
+    c = light(ctx, s.p, s.ns, v, m, s.tint, from, s.ng, s.errMag, k);
   }
   const bool specular = m.reflective != vec3(0.0f) || m.transmissive != vec3(0.0f);
   if (!specular) return c;
@@ -97,7 +97,7 @@ vec3 shade(const Ctx& ctx, Surface& s, const vec3& dir, const vec3& v, int depth
   vec3 n = glm::dot(dir, s.ns) < 0 ? s.ns : -s.ns;
   const vec3 ngFacing = glm::dot(dir, s.ng) < 0 ? s.ng : -s.ng;
   auto bounce = [&](const vec3& d, float w) {
-    const vec3 o = offsetRay(s.p, glm::dot(d, ngFacing) > 0 ? ngFacing : -ngFacing);
+    const vec3 o = offsetRay(s.p, glm::dot(d, ngFacing) > 0 ? ngFacing : -ngFacing, s.errMag);
     return traceRay(ctx, o, d, depth + 1, w, k);
   };
   vec3 result = c;
@@ -216,7 +216,7 @@ std::vector<Scene::PathVertex> Scene::followPath(const dvec3& org, const dvec3& 
     }
     pv.direction = dvec3(next);
     path.push_back(pv);
-    o = offsetRay(surf.p, glm::dot(next, ngFacing) > 0 ? ngFacing : -ngFacing);
+    o = offsetRay(surf.p, glm::dot(next, ngFacing) > 0 ? ngFacing : -ngFacing, surf.errMag);
     d = next;
   }
   return path;

@@ -47,10 +47,11 @@ std::uint64_t pointSeed(const vec3& p) {
 
 // OpenGL's lighting equation at one point: p (for distances), n the lighting
 // normal, v towards the viewer, shadowFrom the shadow-ray origin before the
-// offset, ng the geometric normal (offset direction). Area lights average
-// N stratified point samples, each with its own shadow ray.
+// offset, ng the geometric normal (offset direction), errMag the offset's
+// scale. Area lights average N stratified point samples, each with its own
+// shadow ray.
 vec3 light(const Ctx& ctx, const vec3& p, const vec3& n, const vec3& v, const Material& m, const vec3& tint,
-           const vec3& shadowFrom, const vec3& ng, Counters& k) {
+           const vec3& shadowFrom, const vec3& ng, const vec3& errMag, Counters& k) {
   const Settings& st = *ctx.settings;
   vec3 c = m.emission + m.ambient * tint * st.globalAmbient;
   const vec3 kd = m.diffuse * tint, ka = m.ambient * tint;
@@ -59,7 +60,7 @@ vec3 light(const Ctx& ctx, const vec3& p, const vec3& n, const vec3& v, const Ma
   // shading normal, and ndl > 0 where it is used): in the terminator region,
   // where the facet faces away but the smooth normal does not, an offset
   // towards the light would start the ray inside the surface.
-  const vec3 off = offsetRay(shadowFrom, ng);
+  const vec3 off = offsetRay(shadowFrom, ng, errMag);
   // Diffuse + specular from direction l (unit), shadowed up to `target`.
   auto direct = [&](const LightRT& L, const vec3& l, float dist, bool castShadow) -> vec3 {
     const float ndl = glm::dot(n, l);

@@ -3,6 +3,7 @@
 // surface point, ray set-up and the robust ray offset. Small functions are
 // inline: they sit on every ray.
 #pragma once
+#include <algorithm>
 #include <bit>
 #include <cmath>
 #include <cstdint>
@@ -10,6 +11,7 @@
 #include <vector>
 
 #include <embree3/rtcore.h>
+#include <glm/common.hpp>
 #include <glm/geometric.hpp>
 #include <glm/mat3x3.hpp>
 
@@ -21,18 +23,30 @@ namespace proc::render::detail {
 inline bool finite3(const dvec3& v) { return std::isfinite(v.x) && std::isfinite(v.y) && std::isfinite(v.z); }
 inline bool finite3(const vec3& v) { return std::isfinite(v.x) && std::isfinite(v.y) && std::isfinite(v.z); }
 
-// Wächter & Binder, "A Fast and Robust Method for Avoiding Self-Intersection",
-// Ray Tracing Gems ch. 6: move p along the normal by a fixed number of ulps of
-// its own coordinates (near zero, by a small absolute amount).
-inline vec3 offsetRay(const vec3& p, const vec3& n) {
-  constexpr float kOrigin = 1.0f / 32.0f, kFloatScale = 1.0f / 65536.0f, kIntScale = 256.0f;
-  vec3 r;
-  for (int i = 0; i < 3; ++i) {
-    const auto of = static_cast<std::int32_t>(kIntScale * n[i]);
-    const std::int32_t bits = std::bit_cast<std::int32_t>(p[i]);
-    const float pi = std::bit_cast<float>(bits + (p[i] < 0 ? -of : of));
-    r[i] = std::abs(p[i]) < kOrigin ? p[i] + kFloatScale * n[i] : pi;
-  }
+// The start of a secondary ray: p moved along n by more than the float error
+// of p in the direction of n, as pbrt-v4 does (Pharr, Jakob & Humphreys,
+// "Physically Based Rendering" 4th ed., §6.8): the error of each coordinate is
+// bounded by a multiple of the magnitudes p was computed from (`mag`, per
+// axis: Σ bᵢ|vᵢ| over a triangle's vertices for a barycentric point, |c| + r
+// for a sphere, |o| + |t·d| for a curve), and only its component along n can
+// put the new ray on the wrong side. 2^-16 of that (256 ulps, the margin of
+// Wächter & Binder's offset), plus 2^-24 of the largest magnitude so that an
+// axis-aligned surface (whose normal component is exact) still moves by a
+// normal, scaled amount. No absolute term: the image of a scene scaled by
+// 1e-6 or 1e6 is the same (a fixed 1/65536 near the origin, as before, left a
+// scene scaled by 1e-6 without shadows).
+inline vec3 absMax(const vec3& a, const vec3& b) { return glm::max(glm::abs(a), glm::abs(b)); }
+inline vec3 offsetRay(const vec3& p, const vec3& n, const vec3& mag) {
+  const vec3 m = absMax(p, mag);
+  const float d = (std::abs(n.x) * m.x + std::abs(n.y) * m.y + std::abs(n.z) * m.z +
+                   std::max(m.x, std::max(m.y, m.z)) * (1.0f / 256.0f)) *
+                  (1.0f / 65536.0f);
+  vec3 r = p + d * n;
+  // Where d·n[i] rounds away next to a large p[i]: at least one ulp.
+  for (int i = 0; i < 3; ++i)
+    if (r[i] == p[i] && n[i] != 0.0f)
+      r[i] = std::nextafter(
+          p[i], n[i] > 0 ? std::numeric_limits<float>::infinity() : -std::numeric_limits<float>::infinity());
   return r;
 }
 
@@ -79,6 +93,7 @@ struct Surface {
   bool front = true;  // the ray arrived on the side the geometric normal points to
   Tri tri;
   vec4 sphere{0.0f};  // spheres: centre, radius
+  vec3 errMag{0.0f};  // per axis, the magnitudes p was computed from (see offsetRay)
 };
 
 struct CameraRT {
@@ -151,10 +166,11 @@ dvec2 equirect(const dvec3& d);
 // --- lighting.cpp ---------------------------------------------------------
 // OpenGL's lighting equation at one point: p (for distances), n the lighting
 // normal, v towards the viewer, shadowFrom the shadow-ray origin before the
-// offset, ng the geometric normal (offset direction). Area lights average
-// N stratified point samples, each with its own shadow ray.
+// offset, ng the geometric normal (offset direction), errMag the offset's
+// scale (Surface::errMag). Area lights average N stratified point samples,
+// each with its own shadow ray.
 vec3 light(const Ctx& ctx, const vec3& p, const vec3& n, const vec3& v, const Material& m, const vec3& tint,
-           const vec3& shadowFrom, const vec3& ng, Counters& k);
+           const vec3& shadowFrom, const vec3& ng, const vec3& errMag, Counters& k);
 // Hanika, "Hacking the shadow terminator" (Ray Tracing Gems II ch. 4): lift
 // the shadow-ray origin onto the interpolated tangent planes of the vertices.
 vec3 terminatorOrigin(const Tri& t, const vec3& p);

@@ -221,6 +221,8 @@ Surface surfaceAt(const Ctx& ctx, unsigned geomID, unsigned primID, float u, flo
       nsum += s.tri.b[i] * s.tri.n[i];
     }
     s.p = s.tri.b[0] * s.tri.v[0] + s.tri.b[1] * s.tri.v[1] + s.tri.b[2] * s.tri.v[2];
+    s.errMag = std::abs(s.tri.b[0]) * glm::abs(s.tri.v[0]) + std::abs(s.tri.b[1]) * glm::abs(s.tri.v[1]) +
+               std::abs(s.tri.b[2]) * glm::abs(s.tri.v[2]);
     vec3 ng = glm::cross(s.tri.v[1] - s.tri.v[0], s.tri.v[2] - s.tri.v[0]);
     float len = glm::length(ng);
     if (!(len > 0) || !std::isfinite(len)) {
@@ -245,11 +247,13 @@ Surface surfaceAt(const Ctx& ctx, unsigned geomID, unsigned primID, float u, flo
     const float ql = glm::length(q);
     s.ng = ql > 0 ? q / ql : -dir;
     s.p = vec3(c) + c.w * s.ng;
+    s.errMag = glm::abs(vec3(c)) + c.w;
     s.ns = s.ng;
   } else {
     const float nl = glm::length(embreeNg);
     s.ng = nl > 0 && std::isfinite(nl) ? embreeNg / nl : -dir;
     s.p = org + t * dir;
+    s.errMag = glm::abs(org) + glm::abs(t * dir);
     s.ns = s.ng;
   }
   s.front = glm::dot(s.ng, dir) <= 0;

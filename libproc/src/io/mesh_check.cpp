@@ -364,15 +364,20 @@ MeshExpectation checkPly(const std::string& bytes, const std::string& path) {
       break;
     }
     if (key == "format") {
-      if (t.size() < 2 ||
-          (t[1].text != "ascii" && t[1].text != "binary_little_endian" && t[1].text != "binary_big_endian"))
+      // Exactly so: OpenMesh reads the version as a number and, when that
+      // fails, loops for ever looking for end_header (found by fuzz_mesh).
+      if (t.size() != 3 ||
+          (t[1].text != "ascii" && t[1].text != "binary_little_endian" && t[1].text != "binary_big_endian") ||
+          t[2].text != "1.0")
         failAt(path, l.number(), 0, "expected 'format ascii|binary_little_endian|binary_big_endian 1.0'");
       ascii = t[1].text == "ascii";
       sawFormat = true;
     } else if (key == "element") {
       long long n = 0;
-      if (t.size() < 3 || !integer(t[2].text, &n) || n < 0)
+      if (t.size() != 3 || !integer(t[2].text, &n) || n < 0)
         failAt(path, l.number(), 0, "expected 'element NAME COUNT'");
+      if (n > 0x7fffffff)  // OpenMesh reads counts as 32-bit: a larger one fails its stream (see format)
+        failAt(path, l.number(), t[2].column, cat("an element count of ", n, " (at most 2^31 - 1)"));
       elements.push_back({std::string(t[1].text), std::uint64_t(n), 0, 0});
     } else if (key == "property") {
       if (elements.empty()) failAt(path, l.number(), 0, "a property before any element");

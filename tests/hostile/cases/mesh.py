@@ -87,6 +87,13 @@ CASES = [
     preview("ply_truncated_binary.ply", ply_binary(cut=5), r"m\.ply: the header declares 3 vertices and 1 faces"),
     preview("ply_claims_huge.ply", ply_binary(vertices=10**9, faces=10**9),
             r"m\.ply: the header declares 1000000000 vertices and 1000000000 faces"),
+    # OpenMesh reads the version as a number; a bad one sent it into an
+    # endless loop looking for end_header (found by fuzz_mesh).
+    preview("ply_bad_version.ply", ply_binary().replace(b"binary_little_endian 1.0", b"binary_little_endian \xda1.0"),
+            r"m\.ply:2:1: expected 'format ascii\|binary_little_endian\|binary_big_endian 1\.0'"),
+    preview("ply_element_count_past_32_bits.ply",
+            ply_binary().replace(b"end_header", b"element junk 5000000000\nend_header"),
+            r"m\.ply:\d+:14: an element count of 5000000000"),
     preview("ply_no_end_header.ply", b"ply\nformat ascii 1.0\nelement vertex 3\n", r"m\.ply: the PLY header has no"),
     preview("ply_ascii_nan.ply",
             "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nproperty float y\nproperty float z\n"

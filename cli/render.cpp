@@ -154,6 +154,7 @@ int run(scene::SceneDesc desc, RenderOptions& o, const std::string& command) {
   withThreads(o.common.threads, [&] {
     scene::buildScene(desc, rs, &stats, progress.get());
     rs.commit(desc.quality, &stats);
+    for (const std::string& w : rs.warnings()) report.warn(w);
     if (!o.saveScene.empty()) {
       const render::Bounds b = rs.bounds();
       const std::string text = scene::saveScene(desc, &b);

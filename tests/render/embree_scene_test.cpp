@@ -1,11 +1,13 @@
 // The scene's geometry as it is added and committed: degenerate triangles
-// and bad normals, round curves.
+// and bad normals, round curves, objects far apart in their own frames.
 #include <gtest/gtest.h>
 
 #include <cmath>
 #include <cstdint>
+#include <string>
 
 #include "fixtures.hpp"
+#include "proc/core/error.hpp"
 #include "proc/mesh/curve_set.hpp"
 #include "proc/mesh/tri_mesh.hpp"
 #include "proc/render/renderer.hpp"
@@ -14,8 +16,10 @@ namespace proc::render {
 namespace {
 
 using test::expectFinite;
+using test::flat;
 using test::orthoCamera;
 using test::pixel;
+using test::quad;
 using test::settings;
 using test::uvSphere;
 using test::viewPlane;
@@ -77,6 +81,70 @@ TEST(Render, CurvesRenderAsRoundTubes) {
     worst = std::max(worst, std::abs(double(pixel(f, 32, j).x) - expected));
   }
   EXPECT_LT(worst, 2e-3);
+}
+
+// A 10-unit plane at the origin beside a sphere 1e8 away: each in its own
+// frame, so the plane renders as it does alone (one frame for the whole
+// scene, centred at 5e7 in float, made it vanish), and the far sphere, seen
+// from nearby, is the disk its radius gives.
+TEST(Render, TenUnitPlaneBesideASphereAt1e8) {
+  Material white;
+  white.ambient = vec3(1.0f);
+  auto plane = [&](Scene& scene) { scene.addMesh(quad(5), dmat4(1.0), {white}); };
+  Scene alone, both;
+  plane(alone);
+  plane(both);
+  const dvec3 far(1e8, 0, 0);
+  both.addSpheres({glm::dvec4(far, 1.0)}, dmat4(1.0), white);
+  alone.commit();
+  both.commit();
+  EXPECT_EQ(alone.frameCount(), 1);
+  EXPECT_EQ(both.frameCount(), 2);
+  EXPECT_TRUE(both.warnings().empty());
+  const Settings st = flat(64, 64);
+  const Camera top = orthoCamera({0.3, 1, 0.2}, 14.0);
+  const Frame a = alone.render(top, {}, st), b = both.render(top, {}, st);
+  int covered = 0;
+  for (std::size_t i = 0; i < a.color.size(); ++i) covered += a.color[i] > 0.5f;
+  EXPECT_GT(covered, 64 * 64);  // the plane fills a good part of the view (3 channels)
+  EXPECT_EQ(a.color, b.color);
+
+  // From 10 units away the far sphere (radius 1) covers a disk of radius 1 in
+  // an orthographic view 4 units tall: pixels inside it by more than a pixel
+  // are covered, outside it by more than a pixel are not.
+  const Frame near = both.render(orthoCamera({0, 0, 1}, 4.0, {0, 1, 0}, far), {}, st);
+  int wrong = 0, inside = 0;
+  for (int j = 0; j < 64; ++j)
+    for (int i = 0; i < 64; ++i) {
+      const double r = glm::length(viewPlane(i, j, 64, 64, 4.0));
+      if (std::abs(r - 1.0) < 4.0 / 64) continue;
+      const bool hit = pixel(near, i, j).x > 0.5f;
+      inside += r < 1.0;
+      wrong += hit != (r < 1.0);
+    }
+  EXPECT_GT(inside, 500);
+  EXPECT_EQ(wrong, 0);
+}
+
+// Objects past ±1e30 cannot be placed in float: refused, not lost.
+TEST(Render, ObjectsPast1e30AreRefused) {
+  Scene scene;
+  EXPECT_THROW(scene.addSpheres({glm::dvec4(1e31, 0, 0, 1)}, dmat4(1.0), Material{}), Error);
+}
+
+// Past 1024 frames, objects share the frame that suits them best and the
+// ones that lose precision are named in a warning.
+TEST(Render, ScatteredTinyObjectsPastTheFrameLimitAreNamed) {
+  Scene scene;
+  for (int k = 0; k < 1100; ++k) {
+    const int id = scene.addSpheres({glm::dvec4(1e5 * k, 0, 0, 1.0)}, dmat4(1.0), Material{});
+    scene.setObjectName(id, "'s" + std::to_string(k) + "'");
+  }
+  scene.commit();
+  EXPECT_EQ(scene.frameCount(), 1024);
+  ASSERT_EQ(scene.warnings().size(), 1u);
+  EXPECT_NE(scene.warnings()[0].find("76 object(s)"), std::string::npos) << scene.warnings()[0];
+  EXPECT_NE(scene.warnings()[0].find("'s"), std::string::npos) << scene.warnings()[0];
 }
 
 }  // namespace

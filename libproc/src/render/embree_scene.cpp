@@ -1,7 +1,9 @@
 // render::Scene's geometry: validation and bounds as objects are added,
-// then commit() re-centres everything on the scene's centre in double and
-// hands float copies to Embree as shared buffers (triangles, GRID height
-// fields tiled past 32767 a side, round linear curves, sphere points).
+// then commit() groups the objects into coordinate frames, re-centres each
+// object on its frame's centre in double and hands float copies to Embree as
+// shared buffers (triangles, GRID height fields tiled past 32767 a side,
+// round linear curves, sphere points), one Embree scene per frame, instanced
+// in the top level.
 #include "embree_scene.hpp"
 
 #include <tbb/blocked_range.h>
@@ -19,6 +21,7 @@
 
 #include "proc/core/color.hpp"
 #include "proc/core/error.hpp"
+#include "proc/core/format.hpp"
 #include "render_context.hpp"
 
 namespace proc::render {
@@ -75,6 +78,8 @@ Scene::Impl::Impl() {
 }
 Scene::Impl::~Impl() {
   if (scene) rtcReleaseScene(scene);
+  for (detail::CoordFrame& f : frames)
+    if (f.scene) rtcReleaseScene(f.scene);
   rtcReleaseDevice(device);
 }
 int Scene::Impl::add(Geom&& g) {
@@ -82,6 +87,12 @@ int Scene::Impl::add(Geom&& g) {
   if (g.materials.empty()) g.materials.push_back(Material{});
   for (const Material& m : g.materials) validate(m);
   if (!g.bounds.empty) {
+    // Past this no float frame can hold the object's position relative to
+    // a camera (instance translations are float).
+    constexpr double kFar = 1e30;
+    if (glm::any(glm::greaterThan(glm::abs(g.bounds.lo), dvec3(kFar))) ||
+        glm::any(glm::greaterThan(glm::abs(g.bounds.hi), dvec3(kFar))))
+      throwInput("object coordinates beyond ±1e30 cannot be rendered (single-precision ray tracing)");
     grow(bounds, g.bounds.lo);
     grow(bounds, g.bounds.hi);
   }
@@ -93,6 +104,12 @@ Scene::Scene() : impl_(std::make_unique<Impl>()) {}
 Scene::~Scene() = default;
 
 int Scene::objectCount() const { return static_cast<int>(impl_->geoms.size()); }
+void Scene::setObjectName(int id, std::string name) {
+  if (id < 0 || id >= objectCount()) throwInternal("render::Scene::setObjectName: no object ", id);
+  impl_->geoms[std::size_t(id)].name = std::move(name);
+}
+const std::vector<std::string>& Scene::warnings() const { return impl_->warnings; }
+int Scene::frameCount() const { return static_cast<int>(impl_->frames.size()); }
 Bounds Scene::bounds() const { return impl_->bounds; }
 
 int Scene::addMesh(mesh::TriMesh m, const dmat4& transform, std::vector<Material> materials) {
@@ -222,7 +239,8 @@ void Scene::Impl::build(Geom& g, BuildQuality quality) {
   const glm::dmat3 normalMatrix = glm::inverseTranspose(glm::dmat3(M));
   // Translate first so that the re-centring subtraction is exact in double
   // before the cast to float.
-  dmat4 T = glm::translate(dmat4(1.0), -centre) * M;
+  detail::CoordFrame& frame = frames[std::size_t(g.frame)];
+  dmat4 T = glm::translate(dmat4(1.0), -frame.centre) * M;
   g.toObject = glm::inverse(T);
   RTCGeometry geom = nullptr;
   switch (g.kind) {
@@ -356,26 +374,111 @@ void Scene::Impl::build(Geom& g, BuildQuality quality) {
   checkDevice(device, "geometry set-up");
   rtcSetGeometryBuildQuality(geom, toEmbree(quality));
   rtcCommitGeometry(geom);
-  rtcAttachGeometryByID(scene, geom, static_cast<unsigned>(&g - geoms.data()));
+  rtcAttachGeometryByID(frame.scene, geom, static_cast<unsigned>(frame.geoms.size()));
+  frame.geoms.push_back(static_cast<std::uint32_t>(&g - geoms.data()));
   rtcReleaseGeometry(geom);
   checkDevice(device, "geometry commit");
+}
+
+// Frames, greedily, largest object first: an object joins the first frame
+// whose centre is within 2^11 of its own half-extent (float coordinates
+// around that centre then resolve it to 2^-13 of its size: 24 bits less 11),
+// or starts a frame of its own. Ordinary scenes get one frame. Past
+// kMaxFrames an object joins the frame that suits it best, with a warning
+// naming it if that loses precision.
+void Scene::Impl::assignFrames() {
+  constexpr double kReach = 2048.0;
+  constexpr std::size_t kMaxFrames = 1024;
+  std::vector<std::uint32_t> order(geoms.size());
+  std::vector<double> half(geoms.size());
+  std::vector<dvec3> mid(geoms.size());
+  for (std::size_t i = 0; i < geoms.size(); ++i) {
+    order[i] = std::uint32_t(i);
+    const Bounds& b = geoms[i].bounds;
+    mid[i] = b.empty ? dvec3(0.0) : 0.5 * (b.lo + b.hi);
+    const dvec3 e = b.empty ? dvec3(0.0) : 0.5 * (b.hi - b.lo);
+    half[i] = std::max(std::max(e.x, e.y), std::max(e.z, std::numeric_limits<double>::min()));
+  }
+  std::stable_sort(order.begin(), order.end(),
+                   [&](std::uint32_t a, std::uint32_t b) { return half[a] > half[b]; });
+  std::vector<std::string> lost;
+  std::size_t lostCount = 0;
+  for (std::uint32_t i : order) {
+    auto reach = [&](const detail::CoordFrame& f) {
+      const dvec3 d = glm::abs(mid[i] - f.centre);
+      return (std::max(d.x, std::max(d.y, d.z)) + half[i]) / half[i];
+    };
+    std::size_t best = frames.size();
+    double bestReach = std::numeric_limits<double>::infinity();
+    for (std::size_t k = 0; k < frames.size(); ++k) {
+      const double r = reach(frames[k]);
+      if (r <= kReach) {
+        best = k;
+        bestReach = r;
+        break;
+      }
+      if (r < bestReach) bestReach = r, best = k;
+    }
+    if (best == frames.size() || (bestReach > kReach && frames.size() < kMaxFrames)) {
+      detail::CoordFrame f;
+      f.centre = mid[i];
+      frames.push_back(f);
+      best = frames.size() - 1;
+    } else if (bestReach > kReach) {
+      if (lost.size() < 5) lost.push_back(geoms[i].name.empty() ? cat("object ", i) : geoms[i].name);
+      ++lostCount;
+    }
+    geoms[i].frame = int(best);
+  }
+  if (lostCount > 0) {
+    std::string names;
+    for (const std::string& n : lost) names += (names.empty() ? "" : ", ") + n;
+    warnings.push_back(cat(lostCount, " object(s) too small for how far apart the scene's objects are (",
+                           kMaxFrames, " coordinate frames used): ", names,
+                           lostCount > lost.size() ? ", …" : "", " may render coarsely or not at all"));
+  }
+}
+
+void Scene::Impl::rebase(const dvec3& o) {
+  for (std::size_t k = 0; k < frames.size(); ++k) {
+    const dvec3 t = frames[k].centre - o;
+    // 3×4 column-major: identity, then the translation.
+    const float xfm[12] = {1, 0, 0, 0, 1, 0, 0, 0, 1, float(t.x), float(t.y), float(t.z)};
+    RTCGeometry inst = rtcGetGeometry(scene, unsigned(k));
+    rtcSetGeometryTransform(inst, 0, RTC_FORMAT_FLOAT3X4_COLUMN_MAJOR, xfm);
+    rtcCommitGeometry(inst);
+  }
+  rtcCommitScene(scene);
+  checkDevice(device, "placing the instances");
+  origin = o;
 }
 
 void Scene::commit(BuildQuality quality, Stats* stats) {
   Impl& s = *impl_;
   if (s.committed) throwInternal("render::Scene committed twice");
   StageTimer timer(stats, "bvh");
-  s.centre = s.bounds.empty ? dvec3(0.0) : 0.5 * (s.bounds.lo + s.bounds.hi);
-  s.scene = rtcNewScene(s.device);
-  rtcSetSceneFlags(s.scene, RTC_SCENE_FLAG_ROBUST);
-  rtcSetSceneBuildQuality(s.scene, toEmbree(quality));
+  s.assignFrames();
+  for (detail::CoordFrame& f : s.frames) {
+    f.scene = rtcNewScene(s.device);
+    rtcSetSceneFlags(f.scene, RTC_SCENE_FLAG_ROBUST);
+    rtcSetSceneBuildQuality(f.scene, toEmbree(quality));
+  }
   std::int64_t counts[4] = {0, 0, 0, 0};
   for (Geom& g : s.geoms) {
     s.build(g, quality);
     counts[int(g.kind)] += g.primitives;
   }
-  rtcCommitScene(s.scene);
+  s.scene = rtcNewScene(s.device);
+  rtcSetSceneFlags(s.scene, RTC_SCENE_FLAG_ROBUST | RTC_SCENE_FLAG_DYNAMIC);
+  for (std::size_t k = 0; k < s.frames.size(); ++k) {
+    rtcCommitScene(s.frames[k].scene);
+    RTCGeometry inst = rtcNewGeometry(s.device, RTC_GEOMETRY_TYPE_INSTANCE);
+    rtcSetGeometryInstancedScene(inst, s.frames[k].scene);
+    rtcAttachGeometryByID(s.scene, inst, unsigned(k));
+    rtcReleaseGeometry(inst);
+  }
   checkDevice(s.device, "BVH build");
+  s.rebase(s.bounds.empty ? dvec3(0.0) : 0.5 * (s.bounds.lo + s.bounds.hi));
   s.committed = true;
   if (stats) {
     stats->setCount("triangles", counts[0]);
@@ -383,6 +486,7 @@ void Scene::commit(BuildQuality quality, Stats* stats) {
     stats->setCount("curve_segments", counts[2]);
     stats->setCount("spheres", counts[3]);
     stats->setCount("invalid_normals", s.invalidNormals);
+    stats->setCount("frames", std::int64_t(s.frames.size()));
   }
 }
 

@@ -1,8 +1,20 @@
 // The Embree side of render::Scene (internal to the render module): the
-// geometry each add*() keeps until commit(), the re-centred float copies
-// handed to Embree as shared buffers, and the device and scene handles.
+// geometry each add*() keeps until commit(), the float copies handed to
+// Embree as shared buffers, each in its frame's own coordinates, and the
+// device and scene handles.
+//
+// Frames: objects are grouped into frames, each with its own centre, so that
+// float coordinates around that centre resolve every object in it to 2^-13 of
+// its size; each frame is an Embree scene, instanced (by a translation) in the
+// top-level scene. render() places the instances relative to its camera,
+// computed in double, so rays start at the origin and an object 1e8 away
+// does not cost a small one near the camera its precision (one frame for the
+// whole scene, re-centred on its middle, made a 10-unit plane vanish beside a
+// sphere 1e8 away).
 #pragma once
 #include <cstdint>
+#include <mutex>
+#include <string>
 #include <vector>
 
 #include <embree3/rtcore.h>
@@ -29,12 +41,14 @@ struct Geom {
   mesh::CurveSet curves;
   std::vector<glm::dvec4> spheres;
   std::vector<Material> materials;
-  // Built, re-centred float data.
+  std::string name;  // for warnings; empty: "object N"
+  int frame = 0;     // index into Scene::Impl::frames
+  // Built float data, relative to the frame's centre.
   std::vector<vec3> pos;           // mesh and grid vertices (+ padding)
   std::vector<vec3> nrm;           // vertex normals; (0,0,0) = invalid
   std::vector<vec3> col;           // linear vertex colours (mesh), empty if none
   std::vector<vec2> uv;            // mesh UVs, empty if none
-  dmat4 toObject{1.0};             // re-centred world → object space
+  dmat4 toObject{1.0};             // frame coordinates → object space
   std::vector<std::uint32_t> idx;  // mesh indices (+ padding)
   std::vector<std::uint32_t> mat;  // per primitive material, empty: 0
   std::vector<vec4> pts;           // curve points / sphere centres with radius (+ padding)
@@ -44,21 +58,40 @@ struct Geom {
   std::int64_t primitives = 0;
 };
 
+// A group of objects sharing float coordinates around `centre`.
+struct CoordFrame {
+  dvec3 centre{0.0};
+  double size = 0;                   // the smallest object's half-extent in it
+  RTCScene scene = nullptr;          // the frame's objects, Embree IDs 0, 1, …
+  std::vector<std::uint32_t> geoms;  // Embree ID in this frame → index into geoms
+};
+
 }  // namespace detail
 
 struct Scene::Impl {
   RTCDevice device = nullptr;
-  RTCScene scene = nullptr;
+  RTCScene scene = nullptr;  // top level: one instance per frame
   std::vector<detail::Geom> geoms;
+  std::vector<detail::CoordFrame> frames;
   Bounds bounds;
-  dvec3 centre{0.0};
   bool committed = false;
   std::int64_t invalidNormals = 0;
+  std::vector<std::string> warnings;
+  // Where the instances are placed: rays are traced relative to this point.
+  // render() and followPath() move it to their own origin under the lock.
+  dvec3 origin{0.0};
+  std::mutex originLock;
 
   Impl();
   ~Impl();
   int add(detail::Geom&& g);
   void build(detail::Geom& g, BuildQuality quality);
+  void assignFrames();
+  /// Places the instances relative to `o` (in double) and commits the top
+  /// level; the caller holds originLock.
+  void rebase(const dvec3& o);
+  /// The index into geoms of an Embree hit (instance ID, geometry ID).
+  std::uint32_t geomOf(unsigned instID, unsigned geomID) const { return frames[instID].geoms[geomID]; }
 };
 
 }  // namespace proc::render

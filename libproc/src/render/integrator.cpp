@@ -121,22 +121,24 @@ vec3 shade(const Ctx& ctx, Surface& s, const vec3& dir, const vec3& v, int depth
   return result;
 }
 
-Sample shadeHit(const Ctx& ctx, unsigned geomID, unsigned primID, float u, float v, const vec3& Ng,
-                const vec3& org, const vec3& dir, float t, int depth, float weight, const Differential* diff,
-                Counters& k) {
+// instID, geomID: Embree's hit (the frame's instance, the object in it).
+Sample shadeHit(const Ctx& ctx, unsigned instID, unsigned geomID, unsigned primID, float u, float v,
+                const vec3& Ng, const vec3& org, const vec3& dir, float t, int depth, float weight,
+                const Differential* diff, Counters& k) {
   if (geomID == RTC_INVALID_GEOMETRY_ID) {
     const vec3 env = (depth == 0 && ctx.settings->environment.type == Environment::Type::kBackground)
                          ? ctx.settings->background
                          : environment(ctx, dir);
     return {env, std::numeric_limits<float>::infinity(), vec3(0.0f), -1.0f};
   }
-  Surface s = surfaceAt(ctx, geomID, primID, u, v, Ng, org, dir, t);
+  const std::uint32_t object = ctx.s->geomOf(instID, geomID);
+  Surface s = surfaceAt(ctx, object, primID, u, v, Ng, org, dir, t);
   vec3 c = shade(ctx, s, dir, ctx.ortho && depth == 0 ? -dir : viewDir(ctx, s.p), depth, weight, diff, k);
   if (!finite3(c)) {
     ++k.nan;
     c = vec3(0.0f);
   }
-  return {c, t, s.ns, float(geomID)};
+  return {c, t, s.ns, float(object)};
 }
 
 vec3 traceRay(const Ctx& ctx, const vec3& org, const vec3& dir, int depth, float weight, Counters& k) {
@@ -144,23 +146,28 @@ vec3 traceRay(const Ctx& ctx, const vec3& org, const vec3& dir, int depth, float
   rtcInitIntersectContext(&ic);
   RTCRayHit rh = rayHit(org, dir);
   rtcIntersect1(ctx.s->scene, &ic, &rh);
-  return shadeHit(ctx, rh.hit.geomID, rh.hit.primID, rh.hit.u, rh.hit.v,
+  return shadeHit(ctx, rh.hit.instID[0], rh.hit.geomID, rh.hit.primID, rh.hit.u, rh.hit.v,
                   vec3(rh.hit.Ng_x, rh.hit.Ng_y, rh.hit.Ng_z), org, dir, rh.ray.tfar, depth, weight, nullptr,
                   k)
       .color;
 }
 
+// origin: where s's instances are placed (Scene::Impl::rebase).
 Ctx makeContext(const Scene::Impl& s, const Camera& camera, const std::vector<Light>& lights,
                 const Settings& st) {
   Ctx ctx{};
   ctx.s = &s;
   ctx.settings = &st;
-  ctx.lights = lightsRT(lights, st, s.centre);
+  ctx.lights = lightsRT(lights, st, s.origin);
+  for (const CoordFrame& fr : s.frames) {
+    ctx.frameOffsetD.push_back(fr.centre - s.origin);
+    ctx.frameOffset.push_back(vec3(fr.centre - s.origin));
+  }
   const dvec3 w = glm::normalize(camera.position - camera.lookAt);
   const dvec3 u = glm::normalize(glm::cross(camera.up, w));
   const dvec3 v = glm::cross(w, u);
   CameraRT& cam = ctx.cam;
-  cam.origin = vec3(camera.position - s.centre);
+  cam.origin = vec3(camera.position - s.origin);
   cam.u = vec3(u), cam.v = vec3(v), cam.w = vec3(w);
   cam.ortho = camera.orthographic;
   const double aspect = double(st.width) / double(st.height);
@@ -181,26 +188,28 @@ Ctx makeContext(const Scene::Impl& s, const Camera& camera, const std::vector<Li
 }  // namespace
 
 std::vector<Scene::PathVertex> Scene::followPath(const dvec3& org, const dvec3& dir, int maxDepth) const {
-  const Impl& s = *impl_;
+  Impl& s = *impl_;
   if (!s.committed) throwInternal("render::Scene::followPath before commit");
   static const Settings st;
+  std::lock_guard<std::mutex> lock(s.originLock);
+  if (s.origin != org) s.rebase(org);
   Camera camera;
   const Ctx ctx = makeContext(s, camera, {}, st);
   std::vector<PathVertex> path;
-  vec3 o = vec3(org - s.centre), d = vec3(glm::normalize(dir));
+  vec3 o(0.0f), d = vec3(glm::normalize(dir));
   RTCIntersectContext ic;
   rtcInitIntersectContext(&ic);
   for (int depth = 0; depth < maxDepth; ++depth) {
     RTCRayHit rh = rayHit(o, d);
     rtcIntersect1(s.scene, &ic, &rh);
     if (rh.hit.geomID == RTC_INVALID_GEOMETRY_ID) break;
-    const Surface surf = surfaceAt(ctx, rh.hit.geomID, rh.hit.primID, rh.hit.u, rh.hit.v,
-                                   vec3(rh.hit.Ng_x, rh.hit.Ng_y, rh.hit.Ng_z), o, d, rh.ray.tfar);
+    const Surface surf = surfaceAt(ctx, s.geomOf(rh.hit.instID[0], rh.hit.geomID), rh.hit.primID, rh.hit.u,
+                                   rh.hit.v, vec3(rh.hit.Ng_x, rh.hit.Ng_y, rh.hit.Ng_z), o, d, rh.ray.tfar);
     const Material& m = *surf.mat;
     const vec3 n = glm::dot(d, surf.ns) < 0 ? surf.ns : -surf.ns;
     const vec3 ngFacing = glm::dot(d, surf.ng) < 0 ? surf.ng : -surf.ng;
     PathVertex pv;
-    pv.point = dvec3(surf.p) + s.centre;
+    pv.point = dvec3(surf.p) + s.origin;
     vec3 next;
     if (m.transmissive != vec3(0.0f)) {
       if (!refract(d, n, surf.front ? 1.0f / m.ior : m.ior, next)) {
@@ -224,7 +233,7 @@ std::vector<Scene::PathVertex> Scene::followPath(const dvec3& org, const dvec3& 
 
 Frame Scene::render(const Camera& camera, const std::vector<Light>& lights, const Settings& st, Stats* stats,
                     ProgressSink* progress) const {
-  const Impl& s = *impl_;
+  Impl& s = *impl_;
   if (!s.committed) throwInternal("render::Scene::render before commit");
   validate(st);
   // Checked here, not in validate(): a scene's settings are validated when
@@ -240,6 +249,9 @@ Frame Scene::render(const Camera& camera, const std::vector<Light>& lights, cons
               "the rendered image");
 
   const int n = static_cast<int>(std::lround(std::sqrt(double(st.spp))));
+  // Rays are traced relative to the camera: the instances are placed there.
+  std::lock_guard<std::mutex> lock(s.originLock);
+  if (s.origin != camera.position) s.rebase(camera.position);
   Ctx ctx = makeContext(s, camera, lights, st);
   const CameraRT& cam = ctx.cam;
 
@@ -330,9 +342,10 @@ Frame Scene::render(const Camera& camera, const std::vector<Light>& lights, cons
             for (int i = 0; i < 16; ++i) {
               if (!valid[i]) continue;
               const Differential diff{sxs[i], sys[i]};
-              const Sample r = shadeHit(ctx, rh.hit.geomID[i], rh.hit.primID[i], rh.hit.u[i], rh.hit.v[i],
-                                        vec3(rh.hit.Ng_x[i], rh.hit.Ng_y[i], rh.hit.Ng_z[i]), orgs[i],
-                                        dirs[i], rh.ray.tfar[i], 0, 1.0f, &diff, k);
+              const Sample r =
+                  shadeHit(ctx, rh.hit.instID[0][i], rh.hit.geomID[i], rh.hit.primID[i], rh.hit.u[i],
+                           rh.hit.v[i], vec3(rh.hit.Ng_x[i], rh.hit.Ng_y[i], rh.hit.Ng_z[i]), orgs[i],
+                           dirs[i], rh.ray.tfar[i], 0, 1.0f, &diff, k);
               record(bx + (i & 3), by + (i >> 2), sample, r);
             }
           } else {
@@ -347,9 +360,9 @@ Frame Scene::render(const Camera& camera, const std::vector<Light>& lights, cons
               ++k.primary;
               rtcIntersect1(s.scene, &ic, &rh);
               const Differential diff{sx, sy};
-              const Sample r = shadeHit(ctx, rh.hit.geomID, rh.hit.primID, rh.hit.u, rh.hit.v,
-                                        vec3(rh.hit.Ng_x, rh.hit.Ng_y, rh.hit.Ng_z), org, dir, rh.ray.tfar, 0,
-                                        1.0f, &diff, k);
+              const Sample r = shadeHit(ctx, rh.hit.instID[0], rh.hit.geomID, rh.hit.primID, rh.hit.u,
+                                        rh.hit.v, vec3(rh.hit.Ng_x, rh.hit.Ng_y, rh.hit.Ng_z), org, dir,
+                                        rh.ray.tfar, 0, 1.0f, &diff, k);
               record(px, py, sample, r);
             }
           }

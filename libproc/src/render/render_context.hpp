@@ -92,8 +92,9 @@ struct Surface {
   bool hasTri = false;
   bool front = true;  // the ray arrived on the side the geometric normal points to
   Tri tri;
-  vec4 sphere{0.0f};  // spheres: centre, radius
-  vec3 errMag{0.0f};  // per axis, the magnitudes p was computed from (see offsetRay)
+  vec4 sphere{0.0f};       // spheres: centre, radius
+  vec3 errMag{0.0f};       // per axis, the magnitudes p was computed from (see offsetRay)
+  dvec3 frameOffset{0.0};  // the geometry's frame relative to the rays' origin (frame = ray − this)
 };
 
 struct CameraRT {
@@ -125,6 +126,10 @@ struct Ctx {
   int W = 1, H = 1;
   float footprint = 1.0f;  // pixel fraction a sample covers (1/n)
   glm::dmat3 envRotate{1.0};
+  // Per coordinate frame: its centre relative to the ray origin (float for
+  // positions, double for texture coordinates).
+  std::vector<vec3> frameOffset;
+  std::vector<dvec3> frameOffsetD;
   vec3 sunDir{0.0f};
   float cosSun = 1.0f;
 };

@@ -38,7 +38,7 @@ dvec2 vertexUv(const Geom& g, std::uint32_t id) {
   return g.kind == Kind::kGrid ? gridUv(g, id) : dvec2(g.uv[id]);
 }
 
-// The material's coordinates at point q (re-centred world) of surface s.
+// The material's coordinates at point q (relative to the rays' origin) of surface s.
 dvec2 mapUv(const Surface& s, const vec3& q) {
   const Material& m = *s.mat;
   const Geom& g = *s.geom;
@@ -57,9 +57,10 @@ dvec2 mapUv(const Surface& s, const vec3& q) {
     uv = (1 - b1 - b2) * vertexUv(g, s.tri.id[0]) + b1 * vertexUv(g, s.tri.id[1]) +
          b2 * vertexUv(g, s.tri.id[2]);
   } else {
-    const dvec3 o = dvec3(g.toObject * glm::dvec4(dvec3(q), 1.0));
-    const dvec3 c =
-        g.kind == Kind::kSpheres ? dvec3(g.toObject * glm::dvec4(dvec3(vec3(s.sphere)), 1.0)) : dvec3(0.0);
+    const dvec3 o = dvec3(g.toObject * glm::dvec4(dvec3(q) - s.frameOffset, 1.0));
+    const dvec3 c = g.kind == Kind::kSpheres
+                        ? dvec3(g.toObject * glm::dvec4(dvec3(vec3(s.sphere)) - s.frameOffset, 1.0))
+                        : dvec3(0.0);
     const dvec3 r = o - c;
     switch (mapping) {
       case Mapping::kPlanar: uv = {o.x, -o.z}; break;
@@ -123,7 +124,7 @@ void applyTextures(const Ctx& ctx, Surface& s, const Differential* diff) {
   if (!ctx.settings->textures || (!m.texture && !m.bump)) return;
   TexCoord tc;
   tc.uv = mapUv(s, s.p);
-  tc.p = dvec3(s.geom->toObject * glm::dvec4(dvec3(s.p), 1.0));
+  tc.p = dvec3(s.geom->toObject * glm::dvec4(dvec3(s.p) - s.frameOffset, 1.0));
   const bool periodic = m.mapping == Mapping::kSpherical || m.mapping == Mapping::kCylindrical ||
                         (m.mapping == Mapping::kUv && s.geom->kind == Kind::kSpheres);
   if (diff) {
@@ -182,6 +183,8 @@ Surface surfaceAt(const Ctx& ctx, unsigned geomID, unsigned primID, float u, flo
   const Geom& g = ctx.s->geoms[geomID];
   Surface s;
   s.geom = &g;
+  s.frameOffset = ctx.frameOffsetD[std::size_t(g.frame)];
+  const vec3 offset = ctx.frameOffset[std::size_t(g.frame)];
   s.mat = &materialOf(g, primID);
   s.mode =
       ctx.settings->forceShading ? ctx.settings->shading : s.mat->shading.value_or(ctx.settings->shading);
@@ -214,7 +217,7 @@ Surface surfaceAt(const Ctx& ctx, unsigned geomID, unsigned primID, float u, flo
     vec3 nsum(0.0f);
     bool allValid = true;
     for (int i = 0; i < 3; ++i) {
-      s.tri.v[i] = g.pos[vi[i]];
+      s.tri.v[i] = g.pos[vi[i]] + offset;
       s.tri.n[i] = g.nrm[vi[i]];
       if (s.tri.n[i] == vec3(0.0f)) allValid = false;
       s.tri.c[i] = (g.col.empty() || !s.mat->vertexColors) ? vec3(1.0f) : g.col[vi[i]];
@@ -241,7 +244,7 @@ Surface surfaceAt(const Ctx& ctx, unsigned geomID, unsigned primID, float u, flo
     }
     s.tint = s.tri.b[0] * s.tri.c[0] + s.tri.b[1] * s.tri.c[1] + s.tri.b[2] * s.tri.c[2];
   } else if (g.kind == Kind::kSpheres) {
-    const vec4 c = g.pts[primID];
+    const vec4 c = g.pts[primID] + vec4(offset, 0.0f);
     s.sphere = c;
     const vec3 q = org + t * dir - vec3(c);
     const float ql = glm::length(q);

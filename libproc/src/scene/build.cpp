@@ -103,6 +103,7 @@ void buildScene(const SceneDesc& s, render::Scene& out, Stats* stats, ProgressSi
   };
   for (const std::string& name : s.rendered) {
     const ObjectDesc& o = *objects.at(name);
+    const int firstId = out.objectCount();
     const render::dmat4 T = render::makeTransform(o.translate, o.rotate, o.scale);
     const std::optional<render::Material> mat = materialOf(o);
     auto addMesh = [&](mesh::TriMesh m) {
@@ -189,6 +190,7 @@ void buildScene(const SceneDesc& s, render::Scene& out, Stats* stats, ProgressSi
     } catch (const Error& e) {
       throw Error(e.kind(), cat(o.where, ": object '", o.name, "': ", e.what()));
     }
+    for (int id = firstId; id < out.objectCount(); ++id) out.setObjectName(id, cat("'", o.name, "'"));
     if (stats) stats->addCount(cat("objects.", objectTypeName(o.type)), 1);
   }
 }

@@ -202,10 +202,18 @@ class Scene {
   int addSpheres(std::vector<glm::dvec4> spheres, const dmat4& transform, Material material);
 
   int objectCount() const;
+  /// A name for object `id` in warnings (default "object ID").
+  void setObjectName(int id, std::string name);
+  /// What commit() found it could not represent exactly (objects too many
+  /// and too scattered for single-precision frames), one line each.
+  const std::vector<std::string>& warnings() const;
+  /// How many coordinate frames commit() made (objects far apart relative to
+  /// their size get their own; see embree_scene.hpp).
+  int frameCount() const;
   /// World bounds of everything added.
   Bounds bounds() const;
   /// Builds the BVH. Stats: time "bvh", counts "triangles", "grid_quads",
-  /// "curve_segments", "spheres", "invalid_normals".
+  /// "curve_segments", "spheres", "invalid_normals", "frames".
   void commit(BuildQuality quality = BuildQuality::kMedium, Stats* stats = nullptr);
 
   /// One specular path for tests: from org along dir, refracting through

@@ -27,5 +27,6 @@ target_compile_definitions(bench_turtle PRIVATE PROC_GRAMMARS_DIR="${PROJECT_SOU
 proc_bench(bench_render render_bench.cpp)
 target_link_libraries(bench_render PRIVATE embree)
 proc_bench(realism_study realism_study.cpp)
+proc_bench(stderr_study stderr_study.cpp)
 proc_bench(bench_fractal fractal_bench.cpp)
 proc_bench(mandelbrot_study mandelbrot_study.cpp)

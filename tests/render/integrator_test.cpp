@@ -3,6 +3,7 @@
 // internal reflection, the depth limit, over), the environment for misses.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 
 #include <glm/geometric.hpp>
@@ -103,6 +104,54 @@ TEST(Render, StandardErrorFallsWithSamples) {
     EXPECT_GT(e, 0);
     EXPECT_LT(e, previous);
     previous = e;
+  }
+}
+
+// The reported standard error is calibrated: within ±30% of the luminance
+// RMSE the render actually has against a 256-spp render (independent
+// samples: each spp has its own strata; the reference's own error, small,
+// taken out in quadrature). The scene has what anti-aliasing
+// and sampling meet in practice: silhouettes, a shadow edge, a soft shadow
+// from an area light, highlights.
+TEST(Render, StandardErrorIsWithin30PercentOfTheMeasuredError) {
+  Scene scene;
+  Material shiny;
+  shiny.specular = vec3(0.6f);
+  shiny.shininess = 40;
+  scene.addMesh(uvSphere(24, 16, 1.0), dmat4(1.0), {shiny});
+  scene.addSpheres({glm::dvec4(1.6, -0.4, 0.8, 0.5)}, dmat4(1.0), Material{});
+  scene.addMesh(quad(6, {0, -1, 0}), dmat4(1.0));
+  scene.commit();
+  Camera cam;
+  cam.position = {2.5, 2, 5};
+  cam.lookAt = {0, -0.3, 0};
+  Light area;
+  area.type = LightType::kSphere;
+  area.position = {-3, 5, 3};
+  area.radius = 0.8;
+  area.samples = 4;
+  Settings st = settings(96, 64);
+  st.globalAmbient = vec3(0.1f);
+  auto lum = [](const Frame& f, std::size_t i) {
+    return 0.2126 * f.color[3 * i] + 0.7152 * f.color[3 * i + 1] + 0.0722 * f.color[3 * i + 2];
+  };
+  st.spp = 256;
+  Stats refStats;
+  const Frame ref = scene.render(cam, {area, defaultSun()}, st, &refStats);
+  // The reference's own error adds in quadrature (independent samples).
+  const double refError = refStats.metric("aa_standard_error");
+  for (int spp : {4, 16, 64}) {
+    st.spp = spp;
+    Stats stats;
+    const Frame f = scene.render(cam, {area, defaultSun()}, st, &stats);
+    double acc = 0;
+    const std::size_t n = f.color.size() / 3;
+    for (std::size_t i = 0; i < n; ++i) acc += (lum(f, i) - lum(ref, i)) * (lum(f, i) - lum(ref, i));
+    const double measured = std::sqrt(std::max(acc / double(n) - refError * refError, 0.0));
+    const double reported = stats.metric("aa_standard_error");
+    EXPECT_GT(measured, 0) << spp;
+    EXPECT_NEAR(reported / measured, 1.0, 0.3)
+        << spp << " spp: reported " << reported << ", measured " << measured;
   }
 }
 

@@ -269,6 +269,19 @@ Frame Scene::render(const Camera& camera, const std::vector<Light>& lights, cons
   Progress prog(progress, "render", std::int64_t(tilesX) * tilesY);
   Timer timer;
   const float inv = 1.0f / float(st.spp);
+  // The standard error of a pixel's mean from its stratified samples. The
+  // usual variance of the samples over-reads it (1.3–3× the measured error):
+  // stratification removes most of it. Instead the strata are split into two
+  // checkerboard halves A and B, each itself a stratified estimate; with
+  // V(m) = K·N^-1.5 (the stratified rate for an edge through the pixel, what
+  // anti-aliasing is for), E[(mA − mB)²] = K·(nA^-1.5 + nB^-1.5), so
+  // V(m) ≈ (mA − mB)² · N^-1.5 / (nA^-1.5 + nB^-1.5). For noise that does not
+  // stratify (area-light sampling, rate N^-1) this reads 0.84× the error, for
+  // smooth shading (rate N^-2) 1.19×.
+  const int halfB = (n * n) / 2, halfA = n * n - halfB;
+  const float halfScale =
+      halfB > 0 ? float(std::pow(double(st.spp), -1.5) / (std::pow(halfA, -1.5) + std::pow(halfB, -1.5)))
+                : 0.0f;
 
   auto renderTile = [&](int tile) {
 #ifdef PROC_HAVE_MXCSR
@@ -279,16 +292,17 @@ Frame Scene::render(const Camera& camera, const std::vector<Light>& lights, cons
     Counters k;
     const int tx0 = (tile % tilesX) * kTile, ty0 = (tile / tilesX) * kTile;
     const int tx1 = std::min(tx0 + kTile, W), ty1 = std::min(ty0 + kTile, H);
-    // Per pixel of the tile: running sums for the mean and its variance.
+    // Per pixel of the tile: running sums for the mean, and the luminance of
+    // each half of the strata (a checkerboard) for its standard error.
     vec3 sum[kTile * kTile];
-    float sumY[kTile * kTile], sumY2[kTile * kTile];
-    for (int i = 0; i < kTile * kTile; ++i) sum[i] = vec3(0.0f), sumY[i] = 0, sumY2[i] = 0;
+    float sumY[kTile * kTile], sumYB[kTile * kTile];
+    for (int i = 0; i < kTile * kTile; ++i) sum[i] = vec3(0.0f), sumY[i] = 0, sumYB[i] = 0;
     auto record = [&](int px, int py, int sample, const Sample& r) {
       const int li = (py - ty0) * kTile + (px - tx0);
       sum[li] += r.color;
       const float Y = 0.2126f * r.color.x + 0.7152f * r.color.y + 0.0722f * r.color.z;
       sumY[li] += Y;
-      sumY2[li] += Y * Y;
+      if (((sample % n) + (sample / n)) & 1) sumYB[li] += Y;
       if (sample == 0) {
         const std::size_t pi = std::size_t(py) * std::size_t(W) + std::size_t(px);
         if (st.aovDepth) f.depth[pi] = r.depth;
@@ -374,9 +388,8 @@ Frame Scene::render(const Camera& camera, const std::vector<Light>& lights, cons
         const vec3 c = sum[li] * inv;
         f.color[3 * pi] = c.x, f.color[3 * pi + 1] = c.y, f.color[3 * pi + 2] = c.z;
         if (st.spp > 1) {
-          const float mean = sumY[li] * inv;
-          const float var = std::max(0.0f, sumY2[li] * inv - mean * mean) * float(st.spp) / float(st.spp - 1);
-          stderrs[pi] = var * inv;  // squared standard error of the mean
+          const float d = (sumY[li] - sumYB[li]) / halfA - sumYB[li] / halfB;
+          stderrs[pi] = d * d * halfScale;  // squared standard error of the mean
         }
       }
     primary += k.primary;
@@ -410,6 +423,23 @@ Frame Scene::render(const Camera& camera, const std::vector<Light>& lights, cons
       double acc = 0;
       for (float e : stderrs) acc += e;
       stats->setMetric("aa_standard_error", std::sqrt(acc / double(pixels)), "linear luminance");
+    } else if (W >= 3 && H >= 3) {
+      // One sample at each pixel's centre: its error is aliasing, estimated
+      // from the neighbours. An edge of contrast Δ through a pixel at a
+      // uniform offset costs it Δ²/12 on average, and gives the two pixels
+      // beside it a central difference of Δ each: error² ≈ (dx² + dy²)/24.
+      auto lum = [&](int x, int y) {
+        const float* c = f.color.data() + 3 * (std::size_t(y) * std::size_t(W) + std::size_t(x));
+        return 0.2126 * c[0] + 0.7152 * c[1] + 0.0722 * c[2];
+      };
+      double acc = 0;
+      for (int y = 1; y + 1 < H; ++y)
+        for (int x = 1; x + 1 < W; ++x) {
+          const double dx = lum(x + 1, y) - lum(x - 1, y), dy = lum(x, y + 1) - lum(x, y - 1);
+          acc += (dx * dx + dy * dy) / 24.0;
+        }
+      stats->setMetric("aa_error_estimate", std::sqrt(acc / double(W - 2) / double(H - 2)),
+                       "linear luminance, 1 spp: from neighbouring pixels");
     }
   }
   return f;

@@ -33,6 +33,7 @@ struct NoiseOptions {
   double heightScale = 0.05;
   int bits = 8;
   std::string range = "bound";
+  bool exactDeviation = false;
   CommonOptions common;
 };
 
@@ -41,6 +42,11 @@ lattice cells across it. --tileable makes it repeat exactly (values and gradient
 match across the seam): each octave's frequency is rounded to whole cells per tile.
 Value ranges are guaranteed bounds (see --json "bound"): perlin3 within +-1.05,
 fbm within +-1.05 * sum of gains^k; images map the bound to [0, 1].
+Plain values take the float SIMD path where the lattice coordinates are small
+enough for it to agree with the double path (amplitude-weighted |x * frequency|
+below 2^26 cells), the double path elsewhere (both, column ranges, in one image);
+--json gives simd_samples / double_samples and simd_max_deviation, a bound over
+every sample (or, with --exact-deviation, the measured maximum).
 
 Examples:
   proc noise --type fbm --octaves 8 --frequency 4 --size 2048 --seed 1 --tileable -o tex.png --normal n.png --height h.exr
@@ -175,7 +181,9 @@ int runNoise(NoiseOptions& o) {
       gradient = Grid<vec2>(width, height, step);
       noise::fillWithGradient(fractal, sampling, field.view(), gradient.view(), &stats, progress.get());
     } else {
-      noise::fill(fractal, sampling, field.view(), &stats, progress.get());
+      noise::FillOptions fillOptions;
+      fillOptions.exactDeviation = o.exactDeviation;
+      noise::fill(fractal, sampling, field.view(), &stats, progress.get(), fillOptions);
     }
     if (o.range == "observed") {
       const auto [mn, mx] = maps::heightRange(field);
@@ -289,6 +297,11 @@ Verb registerNoise(CLI::App& app) {
       ->capture_default_str()
       ->check(CLI::IsMember({8, 16}))
       ->group("Outputs");
+  cmd->add_flag("--exact-deviation", o.exactDeviation,
+                "Stats: also run the double path on every sample and report the measured maximum "
+                "deviation from it (simd_max_deviation) instead of the analytic bound; costs the double "
+                "path's time (values only: --normal and --preset already run the double path)")
+      ->group(g);
   addCommonOptions(*cmd, o.common);
   cmd->footer(kNoiseFooter);
 

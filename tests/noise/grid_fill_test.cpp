@@ -7,6 +7,7 @@
 
 #include "proc/core/parallel.hpp"
 #include "proc/core/simd.hpp"
+#include "proc/noise/perlin.hpp"
 
 namespace proc::noise {
 namespace {
@@ -52,7 +53,7 @@ TEST(GridFill, SimdWithinToleranceOfTheDoublePath) {
               worst = std::max(worst, std::fabs(double(simd(i, j)) - ref));
             }
           EXPECT_LT(worst, 2e-5) << int(t) << " dims " << dims << " step " << step << " tiled " << tiled;
-          EXPECT_LE(stats.metric("simd_max_deviation"), worst);  // it samples a subset
+          EXPECT_GE(stats.metric("simd_max_deviation"), worst);  // a bound over every sample
         }
 }
 
@@ -115,6 +116,134 @@ TEST(GridFillExtremes, HugeOriginsStayContinuous) {
         }
     }
   setSimdMode(SimdMode::kAuto);
+}
+
+// The largest |output − reference| over a grid, the reference computed here
+// from the point functions (not the grid path).
+template <class Ref>
+double worstDeviation(const Grid<float>& g, const Sampling& s, Ref&& ref) {
+  double worst = 0;
+  for (std::int64_t j = 0; j < g.height(); ++j)
+    for (std::int64_t i = 0; i < g.width(); ++i)
+      worst =
+          std::max(worst, std::fabs(double(g(i, j)) - ref(s.x0 + double(i) * s.dx, s.y0 + double(j) * s.dy)));
+  return worst;
+}
+
+// Origins 1e6 … 1e15 (a step that is not a power of two, so the double
+// path's coordinates round): every pixel equals the double-precision
+// reference within the reported bound, and that bound stays within the
+// stated tolerance 2e-5 — before the path choice, the SIMD path was 0.12
+// (1e14) and 0.88 (1e15) away from it.
+TEST(GridFillExtremes, HugeOriginsEqualTheDoublePathWithinTheReportedBound) {
+  for (const double origin : {1e6, 1e8, 1e10, 1e12, 1e14, 1e15})
+    for (const bool single : {true, false}) {
+      FractalParams p = fbm(single ? 1 : 8);
+      p.type = single ? FractalType::kPerlin : FractalType::kFbm;
+      p.frequency = 4;
+      const Fractal f(p);
+      const Sampling s{origin + 0.37e-3, origin / 3, 1e-3, 1e-3, 0.5, 0};
+      Stats stats;
+      const Grid<float> g = run(f, s, 256, 6, &stats);
+      const double bound = stats.metric("simd_max_deviation");
+      EXPECT_EQ(stats.count("simd_deviation_measured"), 0);
+      EXPECT_EQ(stats.count("simd_samples") + stats.count("double_samples"), 256 * 6);
+      const double worst =
+          single
+              ? worstDeviation(
+                    g, s, [&](double x, double y) { return perlin3(f.permutation(), x * 4, y * 4, 0.5 * 4); })
+              : worstDeviation(g, s, [&](double x, double y) { return f.value(x, y, 0.5); });
+      EXPECT_LE(worst, bound) << origin << " single " << single;
+      EXPECT_LT(bound, 2e-5) << origin << " single " << single;
+    }
+}
+
+// The SIMD path serves a column when every octave's amplitude-weighted
+// lattice magnitude a_k·(f_k·(|x0| + |x|) + |offset_k|) is within 2^26
+// cells. An overview of 0 … 1.2e8 at frequency 1 (one octave, no offset)
+// straddles that: the left columns take the SIMD path, the right ones the
+// double path, and the split is where the rule puts it.
+TEST(GridFillExtremes, ATextureStraddlingTheLimitUsesBothPaths) {
+  FractalParams p = fbm(1, 2);
+  p.type = FractalType::kPerlin;
+  const Fractal f(p);
+  const std::int64_t width = 2048, height = 3;
+  const double dx = 1.2e8 / double(width);
+  const Sampling s{0.5 * dx, 0.5 * dx, dx, dx, 0, 0};
+  Stats stats;
+  const Grid<float> g = run(f, s, width, height, &stats);
+  std::int64_t expected = 0;
+  for (std::int64_t i = 0; i < width; ++i)
+    if (std::fabs(s.x0) + std::fabs(s.x0 + double(i) * dx) <= 0x1p26) ++expected;
+  ASSERT_GT(expected, 0);
+  ASSERT_LT(expected, width);
+  EXPECT_EQ(stats.count("simd"), 1);
+  EXPECT_EQ(stats.count("simd_samples"), expected * height);
+  EXPECT_EQ(stats.count("double_samples"), (width - expected) * height);
+  EXPECT_EQ(stats.count("simd_segments"), height);
+  EXPECT_EQ(stats.count("double_segments"), height);
+  const FillPlan plan = planFill(f, s, width);
+  EXPECT_EQ(plan.simdBegin, 0);
+  EXPECT_EQ(plan.simdEnd, expected);
+  // The double columns are the point function exactly (rounded to float).
+  for (std::int64_t j = 0; j < height; ++j)
+    for (std::int64_t i = expected; i < width; ++i)
+      ASSERT_EQ(g(i, j), float(perlin2(f.permutation(), s.x0 + double(i) * dx, s.y0 + double(j) * dx)));
+  const double worst =
+      worstDeviation(g, s, [&](double x, double y) { return perlin2(f.permutation(), x, y); });
+  EXPECT_LE(worst, stats.metric("simd_max_deviation"));
+  // Centred on 0 and starting at |x0| = 5e7 (> 2^25), the SIMD columns are
+  // the middle ones (|x| ≤ 2^26 − 5e7): two double pieces per row.
+  const Sampling centred{-5e7, 0.5, 1e8 / double(width), dx, 0, 0};
+  Stats both;
+  run(f, centred, width, height, &both);
+  EXPECT_GT(both.count("simd_samples"), 0);
+  EXPECT_EQ(both.count("double_segments"), 2 * height);
+}
+
+// The reported deviation is a bound: at least the true maximum over every
+// sample (computed here from Fractal::value), on ordinary cases of every
+// Perlin-based type, 2D and 3D, plain and tiled, smooth to busy; and with
+// exactDeviation the stats carry that true maximum itself. Forcing the SIMD
+// path at origins past the limit checks the bound's magnitude term too.
+TEST(GridFill, ReportedBoundCoversTheTrueDeviation) {
+  for (FractalType t : {FractalType::kPerlin, FractalType::kFbm, FractalType::kTurbulence,
+                        FractalType::kBillow, FractalType::kRidged})
+    for (int dims : {2, 3})
+      for (double step : {0.003, 0.37, 4.1})
+        for (bool tiled : {false, true}) {
+          FractalParams p = fbm(t == FractalType::kPerlin ? 1 : 6, dims);
+          p.type = t;
+          if (tiled) p.tile[0] = p.tile[1] = step * 131;
+          const Fractal f(p);
+          const Sampling s{0.31 * step - 20, 0.5 * step, step, step, 0.37, 0};
+          Stats stats, measured;
+          const Grid<float> g = run(f, s, 131, 9, &stats);
+          FillOptions exact;
+          exact.exactDeviation = true;
+          Grid<float> h(131, 9);
+          withThreads(2, [&] { fill(f, s, h.view(), &measured, nullptr, exact); });
+          const double worst = worstDeviation(g, s, [&](double x, double y) { return f.value(x, y, 0.37); });
+          const auto what = ::testing::Message()
+                            << int(t) << " dims " << dims << " step " << step << " tiled " << tiled;
+          EXPECT_EQ(stats.count("simd_samples"), 131 * 9) << what;
+          EXPECT_GE(stats.metric("simd_max_deviation"), worst) << what;
+          EXPECT_EQ(measured.count("simd_deviation_measured"), 1);
+          EXPECT_EQ(measured.metric("simd_max_deviation"), worst) << what;
+          EXPECT_EQ(measured.metric("simd_deviation_bound"), stats.metric("simd_max_deviation"));
+        }
+  FillOptions forced;
+  forced.forceSimd = true;
+  for (const double origin : {1e7, 1e9, 1e11, 1e13, 1e14}) {
+    const Fractal f(fbm(4));
+    const Sampling s{origin + 0.37e-3, 2.5, 1e-3, 1e-3, 0.37, 0};
+    Stats stats;
+    Grid<float> g(200, 4);
+    withThreads(2, [&] { fill(f, s, g.view(), &stats, nullptr, forced); });
+    ASSERT_EQ(stats.count("simd_samples"), 800);
+    const double worst = worstDeviation(g, s, [&](double x, double y) { return f.value(x, y, 0.37); });
+    EXPECT_GE(stats.metric("simd_max_deviation"), worst) << origin;
+  }
 }
 
 TEST(GridFill, GradientsFillMatchesSample) {

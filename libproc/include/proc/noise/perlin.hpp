@@ -35,6 +35,15 @@ inline constexpr double kBound2 = 1.01;
 inline constexpr double kBound3 = 1.05;
 inline constexpr double kBound4 = 1.40;
 
+/// Analytic bound of |∂noise/∂x| (any one axis) of perlin2 and perlin3, per
+/// lattice unit. In a cell, n = Σ W_c · c_c with fade-product weights W_c
+/// (Σ W_c = 1) and corner terms c_c = g_c · (p − corner), |c_c| ≤ 2 (two
+/// unit components of g, each fraction within [−1, 1]); ∂n/∂x =
+/// fade′(fx) · Σ_yz ω_yz (c_1yz − c_0yz) + Σ W_c g_cx, so |∂n/∂x| ≤
+/// max fade′ · 4 + 1 = 1.875 · 4 + 1. (The measured maximum is far lower,
+/// bench/noise_bounds.cpp; this is the guaranteed one.)
+inline constexpr double kSlopeBound = 8.5;
+
 /// Integer period per axis for tileable noise; 0 = not periodic (period
 /// 256 of the permutation). Periods must be ≥ 1.
 struct Period {

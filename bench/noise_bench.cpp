@@ -5,9 +5,20 @@
 // path (noise::fill) — beside stb_perlin (Perlin 2002 in float) and
 // libnoise's Perlin module, in the same binary.
 //
+// BM_PathAtOrigin: the error-vs-time study of the path choice — `proc noise`'s
+// default fBm (8 octaves, frequency 4, 1024², extent 1, pixel centres) at
+// origins 0 … 1e15 on the SIMD path (forced, whatever the magnitude) and on
+// the double path, one thread; the counter max_deviation is the exact maximum
+// |value − double path| over every sample (FillOptions::exactDeviation),
+// bound the analytic bound the run reports.
+//
+//   build/release/bench/bench_noise --benchmark_filter=PathAtOrigin --benchmark_repetitions=7
+//     --benchmark_enable_random_interleaving=true --benchmark_report_aggregates_only=true  (one line)
+//
 //   build/release/bench/bench_noise --benchmark_repetitions=5 --benchmark_report_aggregates_only=true
 #include <benchmark/benchmark.h>
 
+#include <cmath>
 #include <vector>
 
 #include <libnoise/noise.h>
@@ -110,6 +121,41 @@ void BM_Libnoise(benchmark::State& state) {
   counters(state);
 }
 
+// range(0): origin exponent (−1 = origin 0); range(1): 0 SIMD path, 1 double path.
+void BM_PathAtOrigin(benchmark::State& state) {
+  constexpr std::int64_t kWidth = 1024;
+  const double origin = state.range(0) < 0 ? 0.0 : std::pow(10.0, double(state.range(0)));
+  const bool doublePath = state.range(1) == 1;
+  proc::noise::FractalParams p;
+  p.octaves = 8;
+  p.frequency = 4;
+  const proc::noise::Fractal fr(p);
+  const double step = 1.0 / double(kWidth);
+  const proc::noise::Sampling s{origin + 0.5 * step, origin + 0.5 * step, step, step, 0, 0};
+  proc::Grid<float> out(kWidth, kWidth, 0.0f, step);
+  proc::noise::FillOptions options;
+  options.forceSimd = !doublePath;
+  tbb::task_arena arena(1);
+  if (doublePath) proc::setSimdMode(proc::SimdMode::kScalar);
+  proc::Stats stats;
+  proc::noise::FillOptions measure = options;
+  measure.exactDeviation = true;
+  arena.execute([&] { proc::noise::fill(fr, s, out.view(), &stats, nullptr, measure); });
+  for (auto _ : state) {
+    arena.execute([&] { proc::noise::fill(fr, s, out.view(), nullptr, nullptr, options); });
+    benchmark::DoNotOptimize(out.data());
+  }
+  proc::setSimdMode(proc::SimdMode::kAuto);
+  state.counters["max_deviation"] = stats.metric("simd_max_deviation");
+  state.counters["bound"] = stats.metric("simd_deviation_bound");
+  state.counters["simd_samples"] = double(stats.count("simd_samples"));
+}
+void originCases(benchmark::internal::Benchmark* b) {
+  for (int e : {-1, 6, 8, 10, 12, 14, 15})
+    for (int path : {0, 1}) b->Args({e, path});
+  b->ArgNames({"origin_exp", "double"})->Unit(benchmark::kMillisecond)->UseRealTime();
+}
+
 void cases(benchmark::internal::Benchmark* b) {
   for (int freq : {0, 1})
     for (int octaves : {1, 8}) b->Args({freq, octaves});
@@ -126,6 +172,7 @@ BENCHMARK(BM_OursScalarDouble)->Apply(cases);
 BENCHMARK(BM_OursSimd)->Apply(simdCases);
 BENCHMARK(BM_StbPerlin)->Apply(cases);
 BENCHMARK(BM_Libnoise)->Apply(cases);
+BENCHMARK(BM_PathAtOrigin)->Apply(originCases);
 
 }  // namespace
 

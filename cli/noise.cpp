@@ -53,6 +53,7 @@ Examples:
   proc noise --preset marble -o marble.png
   proc noise --type cellular --cellular f2-f1 --frequency 16 -o cells.png
   proc noise --type ridged --hurst 0.9 --ramp terrain --size 1024 -o ridges.png
+  proc noise --origin 1e14,0 --height far.exr --exact-deviation --json
   echo "3.14 42 7" | proc noise sample)";
 
 io::PixelType pixelType(const std::string& path, int bits) {

@@ -8,6 +8,7 @@
 
 #include "../test_util.hpp"
 #include "proc/io/image.hpp"
+#include "proc/noise/fractal_sum.hpp"
 
 namespace proc::test {
 namespace {
@@ -136,6 +137,68 @@ TEST(NoiseCli, BadInputIsOneLineAndExitTwo) {
     EXPECT_LE(std::count(r.err.begin(), r.err.end(), '\n'), 2) << args << "\n" << r.err;
   }
   EXPECT_EQ(dir.listing(), "");
+}
+
+// Huge origins: the default fBm at 1e14 and 1e15 goes to the double path and
+// says so, and every pixel of the EXR equals Fractal::value (computed here,
+// at the pixel centres the help documents) within the reported bound; with
+// --exact-deviation the stats carry the measured maximum instead, below the
+// bound. (Before: the SIMD path ran there, 0.12 and 0.88 off, exit 0.)
+TEST(NoiseCli, HugeOriginsEqualTheDoublePathWithinTheReportedBound) {
+  TempDir dir;
+  noise::FractalParams p;  // the CLI's defaults: fbm, 8 octaves, frequency 4
+  p.octaves = 8;
+  p.frequency = 4;
+  const noise::Fractal f(p);
+  for (const char* origin : {"1e14", "1e15"}) {
+    const RunResult r = runProc(std::string("noise --size 96x4 --origin ") + origin + ",0 --height " +
+                                (dir / "h.exr") + " --json -q");
+    ASSERT_EQ(r.exitCode, 0) << r.err;
+    const auto j = nlohmann::json::parse(r.out);
+    const auto& counts = j["stats"]["counts"];
+    EXPECT_EQ(counts["simd_samples"], 0) << origin;
+    EXPECT_EQ(counts["double_samples"], 96 * 4) << origin;
+    EXPECT_EQ(counts["double_segments"], 4) << origin;
+    EXPECT_EQ(counts["simd_deviation_measured"], 0);
+    const auto& dev = j["stats"]["metrics"]["simd_max_deviation"];
+    EXPECT_NE(dev["unit"].get<std::string>().find("bound"), std::string::npos);
+    const double bound = dev["value"];
+    EXPECT_LT(bound, 1e-6);
+    const io::Image h = io::readImage(dir / "h.exr");
+    const double o = std::stod(origin), step = 1.0 / 96;
+    for (std::int64_t y = 0; y < 4; ++y)
+      for (std::int64_t x = 0; x < 96; ++x)
+        ASSERT_LE(std::fabs(double(h.pixels[std::size_t(y * 96 + x)]) -
+                            f.value(o + 0.5 * step + double(x) * step, 0.5 * step + double(y) * step, 0.0)),
+                  bound)
+            << origin << " " << x << "," << y;
+    const RunResult e =
+        runProc(std::string("noise --size 96x4 --origin ") + origin + ",0 --exact-deviation --json -q");
+    ASSERT_EQ(e.exitCode, 0) << e.err;
+    const auto m = nlohmann::json::parse(e.out)["stats"];
+    EXPECT_EQ(m["counts"]["simd_deviation_measured"], 1);
+    EXPECT_NE(m["metrics"]["simd_max_deviation"]["unit"].get<std::string>().find("measured"),
+              std::string::npos);
+    EXPECT_LE(m["metrics"]["simd_max_deviation"]["value"].get<double>(),
+              m["metrics"]["simd_deviation_bound"]["value"].get<double>());
+  }
+}
+
+// An overview from 0 to 1.2e8 lattice cells straddles the SIMD path's limit
+// (2^26 cells; 2048 columns keep the step below the kernel's 1e5 cells per
+// sample): one image, both paths, counted per row piece; the measured
+// maximum deviation stays below the reported bound.
+TEST(NoiseCli, AnOverviewStraddlingTheLimitUsesBothPaths) {
+  const RunResult r =
+      runProc("noise --type perlin --frequency 1 --extent 1.2e8 --size 2048x3 --exact-deviation --json -q");
+  ASSERT_EQ(r.exitCode, 0) << r.err;
+  const auto s = nlohmann::json::parse(r.out)["stats"];
+  EXPECT_GT(s["counts"]["simd_samples"].get<std::int64_t>(), 0);
+  EXPECT_GT(s["counts"]["double_samples"].get<std::int64_t>(), 0);
+  EXPECT_EQ(s["counts"]["simd_segments"], 3);
+  EXPECT_EQ(s["counts"]["double_segments"], 3);
+  EXPECT_LE(s["metrics"]["simd_max_deviation"]["value"].get<double>(),
+            s["metrics"]["simd_deviation_bound"]["value"].get<double>());
 }
 
 TEST(NoiseCli, MalformedSampleLinesNameTheLine) {

@@ -156,6 +156,28 @@ void originCases(benchmark::internal::Benchmark* b) {
   b->ArgNames({"origin_exp", "double"})->Unit(benchmark::kMillisecond)->UseRealTime();
 }
 
+// The limit's check: one octave of perlin3 at frequency 1, 512 × 64 samples
+// 1e-3 apart (not a power of two: the double path's coordinates round),
+// origin 2^e, on the forced SIMD path; max_deviation against the double path
+// over every sample. Below 2^26 cells it stays at the float floor; above,
+// it grows with the magnitude.
+void BM_SimdDeviationAtMagnitude(benchmark::State& state) {
+  proc::noise::FractalParams p;
+  p.type = proc::noise::FractalType::kPerlin;
+  p.octaves = 1;
+  const proc::noise::Fractal fr(p);
+  const double origin = std::ldexp(1.0, int(state.range(0))) / 2;  // |x0| + |x| ≈ 2^e
+  const proc::noise::Sampling s{origin + 0.37e-3, 0.25, 1e-3, 1e-3, 0.5, 0};
+  proc::Grid<float> out(512, 64, 0.0f, 1e-3);
+  proc::noise::FillOptions options;
+  options.forceSimd = true;
+  options.exactDeviation = true;
+  proc::Stats stats;
+  for (auto _ : state) proc::noise::fill(fr, s, out.view(), &stats, nullptr, options);
+  state.counters["max_deviation"] = stats.metric("simd_max_deviation");
+  state.counters["bound"] = stats.metric("simd_deviation_bound");
+}
+
 void cases(benchmark::internal::Benchmark* b) {
   for (int freq : {0, 1})
     for (int octaves : {1, 8}) b->Args({freq, octaves});
@@ -173,6 +195,7 @@ BENCHMARK(BM_OursSimd)->Apply(simdCases);
 BENCHMARK(BM_StbPerlin)->Apply(cases);
 BENCHMARK(BM_Libnoise)->Apply(cases);
 BENCHMARK(BM_PathAtOrigin)->Apply(originCases);
+BENCHMARK(BM_SimdDeviationAtMagnitude)->DenseRange(20, 40, 2)->Iterations(1);
 
 }  // namespace
 

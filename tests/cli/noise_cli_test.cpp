@@ -143,7 +143,7 @@ TEST(NoiseCli, BadInputIsOneLineAndExitTwo) {
 // says so, and every pixel of the EXR equals Fractal::value (computed here,
 // at the pixel centres the help documents) within the reported bound; with
 // --exact-deviation the stats carry the measured maximum instead, below the
-// bound. (Before: the SIMD path ran there, 0.12 and 0.88 off, exit 0.)
+// bound. (Before: the SIMD path ran there, 0.20 and 0.60 off, exit 0.)
 TEST(NoiseCli, HugeOriginsEqualTheDoublePathWithinTheReportedBound) {
   TempDir dir;
   noise::FractalParams p;  // the CLI's defaults: fbm, 8 octaves, frequency 4

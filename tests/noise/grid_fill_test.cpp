@@ -133,8 +133,8 @@ double worstDeviation(const Grid<float>& g, const Sampling& s, Ref&& ref) {
 // Origins 1e6 … 1e15 (a step that is not a power of two, so the double
 // path's coordinates round): every pixel equals the double-precision
 // reference within the reported bound, and that bound stays within the
-// stated tolerance 2e-5 — before the path choice, the SIMD path was 0.12
-// (1e14) and 0.88 (1e15) away from it.
+// stated tolerance 2e-5 — before the path choice, the SIMD path ran there,
+// 0.20 (1e14) and 0.60 (1e15) away from it for the default fBm.
 TEST(GridFillExtremes, HugeOriginsEqualTheDoublePathWithinTheReportedBound) {
   for (const double origin : {1e6, 1e8, 1e10, 1e12, 1e14, 1e15})
     for (const bool single : {true, false}) {

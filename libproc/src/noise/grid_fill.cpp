@@ -387,8 +387,11 @@ void simdRow(const Fractal& f, const Sampling& s, int64_t j, int64_t c0, int64_t
 // in a typical rounding count) is below what the float path resolves anyway,
 // and the value error it adds, ≤ kSlopeBound × that, is of the order of the
 // kernel's own float arithmetic (a few 2^-24). Above it the disagreement
-// grows as M·2^-53: 0.05 cells at M = 4e14 (origin 1e14, frequency 4) — a
-// value error of 0.1, as measured. So a column takes the SIMD path when every
+// grows as M·2^-53: 0.04 cells at M = 4e14 (origin 1e14, frequency 4), and
+// the default fBm there was 0.20 off (docs/PERFORMANCE.md). Checked by
+// bench_noise's BM_SimdDeviationAtMagnitude: the measured deviation stays at
+// the float floor (≈1.5e-7) through 2^28 and grows as M·2^-53 from 2^32 on,
+// so the limit has a margin of about 16. So a column takes the SIMD path when every
 // octave's lattice magnitude, weighted by its amplitude a_k (its share of
 // the value error; octave 0 has a_0 = 1), is at most kLatticeMagnitudeLimit:
 // with fBm's usual gain = 1/lacunarity every octave weighs the same, with a

@@ -12,9 +12,11 @@
 // resolved: the double path rounds x0 + i·dx and its product with the
 // frequency at the magnitude of the coordinate (≈ |x·f|·2^-53 lattice cells),
 // the SIMD path does not, so at 1e14 they sample different points. fill()
-// therefore chooses per column range of the rows (the choice depends on x
-// only): the SIMD path where every octave's amplitude-weighted lattice
-// coordinate |x·f_k + offset_k|·a_k stays below 2^26 cells (see
+// therefore chooses per column range, the same for every row (both paths
+// split y and z identically, in double, once per row: only x matters): the
+// SIMD path on the columns where every octave's amplitude-weighted lattice
+// magnitude a_k·(f_k·(|x0| + |x|) + |offset_k|) is at most 2^26 cells (x0
+// the row start, from which the double path's x0 + i·dx is rounded; see
 // kLatticeMagnitudeLimit in grid_fill.cpp for the error argument), the
 // double path elsewhere; a texture straddling that limit uses both.
 //

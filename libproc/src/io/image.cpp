@@ -221,7 +221,8 @@ void pngReadBytes(png_structp png, png_bytep out, png_size_t count) {
 }
 
 // zlib's deflate expands at most about 1032:1, so a PNG whose pixels (with a
-// filter byte per row) are over 1100 times its file size lies about its size.
+// filter byte per row) are over 1100 times its file size lies about its size
+// (and an EXR: its other codecs expand less).
 constexpr std::uint64_t kMaxPngExpansion = 1100;
 
 struct PngWrite {
@@ -491,8 +492,10 @@ void addMeta(void* ctx, const char* key, const char* value) {
 // not by the declared size, so a size that disagrees with the layout would
 // let the two walks part ways (an 807-byte file whose "compression" declared
 // 245 bytes then reached a string claiming 2 GB: found by fuzz_mesh); such a
-// size is refused, as is a preview image larger than the file. Only the
-// first MiB is walked; attributes past it are left to OpenEXR.
+// size is refused, as is a preview image larger than the file, and a data
+// window whose pixels could not come from the file (a 767-byte file claiming
+// 655356×6 pixels cost 0.7 s and 147 MB, over 2 s under ASan: fuzz_mesh).
+// Only the first MiB is walked; attributes past it are left to OpenEXR.
 std::optional<std::uint64_t> exrFixedSize(std::string_view type) {
   static constexpr std::pair<std::string_view, std::uint64_t> kSizes[] = {{"box2i", 16},
                                                                           {"box2f", 16},
@@ -544,6 +547,7 @@ void checkExrHeader(const std::string& path, std::uint64_t fileSize) {
     std::memcpy(&v, head.data() + at, 4);
     return v;
   };
+  std::uint64_t pixels = 0, pixelBytes = 0;  // of the header being walked
   for (int parts = 0; parts < 1 << 16; ++parts) {
     while (true) {
       const auto name = cstring(p, 255);
@@ -552,7 +556,15 @@ void checkExrHeader(const std::string& path, std::uint64_t fileSize) {
       for (char& c : attribute)
         if (!std::isprint(static_cast<unsigned char>(c))) c = '?';
       p += *name + 1;
-      if (*name == 0) break;  // end of this header
+      if (*name == 0) {  // end of this header: its pixels must fit the file
+        // zlib's deflate expands at most about 1032:1, the other codecs less.
+        const std::uint64_t data = mulSat(pixels, pixelBytes);
+        if (data > addSat(mulSat(fileSize, kMaxPngExpansion), 4096))
+          bad(cat("its data window claims ", formatBytes(data), " of pixels, more than its ", fileSize,
+                  " bytes can hold (truncated or forged)"));
+        pixels = 0;
+        break;
+      }
       const auto type = cstring(p, 255);
       if (!type) return;
       const std::string typeName = head.substr(p, *type);
@@ -569,13 +581,19 @@ void checkExrHeader(const std::string& path, std::uint64_t fileSize) {
       if (p + std::size_t(size) <= head.size()) {
         if (typeName == "chlist") {  // channels: name, 16 bytes, …, an empty name
           std::size_t q = p;
+          pixelBytes = 0;
           while (q < p + std::size_t(size) && head[q] != '\0') {
             const auto channel = cstring(q, 255);
             if (!channel) break;
-            q += *channel + 1 + 16;
+            q += *channel + 1;
+            if (q + 4 <= head.size()) pixelBytes += int32(q) == 1 ? 2 : 4;  // half, else uint / float
+            q += 16;
           }
           if (q + 1 != p + std::size_t(size))
             bad(cat("attribute '", attribute, "': its channel list does not fill its ", size, " bytes"));
+        } else if (typeName == "box2i" && attribute == "dataWindow") {
+          const std::int64_t x0 = int32(p), y0 = int32(p + 4), x1 = int32(p + 8), y1 = int32(p + 12);
+          pixels = x1 >= x0 && y1 >= y0 ? std::uint64_t(x1 - x0 + 1) * std::uint64_t(y1 - y0 + 1) : 0;
         } else if (typeName == "preview" && size >= 8) {
           const std::uint64_t w = std::uint32_t(int32(p)), h = std::uint32_t(int32(p + 4));
           if (8 + 4 * w * h != std::uint64_t(size))

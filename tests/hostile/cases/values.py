@@ -76,6 +76,13 @@ CASES = [
                 + b"\0" * 32 + b"\0"},
          message=r"h\.exr: not a valid OpenEXR file \(a 60000x60000 preview image in an attribute of 40 bytes\)",
          memory_cap=256 << 20, timeout=5),
+    # A data window of 60000x60000 float pixels in a 200-byte file.
+    Case("exr_data_window_claims_14gb", ["preview", "h.exr", "-o", "p.png", "--quiet"],
+         files={"h.exr": b"\x76\x2f\x31\x01\x02\0\0\0channels\0chlist\0" + struct.pack("<i", 19)
+                + b"Y\0" + struct.pack("<iBBBBii", 2, 0, 0, 0, 0, 1, 1) + b"\0"
+                + b"dataWindow\0box2i\0" + struct.pack("<i4i", 16, 0, 0, 59999, 59999) + b"\0" * 40},
+         message=r"h\.exr: not a valid OpenEXR file \(its data window claims 13\.4 GiB of pixels, more than its "
+                 r"\d+ bytes can hold", memory_cap=256 << 20, timeout=5),
     Case("png_claims_30000_preview", PREVIEW, files={"h.png": LIAR}, memory_cap=256 << 20,
          message=r"h\.png: the PNG header claims 30000x30000 pixels .* more than its \d+ bytes can hold"),
     Case("png_claims_30000_heightmap", RENDER, memory_cap=256 << 20,

@@ -101,9 +101,32 @@ int runGeometric(FractalOptions& o) {
     io::writeImage(o.out, img, io::PixelType::kUInt8, nullptr, report.outputs());
     report.addOutput("image", o.out, cat(w, "x", h), w, h);
   }
-  if (const auto check = fractal::checkDimension(o.kind, o.level, drawing)) {
+  StageTimer dimensionTimer(&stats, "dimension");
+  const auto check = fractal::checkDimension(o.kind, o.level, drawing);
+  dimensionTimer.stop();
+  if (check) {
     report.results()["box_counting_dimension"] = check->boxCounting;
     report.results()["similarity_dimension"] = check->similarity;
+    report.results()["dimension_fit"] = {
+        {"method",
+         "exact geometry; N(s) the mean over shifted grids; D fitted with the model below (least squares of "
+         "the relative residual); interval t(0.975, scales - parameters) x the standard error from the "
+         "profile's curvature"},
+        {"model", check->model},
+        {"log_log_slope", check->logLogSlope},
+        {"interval_95", {check->boxCounting - check->confidence, check->boxCounting + check->confidence}},
+        {"confidence_95", check->confidence},
+        {"standard_error", check->standardError},
+        {"box_min", check->boxMin},
+        {"box_max", check->boxMax},
+        {"scales", check->scales},
+        {"periods", check->periods},
+        {"shifts", {check->shiftsMin, check->shiftsMax}},
+        {"finest_detail", check->finestDetail}};
+    stats.setMetric("box_counting_dimension", check->boxCounting,
+                    cat("± ", check->confidence, " (95 %, ", check->scales, " box sizes ", check->boxMin,
+                        " … ", check->boxMax, ", ", check->model, ")"));
+    stats.setMetric("similarity_dimension", check->similarity);
     stats.setMetric("dimension_error", check->boxCounting - check->similarity,
                     "box counting minus similarity dimension");
   }

@@ -84,8 +84,32 @@ int runStochastic(FractalOptions& o) {
                       " grid (use a larger --size or fewer --points)"));
     img.pixels = fractal::clusterImage(g, w, h);
     img.colorSpace = "sRGB";
-    report.results()["mass_radius_dimension"] =
-        fractal::massRadiusDimension(g, {double(side / 2), double(side / 2)}, 4, double(side) / 8);
+    StageTimer dimensionTimer(&stats, "dimension");
+    const double gyration = fractal::radiusOfGyration(g);
+    const auto fit = fractal::dlaDimension(g);
+    dimensionTimer.stop();
+    report.results()["radius_of_gyration"] = gyration;
+    if (fit) {
+      report.results()["mass_radius_dimension"] = fit->dimension;
+      report.results()["mass_radius_fit"] = {
+          {"method",
+           "least squares of log M(r) on log r about the seed; interval: t(0.975, m - 1) x the standard "
+           "error of the mean of the local slopes of the m disjoint octaves of the range"},
+          {"interval_95", {fit->dimension - fit->confidence, fit->dimension + fit->confidence}},
+          {"confidence_95", fit->confidence},
+          {"standard_error", fit->standardError},
+          {"r_min", fit->scaleMin},
+          {"r_max", fit->scaleMax},
+          {"radii", fit->counts.size()},
+          {"accepted", 1.71}};
+      stats.setMetric("mass_radius_dimension", fit->dimension,
+                      cat("± ", fit->confidence, " (95 %, ", fit->counts.size(), " radii ", fit->scaleMin,
+                          " … ", fit->scaleMax, " cells; 2-D DLA: 1.71)"));
+    } else {
+      report.results()["mass_radius_dimension"] = nullptr;
+      report.note(cat("no mass-radius dimension: the cluster (radius of gyration ", gyration,
+                      " cells) spans less than two octaves above 4 cells"));
+    }
   }
   StageTimer t(&stats, "write image");
   io::writeImage(o.out, img, io::PixelType::kUInt8, nullptr, report.outputs());

@@ -1,6 +1,7 @@
 // `proc fractal` on the command line.
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <filesystem>
 
 #include <nlohmann/json.hpp>
@@ -52,6 +53,46 @@ TEST(FractalCli, DlaDefaultsWorkAndAnEarlyStopIsReported) {
   EXPECT_LT(k["results"]["particles_placed"].get<int>(), 2000);
   ASSERT_EQ(k["warnings"].size(), 1u);
   EXPECT_NE(full.err.find("warning: DLA stopped at "), std::string::npos) << full.err;
+}
+
+// Issue 14: `proc fractal dla -o d.png` with every default (a 1280x720
+// image, the cluster on the 720-cell square) reports its mass-radius fit:
+// range, interval, and an interval that holds 2-D DLA's accepted 1.71.
+TEST(FractalCli, DlaWithDefaultOptionsReportsItsDimensionFit) {
+  TempDir dir;
+  const RunResult r = runProc("fractal dla -o " + (dir / "d.png") + " --json");
+  ASSERT_EQ(r.exitCode, 0) << r.err;
+  EXPECT_TRUE(std::filesystem::exists(dir / "d.png"));
+  const auto j = nlohmann::json::parse(r.out);
+  EXPECT_EQ(j["results"]["particles_placed"], j["results"]["particles_requested"]);
+  const auto& fit = j["results"]["mass_radius_fit"];
+  const double d = j["results"]["mass_radius_dimension"].get<double>(),
+               ci = fit["confidence_95"].get<double>();
+  EXPECT_EQ(fit["r_min"].get<double>(), 4.0);
+  EXPECT_NEAR(fit["r_max"].get<double>(), j["results"]["radius_of_gyration"].get<double>(), 1e-9);
+  EXPECT_LE(std::abs(d - 1.71), ci) << d << " ± " << ci;
+  EXPECT_LT(ci, 0.25);
+  EXPECT_NE(r.err.find("metric mass_radius_dimension: "), std::string::npos) << r.err;
+}
+
+// Issue 14: the Koch curve's box counting in --json and the text stats:
+// the fit range follows the level and the interval holds log 4 / log 3.
+TEST(FractalCli, KochReportsItsDimensionFitRangeAndInterval) {
+  TempDir dir;
+  const RunResult r = runProc("fractal koch --level 7 --svg " + (dir / "k.svg") + " --json");
+  ASSERT_EQ(r.exitCode, 0) << r.err;
+  const auto j = nlohmann::json::parse(r.out);
+  const auto& fit = j["results"]["dimension_fit"];
+  const double d = j["results"]["box_counting_dimension"].get<double>(),
+               ci = fit["confidence_95"].get<double>();
+  EXPECT_DOUBLE_EQ(j["results"]["similarity_dimension"].get<double>(), std::log(4.0) / std::log(3.0));
+  EXPECT_LE(std::abs(d - std::log(4.0) / std::log(3.0)), ci) << d << " ± " << ci;
+  EXPECT_LT(ci, 0.05);
+  EXPECT_GE(fit["box_min"].get<double>(), 3 * std::pow(3.0, -7) * (1 - 1e-9));
+  EXPECT_NEAR(fit["box_max"].get<double>(), 0.25, 1e-12);
+  EXPECT_EQ(fit["scales"].get<int>(), 8 * fit["periods"].get<int>() + 1);
+  ASSERT_EQ(fit["interval_95"].size(), 2u);
+  EXPECT_NE(r.err.find("metric box_counting_dimension: "), std::string::npos) << r.err;
 }
 
 // --guess never writes guessed counts: on the seahorse valley and a

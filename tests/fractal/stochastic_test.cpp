@@ -39,10 +39,34 @@ TEST(Stochastic, DiffusionLimitedAggregateHasDimensionNearOnePointSevenOne) {
   // Mass–radius over r = 6 … 64 cells; the accepted value for 2D DLA is
   // 1.71 (box counting on a cluster this small reads ~1.45: biased low).
   EXPECT_NEAR(massRadiusDimension(g, {256, 256}, 6, 64), 1.71, 0.1);
+  // Issue 14: the fit over the radii the cluster resolves, 4 cells to its
+  // radius of gyration, with an interval that holds the accepted 1.71
+  // (on-lattice 2-D DLA: 1.70 ± 0.02 at this size, Meakin 1983; 1.715
+  // off-lattice, Tolman & Meakin 1989).
+  const auto fit = dlaDimension(g);
+  ASSERT_TRUE(fit);
+  EXPECT_EQ(fit->scaleMin, 4.0);
+  EXPECT_NEAR(fit->scaleMax, radiusOfGyration(g), 1e-9);
+  EXPECT_GT(fit->scaleMax, 32.0);  // at least three octaves
+  EXPECT_LE(std::abs(fit->dimension - 1.71), fit->confidence) << fit->dimension << " ± " << fit->confidence;
+  EXPECT_LT(fit->confidence, 0.25);
+  EXPECT_GT(fit->confidence, 0.0);
   // Deterministic per seed.
   const Grid<std::uint8_t> again = diffusionLimitedAggregation(2000, 256, 3),
                            other = diffusionLimitedAggregation(2000, 256, 3);
   EXPECT_TRUE(std::equal(again.data(), again.data() + again.size(), other.data()));
+}
+
+TEST(Stochastic, RadiusOfGyrationAndTooSmallAClusterForADimension) {
+  Grid<std::uint8_t> g(64, 64, std::uint8_t(0), 1.0);
+  EXPECT_EQ(radiusOfGyration(g), 0.0);
+  g(10, 20) = g(14, 20) = 1;  // two cells 4 apart: each 2 from their centre
+  EXPECT_DOUBLE_EQ(radiusOfGyration(g), 2.0);
+  EXPECT_FALSE(dlaDimension(g));  // rMax = 2 < 4 · rMin: not two octaves
+  g(32, 32) = 1;
+  EXPECT_THROW(massRadiusFit(g, {32, 32}, 4, 6, 5), Error);  // less than one octave
+  const Grid<std::uint8_t> small = diffusionLimitedAggregation(100, 64, 1);
+  EXPECT_FALSE(dlaDimension(small));
 }
 
 TEST(Stochastic, FlamesParseRenderAndStayFinite) {

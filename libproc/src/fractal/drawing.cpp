@@ -8,6 +8,7 @@
 #include <glm/common.hpp>
 #include <glm/geometric.hpp>
 
+#include "proc/core/error.hpp"
 #include "proc/fractal/geometric.hpp"
 
 namespace proc::fractal {
@@ -92,17 +93,50 @@ Grid<float> rasterise(const Drawing& drawing, std::int64_t w, std::int64_t h) {
   return img;
 }
 
-std::optional<DimensionCheck> checkDimension(std::string_view kind, int level, const Drawing& drawing) {
+std::optional<DimensionCheck> checkDimension(std::string_view kind, int level, const Drawing& drawing,
+                                             const DimensionOptions& options) {
+  (void)level;  // the drawing is the level's: its finest detail sets the scales
   const bool binary = kind == "sierpinski" || kind == "dragon" || kind == "levy";
-  const int base = binary ? 2 : 3;
-  const int kMax = (kind == "dragon" || kind == "levy") ? level / 2 : level;
-  const double reference = kind == "sierpinski"                   ? std::log(3.0) / std::log(2.0)
-                           : kind == "carpet"                     ? std::log(8.0) / std::log(3.0)
-                           : (kind == "dragon" || kind == "levy") ? 2.0
-                                                                  : std::log(4.0) / std::log(3.0);
-  if (kMax < 2) return std::nullopt;
-  return DimensionCheck{boxCountingDimension(drawing.points, base, std::max(1, kMax - 3), kMax).dimension,
-                        reference};
+  const bool drawn = binary || kind == "koch" || kind == "snowflake" || kind == "carpet" || kind == "cantor";
+  if (!drawn || drawing.paths.empty()) return std::nullopt;
+  if (!(options.margin > 0) || !(options.largest > 0) || options.sizesPerPeriod < 1 || options.offsets < 1)
+    throwInput("dimension check needs a positive margin and fraction, sizes and offsets");
+  const double base = binary ? 2.0 : 3.0;
+  DimensionCheck c;
+  c.similarity = kind == "sierpinski"                   ? std::log(3.0) / std::log(2.0)
+                 : kind == "carpet"                     ? std::log(8.0) / std::log(3.0)
+                 : (kind == "dragon" || kind == "levy") ? 2.0
+                                                        : std::log(4.0) / std::log(3.0);
+  dvec2 lo(1e300), hi(-1e300);
+  double finest = 1e300;
+  for (const DrawnPath& p : drawing.paths) {
+    const std::size_t n = p.points.size();
+    for (std::size_t k = 0; k < n; ++k) {
+      lo = glm::min(lo, p.points[k]), hi = glm::max(hi, p.points[k]);
+      if (k + 1 < n || (p.filled && n > 2)) {
+        const double len = glm::length(p.points[(k + 1) % n] - p.points[k]);
+        if (len > 0) finest = std::min(finest, len);
+      }
+    }
+  }
+  const double extent = std::max(hi.x - lo.x, hi.y - lo.y);
+  if (!(finest < 1e300) || !(extent > 0)) return std::nullopt;
+  c.finestDetail = finest;
+  c.boxMax = options.largest * extent;
+  const double ratio = c.boxMax / (options.margin * finest);
+  c.periods = ratio >= 1 ? int(std::floor(std::log(ratio) / std::log(base) + 1e-9)) : 0;
+  if (c.periods < 1) return std::nullopt;
+  c.boxMin = c.boxMax / std::pow(base, c.periods);
+  c.scales = options.sizesPerPeriod * c.periods + 1;
+  const BoxCount b =
+      boxCountingDimension(drawing.paths, c.boxMin, c.boxMax, c.scales, options.offsets, options.reduce);
+  c.boxCounting = b.dimension;
+  c.standardError = b.standardError;
+  c.confidence = b.confidence;
+  c.logLogSlope = b.logLogSlope;
+  c.model = b.model;
+  c.shiftsMin = b.shiftsMin, c.shiftsMax = b.shiftsMax;
+  return c;
 }
 
 }  // namespace proc::fractal

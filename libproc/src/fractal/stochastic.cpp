@@ -296,6 +296,17 @@ Grid<std::uint8_t> diffusionLimitedAggregation(std::int64_t particles, std::int6
   return g;
 }
 
+std::optional<BoxCount> dlaDimension(const Grid<std::uint8_t>& cluster, const DlaFitOptions& options) {
+  if (!(options.rMin > 0) || !(options.fraction > 0) || options.radiiPerOctave < 1)
+    throwInput("DLA dimension needs rMin > 0, fraction > 0 and radii per octave ≥ 1");
+  const double rMax = options.fraction * radiusOfGyration(cluster);
+  if (!(rMax >= 4 * options.rMin)) return std::nullopt;
+  const int radii =
+      std::max(3, int(std::lround(std::log2(rMax / options.rMin) * options.radiiPerOctave)) + 1);
+  const dvec2 seed(double(cluster.width() / 2), double(cluster.height() / 2));
+  return massRadiusFit(cluster, seed, options.rMin, rMax, radii);
+}
+
 namespace {
 
 // The ramp's colours of g mapped from [lo, hi] onto [0, 1], in float.

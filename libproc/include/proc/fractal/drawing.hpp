@@ -4,11 +4,13 @@
 #pragma once
 #include <cstdint>
 #include <optional>
+#include <string>
 #include <string_view>
 #include <vector>
 
 #include "proc/core/grid.hpp"
 #include "proc/core/types.hpp"
+#include "proc/fractal/geometric.hpp"
 #include "proc/mesh/path2d.hpp"
 
 namespace proc::fractal {
@@ -38,15 +40,52 @@ std::optional<Drawing> drawGeometric(std::string_view kind, int level);
 /// drawing.points must not be empty.
 Grid<float> rasterise(const Drawing& drawing, std::int64_t width, std::int64_t height);
 
-struct DimensionCheck {
-  double boxCounting = 0;  ///< measured on drawing.points
-  double similarity = 0;   ///< the construction's exact dimension
+/// How checkDimension chooses its scales. The defaults are what the CLI
+/// reports; bench/dimension_study varies them.
+struct DimensionOptions {
+  /// The smallest box is at least this many times the construction's finest
+  /// detail (shortest segment or polygon edge): below a few segment lengths a
+  /// prefractal looks like its straight pieces (dimension 1), not the fractal.
+  double margin = 3;
+  /// The largest box is this fraction of the drawing's extent (larger side of
+  /// its bounding box): above it a handful of boxes cover everything.
+  double largest = 0.25;
+  int sizesPerPeriod = 8;                   ///< box sizes per factor of the construction's ratio
+  int offsets = 64;                         ///< grid shifts per box size, at most (see boxCountingDimension)
+  GridOffsets reduce = GridOffsets::kMean;  ///< how the shifts' counts combine
 };
 
-/// Box-counting dimension of a drawing at the finest scales its level
-/// resolves (base 2 for sierpinski, dragon and levy, else 3; box levels k =
-/// max(1, kMax − 3) … kMax with kMax = level, or level/2 for dragon and
-/// levy), beside the similarity dimension it estimates. nullopt when kMax < 2.
-std::optional<DimensionCheck> checkDimension(std::string_view kind, int level, const Drawing& drawing);
+struct DimensionCheck {
+  /// Box counting on the drawing's exact geometry (boxCountingDimension of
+  /// drawing.paths) over the scales the level resolves.
+  double boxCounting = 0;
+  double similarity = 0;     ///< the construction's exact dimension
+  double standardError = 0;  ///< of the fitted slope (least-squares residuals)
+  double confidence = 0;     ///< 95 % half-width (boxCountingDimension says how)
+  double boxMin = 0;         ///< smallest box size fitted, in drawing units
+  double boxMax = 0;         ///< largest
+  double finestDetail = 0;   ///< shortest segment or polygon edge of the drawing
+  int scales = 0;            ///< box sizes fitted
+  int shiftsMin = 0;         ///< grid shifts per size: fewest (finest sizes) …
+  int shiftsMax = 0;         ///< … most (coarsest)
+  double logLogSlope = 0;    ///< the plain log-log slope over the same counts
+  std::string model;         ///< the fit boxCounting comes from (boxCountingDimension)
+  int periods = 0;           ///< factors of the construction's ratio between boxMin and boxMax
+};
+
+/// Box-counting dimension of a drawing over the scales its level resolves,
+/// beside the similarity dimension it estimates. The box sizes span a whole
+/// number of factors b of the construction's ratio (b = 3 for koch,
+/// snowflake, carpet and cantor, 2 for sierpinski, dragon and levy, whose
+/// ratio 1/√2 turns the pieces by 45°): boxMax = largest × extent, boxMin =
+/// boxMax / b^m with m the largest whole number keeping boxMin ≥ margin ×
+/// finestDetail; sizesPerPeriod·m + 1 sizes evenly spaced in log, a whole
+/// number of the log-periodic ripples a self-similar set's counts have. The
+/// geometry is exact, so no raster pixel limits the scales. nullopt when not
+/// even one factor b fits (m < 1) or kind is not drawn. Cost: scales ×
+/// shifts counts, each walking the boxes the set meets (bench/dimension_study
+/// and docs/PERFORMANCE.md have the times).
+std::optional<DimensionCheck> checkDimension(std::string_view kind, int level, const Drawing& drawing,
+                                             const DimensionOptions& options = {});
 
 }  // namespace proc::fractal

@@ -6,12 +6,14 @@
 #include <array>
 #include <cstdint>
 #include <optional>
+#include <string>
 #include <string_view>
 #include <vector>
 
 #include "proc/core/grid.hpp"
 #include "proc/core/stats.hpp"
 #include "proc/core/types.hpp"
+#include "proc/mesh/path2d.hpp"
 #include "proc/mesh/tri_mesh.hpp"
 
 namespace proc::fractal {
@@ -44,22 +46,91 @@ std::int64_t mengerWeldedVertices(const mesh::TriMesh& sponge);
 /// welded vertices (shared corners are one vertex). Level 0 … 10.
 mesh::TriMesh sierpinskiTetrahedron(int level, Stats* stats = nullptr);
 
-/// Box-counting dimension of a point set: the slope of log N(s) against
-/// log(1/s) by least squares over box sizes s = extent / b^k, k = kMin … kMax
-/// (boxes of a grid anchored at the set's bounding-box corner).
+/// A dimension fitted by least squares: the slope of log N against log(1/s)
+/// (box counting) or of log M against log r (mass–radius) over `counts`.
+/// standardError is the slope's, from the fit's residuals (n − 2 degrees of
+/// freedom); confidence is the half-width of a 95 % interval, t(0.975, n − 2)
+/// × standardError, unless a function below says it is computed otherwise.
+/// The residuals of neighbouring scales are correlated (the log-periodic
+/// ripple of a self-similar set), so this interval measures how straight the
+/// log-log plot is over the fitted range, not a sampling error.
 struct BoxCount {
   double dimension = 0;
-  std::vector<std::pair<double, std::int64_t>> counts;  ///< (s, N(s))
+  double standardError = 0;
+  double confidence = 0;  ///< 95 % half-width
+  double scaleMin = 0;    ///< smallest box size (or radius) fitted, in the set's units
+  double scaleMax = 0;    ///< largest
+  std::vector<std::pair<double, double>> counts;  ///< (s, N(s)) or (r, M(r)), largest s first
+  double logLogSlope = 0;                         ///< the plain least-squares slope of log N on log 1/s
+  std::string model = "log-log slope";            ///< what `dimension` was fitted with
+  int shiftsMin = 1, shiftsMax = 1;               ///< grid shifts per size (exact geometry only)
 };
+
+/// Box-counting dimension of a point set: box sizes s = extent / b^k, k = kMin
+/// … kMax (boxes of a grid anchored at the set's bounding-box corner; counts
+/// hold s / extent).
 BoxCount boxCountingDimension(const std::vector<dvec2>& points, int base, int kMin, int kMax);
 /// The same for the set pixels of a binary image (pixel size 1), box sizes
-/// base^k pixels.
+/// base^k pixels (counts hold s / the image's larger side).
 BoxCount boxCountingDimension(const Grid<std::uint8_t>& image, int base, int kMin, int kMax);
 
+/// Box-counting dimension of exact drawn geometry: the segments of every
+/// open path and the filled convex polygons (any orientation, up to 8
+/// corners) of the closed ones. A box counts when the closed set meets it
+/// (segments clipped to each column of boxes, polygons tested against each
+/// box by separating axes), so nothing is lost between sample points.
+/// `sizes` box sizes, evenly spaced in log s from sMax down to sMin (sizes ≥
+/// 3, 0 < sMin < sMax), each counted on up to `offsets` grids shifted by
+/// fractions of a box (the 2D R2 low-discrepancy sequence, never the aligned
+/// grid): as many as keep shifts × boxes near 2^18, at least min(8, offsets)
+/// — a grid of few boxes varies most with its shift and costs least.
+///
+/// One grid's count depends on where the set falls against its lines, a
+/// lattice-alignment bias that grows with the level when the box sizes are
+/// powers of the construction's ratio. kMean averages the shifts: the
+/// expected count over a random shift, |A ⊕ box| / s², the box-shaped tube of
+/// the set. Its tube formula (Lapidus & Pearse for the Koch curve; Lapidus,
+/// Pearse & Winter for the carpet and gasket) has, beside a·s^−D, terms of
+/// integer dimension — a constant, and b·s^−1 from the edges of a filled
+/// set's holes — which bend the log-log plot at coarse scales and are what
+/// made a straight fit drift. So with kMean the dimension is fitted as
+/// N(s) = a·s^−D + c (least squares of the relative residual, D by a profile
+/// search over 0.05 … 2.95) and, when there are filled paths, also as N(s) =
+/// a·s^−D + b·s^−1 + c, the better by AICc kept (for curves the extra term
+/// only trades bias for variance: Koch level 9 read −0.004 with it, 0.0000
+/// without); standardError from the profile's curvature (var D = 2σ² /
+/// RSS''(D)), confidence t(0.975, n − parameters) × it. (`model` names the
+/// fit, logLogSlope keeps the plain slope.) kMinimum takes the fewest boxes, an
+/// estimate of the covering number, and fits the plain log-log slope.
+///
+/// Cost: Σ over sizes of shifts × (boxes met + the pieces' hierarchy of
+/// bounding boxes walked), in parallel over sizes and shifts (the same result
+/// for any thread count). Throws Error(kInput) on bad arguments or no
+/// geometry.
+enum class GridOffsets { kMean, kMinimum };
+BoxCount boxCountingDimension(const std::vector<mesh::Path2D>& paths, double sMin, double sMax, int sizes,
+                              int offsets, GridOffsets reduce = GridOffsets::kMean);
+
 /// Mass–radius dimension of a cluster: the slope of log M(r) against log r,
-/// M(r) the set pixels within r of `centre`, r from rMin to rMax in steps of √2.
-/// The estimator for aggregates, where box counting at small sizes is biased low.
+/// M(r) the set pixels within r of `centre`, `sizes` radii evenly spaced in
+/// log r from rMin to rMax (sizes ≥ 3, 0 < 2·rMin ≤ rMax). The estimator for
+/// aggregates, where box counting at small sizes is biased low.
+/// confidence: from the local slopes log₂ M(2r)/M(r) of the m disjoint
+/// factors of 2 from rMin up (m ≥ 2, else infinite): t(0.975, m − 1) × their
+/// standard error of the mean (standardError). It measures how straight the
+/// log-log plot is over the range — the curvature a finite cluster has near
+/// its seed and its rim included — which the fit's correlated residuals of a
+/// cumulative M(r) hide (they give ±0.01 where clusters scatter by ±0.05).
+BoxCount massRadiusFit(const Grid<std::uint8_t>& image, dvec2 centre, double rMin, double rMax, int sizes);
+/// massRadiusFit's dimension with radii rMin, √2·rMin, … up to rMax.
 double massRadiusDimension(const Grid<std::uint8_t>& image, dvec2 centre, double rMin, double rMax);
+
+/// Radius of gyration of a cluster's set pixels about their centre of mass
+/// (pixel size 1); 0 for an empty image.
+double radiusOfGyration(const Grid<std::uint8_t>& image);
+
+/// t(0.975, dof): the two-sided 95 % quantile of Student's t (dof ≥ 1).
+double studentT975(int dof);
 
 /// Points along a polyline, `perSegment` per segment (for box counting).
 std::vector<dvec2> samplePolyline(const std::vector<dvec2>& line, int perSegment);

@@ -15,6 +15,7 @@
 #include "proc/core/progress.hpp"
 #include "proc/core/stats.hpp"
 #include "proc/core/types.hpp"
+#include "proc/fractal/geometric.hpp"
 #include "proc/fractal/ifs.hpp"
 #include "proc/noise/texture.hpp"
 
@@ -76,6 +77,32 @@ FlameImage renderFlame(const Flame& flame, std::int64_t points, std::int64_t wid
 /// Stats: counts "particles", "steps".
 Grid<std::uint8_t> diffusionLimitedAggregation(std::int64_t particles, std::int64_t size, std::uint64_t seed,
                                                Stats* stats = nullptr, ProgressSink* progress = nullptr);
+
+/// How dlaDimension chooses its radii.
+struct DlaFitOptions {
+  double rMin = 4;         ///< smallest radius, in cells (particle diameters)
+  double fraction = 1.0;   ///< largest radius, a fraction of the radius of gyration
+  int radiiPerOctave = 4;  ///< radii per factor 2, evenly spaced in log r
+};
+
+/// The mass–radius dimension of a DLA cluster (diffusionLimitedAggregation's
+/// grid): massRadiusFit about the seed (size/2, size/2) over the radii the
+/// cluster resolves, from options.rMin cells (below a few particle
+/// diameters the lattice, not the aggregate, sets the mass) to
+/// options.fraction × the radius of gyration (radiusOfGyration; beyond
+/// it the outer branches are still growing and M(r) bends over). The
+/// interval is massRadiusFit's, from the local slopes of disjoint octaves.
+/// nullopt when that range is less than two octaves (a cluster of a few
+/// hundred particles or fewer).
+///
+/// Ours is on-lattice DLA (square lattice, nearest-neighbour sticking,
+/// sticking probability 1, walkers launched on a circle). The accepted
+/// dimension of 2-D DLA is 1.71: 1.715 ± 0.004 off-lattice (Tolman & Meakin,
+/// Phys. Rev. A 40, 428, 1989); square-lattice clusters of 10^3 … 10^5
+/// particles measure 1.70 ± 0.02 (Meakin, Phys. Rev. A 27, 1495, 1983);
+/// only far larger square-lattice clusters turn anisotropic (4-armed) and
+/// drift lower.
+std::optional<BoxCount> dlaDimension(const Grid<std::uint8_t>& cluster, const DlaFitOptions& options = {});
 
 /// Plasma: diamond-square terrain (terrain::generate with this Hurst
 /// exponent and seed, amplitude 1, on the lattice covering max(width,

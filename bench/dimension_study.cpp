@@ -101,9 +101,9 @@ int main(int argc, char** argv) {
   }
   std::printf("\n## DLA mass–radius (accepted 1.71), %d seeds per row\n\n", seeds);
   std::printf(
-      "| particles | grid | mean estimate | spread (sd) | mean ± 95 %% | intervals containing 1.71 | "
+      "| particles | grid | mean estimate | spread (sd) | median interval | intervals containing 1.71 | "
       "time per cluster (median) |\n|---:|---:|---:|---:|---:|---:|---:|\n");
-  for (const std::int64_t n : {2000, 5000, 10000, 20000, 50000}) {
+  for (const std::int64_t n : {2000, 5000, 10000, 20000}) {
     const std::int64_t side = std::int64_t(2.5 * std::pow(double(n), 1 / 1.71)) + 64;
     std::vector<double> d, w, t;
     int hit = 0;

@@ -391,8 +391,8 @@ void polygonCells(const std::vector<dvec2>& poly, Emit&& emit) {
     }
 }
 
-constexpr std::int64_t kShiftBudget = std::int64_t(1) << 18;  // boxes per size, over its shifts
-constexpr int kMinShifts = 8;
+constexpr std::int64_t kShiftBudget = std::int64_t(1) << 16;  // boxes per size, over its shifts
+constexpr int kMinShifts = 4;
 
 // The weighted residual of N(s) ≈ a·s^−D + c [+ b·s^−1] for a fixed D: the
 // linear coefficients by least squares of the relative residual (1 −

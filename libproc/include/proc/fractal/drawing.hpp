@@ -60,7 +60,7 @@ struct DimensionCheck {
   /// drawing.paths) over the scales the level resolves.
   double boxCounting = 0;
   double similarity = 0;     ///< the construction's exact dimension
-  double standardError = 0;  ///< of the fitted slope (least-squares residuals)
+  double standardError = 0;  ///< of the fitted dimension (boxCountingDimension says how)
   double confidence = 0;     ///< 95 % half-width (boxCountingDimension says how)
   double boxMin = 0;         ///< smallest box size fitted, in drawing units
   double boxMax = 0;         ///< largest
@@ -81,8 +81,13 @@ struct DimensionCheck {
 /// boxMax / b^m with m the largest whole number keeping boxMin ≥ margin ×
 /// finestDetail; sizesPerPeriod·m + 1 sizes evenly spaced in log, a whole
 /// number of the log-periodic ripples a self-similar set's counts have. The
-/// geometry is exact, so no raster pixel limits the scales. nullopt when not
-/// even one factor b fits (m < 1) or kind is not drawn. Cost: scales ×
+/// geometry is exact, so no raster pixel limits the scales (`level` is not
+/// read: the drawing's own finest detail is). nullopt when not even one
+/// factor b fits (m < 1) or kind is not drawn. Throws Error(kInput) for
+/// options out of range. Measured (docs/STABILITY.md): Koch 5 … 9, the
+/// snowflake, the carpet from level 5, the triangle and the dust fall within
+/// their intervals; the dragon and Lévy curve read low (a fractal boundary
+/// term the fit lacks). Cost: scales ×
 /// shifts counts, each walking the boxes the set meets (bench/dimension_study
 /// and docs/PERFORMANCE.md have the times).
 std::optional<DimensionCheck> checkDimension(std::string_view kind, int level, const Drawing& drawing,

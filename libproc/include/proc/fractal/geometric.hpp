@@ -82,7 +82,7 @@ BoxCount boxCountingDimension(const Grid<std::uint8_t>& image, int base, int kMi
 /// `sizes` box sizes, evenly spaced in log s from sMax down to sMin (sizes ≥
 /// 3, 0 < sMin < sMax), each counted on up to `offsets` grids shifted by
 /// fractions of a box (the 2D R2 low-discrepancy sequence, never the aligned
-/// grid): as many as keep shifts × boxes near 2^18, at least min(8, offsets)
+/// grid): as many as keep shifts × boxes near 2^16, at least min(4, offsets)
 /// — a grid of few boxes varies most with its shift and costs least.
 ///
 /// One grid's count depends on where the set falls against its lines, a

@@ -101,8 +101,11 @@ int runGeometric(FractalOptions& o) {
     io::writeImage(o.out, img, io::PixelType::kUInt8, nullptr, report.outputs());
     report.addOutput("image", o.out, cat(w, "x", h), w, h);
   }
+  // The dimension check costs more than the drawing at high levels: only
+  // when someone will see it (the summary or --json).
   StageTimer dimensionTimer(&stats, "dimension");
-  const auto check = fractal::checkDimension(o.kind, o.level, drawing);
+  const auto check =
+      o.common.quiet && !o.common.json ? std::nullopt : fractal::checkDimension(o.kind, o.level, drawing);
   dimensionTimer.stop();
   if (check) {
     report.results()["box_counting_dimension"] = check->boxCounting;

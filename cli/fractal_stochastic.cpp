@@ -86,7 +86,8 @@ int runStochastic(FractalOptions& o) {
     img.colorSpace = "sRGB";
     StageTimer dimensionTimer(&stats, "dimension");
     const double gyration = fractal::radiusOfGyration(g);
-    const auto fit = fractal::dlaDimension(g);
+    // Only when someone will see it (the summary or --json).
+    const auto fit = o.common.quiet && !o.common.json ? std::nullopt : fractal::dlaDimension(g);
     dimensionTimer.stop();
     report.results()["radius_of_gyration"] = gyration;
     if (fit) {

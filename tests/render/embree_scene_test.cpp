@@ -107,7 +107,12 @@ TEST(Render, TenUnitPlaneBesideASphereAt1e8) {
   int covered = 0;
   for (std::size_t i = 0; i < a.color.size(); ++i) covered += a.color[i] > 0.5f;
   EXPECT_GT(covered, 64 * 64);  // the plane fills a good part of the view (3 channels)
-  EXPECT_EQ(a.color, b.color);
+  // Alone it is one frame traced in its own coordinates, beside the sphere an
+  // instance placed relative to the camera: the same image but for float
+  // rounding at the plane's edges (a vanished plane differs everywhere).
+  int differ = 0;
+  for (std::size_t i = 0; i < a.color.size(); ++i) differ += std::abs(a.color[i] - b.color[i]) > 1e-3f;
+  EXPECT_LE(differ, 3 * 64) << "of " << covered << " covered channel values";
 
   // From 10 units away the far sphere (radius 1) covers a disk of radius 1 in
   // an orthographic view 4 units tall: pixels inside it by more than a pixel

@@ -6,7 +6,8 @@
 // Frames: objects are grouped into frames, each with its own centre, so that
 // float coordinates around that centre resolve every object in it to 2^-13 of
 // its size; each frame is an Embree scene, instanced (by a translation) in the
-// top-level scene. render() places the instances relative to its camera,
+// top-level scene (a scene of one frame is the top level itself, uninstanced).
+// render() places the instances relative to its camera,
 // computed in double, so rays start at the origin and an object 1e8 away
 // does not cost a small one near the camera its precision (one frame for the
 // whole scene, re-centred on its middle, made a 10-unit plane vanish beside a
@@ -80,6 +81,7 @@ struct Scene::Impl {
   // Where the instances are placed: rays are traced relative to this point.
   // render() and followPath() move it to their own origin under the lock.
   dvec3 origin{0.0};
+  bool instanced = false;  // false: one frame, its scene is the top level
   std::mutex originLock;
 
   Impl();
@@ -91,7 +93,9 @@ struct Scene::Impl {
   /// level; the caller holds originLock.
   void rebase(const dvec3& o);
   /// The index into geoms of an Embree hit (instance ID, geometry ID).
-  std::uint32_t geomOf(unsigned instID, unsigned geomID) const { return frames[instID].geoms[geomID]; }
+  std::uint32_t geomOf(unsigned instID, unsigned geomID) const {
+    return frames[instanced ? instID : 0].geoms[geomID];
+  }
 };
 
 }  // namespace proc::render

@@ -196,7 +196,7 @@ std::vector<Scene::PathVertex> Scene::followPath(const dvec3& org, const dvec3& 
   Camera camera;
   const Ctx ctx = makeContext(s, camera, {}, st);
   std::vector<PathVertex> path;
-  vec3 o(0.0f), d = vec3(glm::normalize(dir));
+  vec3 o = vec3(org - s.origin), d = vec3(glm::normalize(dir));
   RTCIntersectContext ic;
   rtcInitIntersectContext(&ic);
   for (int depth = 0; depth < maxDepth; ++depth) {

@@ -411,26 +411,23 @@ double profileRss(const std::vector<std::pair<double, double>>& counts, double d
   }
   std::vector<double> r(n, 1.0);
   std::vector<std::vector<double>> basis;
+  auto removeComponent = [n](const std::vector<double>& q, std::vector<double>& v) {  // v −= (q·v) q
+    double d = 0;
+    for (std::size_t i = 0; i < n; ++i) d += q[i] * v[i];
+    for (std::size_t i = 0; i < n; ++i) v[i] -= d * q[i];
+  };
   for (auto& v : cols) {
     double norm0 = 0;
     for (double x : v) norm0 += x * x;
     for (int pass = 0; pass < 2; ++pass)
-      for (const auto& q : basis) {
-        double d = 0;
-        for (std::size_t i = 0; i < n; ++i) d += q[i] * v[i];
-        for (std::size_t i = 0; i < n; ++i) v[i] -= d * q[i];
-      }
+      for (const auto& q : basis) removeComponent(q, v);
     double norm = 0;
     for (double x : v) norm += x * x;
     if (!(norm > 1e-24 * norm0) || !(norm > 0)) continue;  // dependent on the others
     for (double& x : v) x /= std::sqrt(norm);
     basis.push_back(v);
   }
-  for (const auto& q : basis) {
-    double d = 0;
-    for (std::size_t i = 0; i < n; ++i) d += q[i] * r[i];
-    for (std::size_t i = 0; i < n; ++i) r[i] -= d * q[i];
-  }
+  for (const auto& q : basis) removeComponent(q, r);
   double rss = 0;
   for (double x : r) rss += x * x;
   return rss;

@@ -2,6 +2,7 @@
 // Ship, Newton basins) as colour images and raw iteration counts; the other
 // families are in fractal_geometric.cpp and fractal_stochastic.cpp.
 #include <algorithm>
+#include <optional>
 #include <string>
 #include <utility>
 
@@ -107,6 +108,12 @@ int run(FractalOptions& o) {
       stats.merge(s2, "supersampled.");
     }
   });
+  // Only when someone will see it (the summary or --json).
+  std::optional<fractal::RoundingUncertainty> rounding;
+  if (!o.common.quiet || o.common.json)
+    withThreads(o.common.threads, [&] {
+      rounding = fractal::roundingUncertainty(view, exact, parseSeed(o.seed), 4, 64, &stats);
+    });
   const fractal::EscapeImage& src = o.spp > 1 && !o.out.empty() ? samples : counts;
   io::Metadata meta = baseMetadata("fractal");
   meta.emplace_back("proc:fractal", o.kind);
@@ -142,6 +149,24 @@ int run(FractalOptions& o) {
   res["interior_test"] = stats.count("interior_test");
   res["interior_period"] = stats.count("interior_period");
   res["guessed"] = stats.count("guessed");
+  if (rounding) {
+    res["rounding_uncertainty"] = {
+        {"sampled", rounding->sampled},
+        {"changed", rounding->changed},
+        {"fraction", rounding->fraction},
+        {"interval95", {rounding->lo, rounding->hi}},
+        {"perturbation_ulps", rounding->ulps},
+        {"spacing_over_ulp", rounding->spacingOverUlp},
+        {"meaning", "pixels whose count changes when c moves by a few ulps of |c| (seeded subsample)"}};
+    stats.setMetric("rounding_uncertain_fraction", rounding->fraction,
+                    cat("of ", rounding->sampled, " sampled pixels, 95 % ", shortest(rounding->lo), " … ",
+                        shortest(rounding->hi)));
+    stats.setMetric("spacing_over_ulp", rounding->spacingOverUlp, "pixel spacing / ulp(|centre|)");
+    if (rounding->spacingOverUlp < 16)
+      report.warn(cat("the pixel spacing is only ", shortest(rounding->spacingOverUlp),
+                      " ulps of |c|: the view is at the limit of double precision (counts of ",
+                      shortest(100 * rounding->fraction), " % of sampled pixels change under rounding)"));
+  }
   report.finish(total.seconds());
   return 0;
 }

@@ -138,6 +138,18 @@ int runGeometric(FractalOptions& o) {
   return 0;
 }
 
+void reportConvergence(Report& report, const fractal::DensityConvergence& c) {
+  report.results()["density_convergence"] = {
+      {"half_points", c.halfPoints},
+      {"all_points", c.allPoints},
+      {"l1", c.l1},
+      {"rms", c.rms},
+      {"meaning",
+       "first half of the points against all, both unit mass: distributed like the error of the image "
+       "(all - A = (B - A)/2); falls as 1/sqrt(points)"}};
+  report.stats().setMetric("density_convergence_l1", c.l1, "L1, first half vs all points (0 … 2)");
+}
+
 int runIfs(FractalOptions& o) {
   Timer total;
   applyCommonOptions(o.common);
@@ -174,6 +186,7 @@ int runIfs(FractalOptions& o) {
     density = std::move(d.density);
     report.results()["bounds"] = {d.orbitLo.x, d.orbitLo.y, d.orbitHi.x, d.orbitHi.y};
     report.results()["max_density"] = d.maxCount;
+    reportConvergence(report, d.convergence);
   }
   io::Image img;
   img.width = w, img.height = h, img.channels = 3;

@@ -7,6 +7,7 @@
 #include <string>
 
 #include "common.hpp"
+#include "proc/fractal/ifs.hpp"
 
 namespace proc::cli {
 
@@ -36,6 +37,10 @@ struct FractalOptions {
   bool guess = false;
   CommonOptions common;
 };
+
+/// The chaos game's "density_convergence" (JSON results) and its metric
+/// line: first half of the points against all (fractal::DensityConvergence).
+void reportConvergence(Report& report, const fractal::DensityConvergence& c);
 
 /// koch … sierpinski-tetrahedron: SVG drawings, PNG rasters, meshes.
 bool isGeometricKind(const std::string& kind);

@@ -60,6 +60,7 @@ int runStochastic(FractalOptions& o) {
     const fractal::Flame flame = fractal::loadFlame(o.file);
     const fractal::FlameImage f =
         fractal::renderFlame(flame, o.points, w, h, seed, fractal::rampPalette(ramp), 2.2, &stats);
+    reportConvergence(report, f.convergence);
     img.pixels.assign(f.rgb.data(), f.rgb.data() + w * h * 3);
     io::encodeSrgb(img, io::SrgbPrecision::kFloat);
   } else {  // dla

@@ -144,5 +144,51 @@ TEST(FractalCli, MengerMeshReadsBackWithTheExactCounts) {
   EXPECT_EQ(io::readImage(dir / "s.png").width, 64);
 }
 
+// Issue 14: the rounding check in --json and the stats. The full set: the
+// spacing 2.5/90 over ulp(0.5) = 2^-53, a tiny uncertain fraction, no
+// warning. The deepest view the parser allows near c = i (spacing 1e-13,
+// just above 2^-44·|c|): ~450 ulps, still no warning (parseView refuses
+// long before the ratio reaches 16).
+TEST(FractalCli, EscapeTimeReportsItsRoundingUncertainty) {
+  TempDir dir;
+  const RunResult a = runProc("fractal mandelbrot --size 120x90 -o " + (dir / "a.png") + " --json");
+  ASSERT_EQ(a.exitCode, 0) << a.err;
+  const auto j = nlohmann::json::parse(a.out);
+  const auto& r = j["results"]["rounding_uncertainty"];
+  EXPECT_EQ(r["sampled"].get<int>(), 256);
+  EXPECT_NEAR(r["spacing_over_ulp"].get<double>(), (2.5 / 90) / 0x1p-53, 1e3);
+  EXPECT_LT(r["fraction"].get<double>(), 0.02);
+  ASSERT_EQ(r["interval95"].size(), 2u);
+  EXPECT_FALSE(j.contains("warnings"));
+  EXPECT_NE(a.err.find("metric rounding_uncertain_fraction: "), std::string::npos) << a.err;
+  EXPECT_NE(a.err.find("metric spacing_over_ulp: "), std::string::npos) << a.err;
+
+  const RunResult b = runProc("fractal mandelbrot --center 0,1 --radius 3.2e-12 --size 64x64 -o " +
+                              (dir / "b.png") + " --json");
+  ASSERT_EQ(b.exitCode, 0) << b.err;
+  const auto k = nlohmann::json::parse(b.out);
+  const auto& s = k["results"]["rounding_uncertainty"];
+  EXPECT_NEAR(s["spacing_over_ulp"].get<double>(), 1e-13 / 0x1p-52, 1e-3);
+  // A 4-ulp move is ~0.007 pixel here: few of 256 samples change (the
+  // lower limit view is in escape_time_test); never fewer than when shallow.
+  EXPECT_GE(s["fraction"].get<double>(), r["fraction"].get<double>());
+  EXPECT_FALSE(k.contains("warnings"));
+}
+
+// Issue 14: the chaos game's convergence figure in --json and the stats.
+TEST(FractalCli, IfsReportsItsDensityConvergence) {
+  TempDir dir;
+  const RunResult r =
+      runProc("fractal ifs --file " + std::string(PROC_GRAMMARS) +
+              "/ifs/sierpinski.ifs --points 200000 --size 64x64 -o " + (dir / "s.png") + " --json");
+  ASSERT_EQ(r.exitCode, 0) << r.err;
+  const auto j = nlohmann::json::parse(r.out);
+  const auto& c = j["results"]["density_convergence"];
+  EXPECT_NEAR(c["half_points"].get<double>(), 100000, 200);
+  EXPECT_GT(c["l1"].get<double>(), 0.0);
+  EXPECT_LT(c["l1"].get<double>(), 0.2);  // √(2/π)·√(~1000 cells / 2e5) ≈ 0.06
+  EXPECT_NE(r.err.find("metric density_convergence_l1: "), std::string::npos) << r.err;
+}
+
 }  // namespace
 }  // namespace proc::test

@@ -148,5 +148,44 @@ TEST(Escape, ViewsDoubleCannotResolveAreRefused) {
   EXPECT_NO_THROW(parseView(z, 100, 100));
 }
 
+// Issue 14: the rounding check. The full set at 320x240: the pixel spacing
+// 2.5/240 is ~9e13 ulps of |centre| = 0.5 (ulp 2^-53), and a 4-ulp move of
+// c crosses a count boundary only for pixels within ~1e-15 of one: a tiny
+// fraction. A 64x64 view of height 1e-13 at the Misiurewicz point c = i:
+// spacing 1e-13/64 over ulp(1) = 2^-52 is ~7 (below the CLI's warning at
+// 16), and the 4-ulp move is ~0.4 pixel: a count changes where a band edge
+// lies within the move, at first order (P_h + P_v)·u/s with P_h, P_v the
+// fractions of pixels whose right / lower neighbour has another count.
+TEST(Escape, RoundingUncertaintyIsSmallWhenShallowAndLargeAtTheLimit) {
+  const EscapeParams p = mandelbrot(1000);
+  const View shallow{-0.5, 0.0, 1.25, 320, 240};
+  const RoundingUncertainty a = roundingUncertainty(shallow, p);
+  EXPECT_EQ(a.sampled, 320 * 240 / 64);
+  EXPECT_NEAR(a.spacingOverUlp, (2.5 / 240) / 0x1p-53, 1e-9 * a.spacingOverUlp);
+  EXPECT_LT(a.fraction, 0.01);
+  EXPECT_LT(a.hi, 0.02);
+  EXPECT_LE(a.lo, a.fraction);
+  EXPECT_GE(a.hi, a.fraction);
+
+  const View deep{0.0, 1.0, 0.5e-13, 64, 64};
+  const RoundingUncertainty b = roundingUncertainty(deep, p, 1, 4, 1);
+  EXPECT_EQ(b.sampled, 64 * 64);
+  EXPECT_NEAR(b.spacingOverUlp, (1e-13 / 64) / 0x1p-52, 1e-9);
+  EXPECT_LT(b.spacingOverUlp, 16.0);
+  EXPECT_GT(b.lo, a.hi);  // larger, beyond both intervals
+  const EscapeImage img = renderEscape(deep, p);
+  double differH = 0, differV = 0;
+  for (std::int64_t y = 0; y + 1 < 64; ++y)
+    for (std::int64_t x = 0; x + 1 < 64; ++x) {
+      differH += img.count(x, y) != img.count(x + 1, y);
+      differV += img.count(x, y) != img.count(x, y + 1);
+    }
+  // Half the pixels have |c| < 1 (ulp 2^-53): the mean move is 3·2^-52.
+  const double moveOverSpacing = 3 * 0x1p-52 / (1e-13 / 64);
+  const double predicted = (differH + differV) / (63.0 * 63.0) * moveOverSpacing;
+  EXPECT_GT(b.fraction, predicted / 3) << predicted;
+  EXPECT_LT(b.fraction, predicted * 3) << predicted;
+}
+
 }  // namespace
 }  // namespace proc::fractal

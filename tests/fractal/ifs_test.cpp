@@ -105,5 +105,38 @@ TEST(Ifs, SingularMapsAndDivergence) {
   EXPECT_NO_THROW(iterateSeedSet(stem, 5));
 }
 
+// Issue 14: the first half's density against all points' is distributed
+// like the image's error. For near-multinomial cell counts with masses p_i,
+// var(all_i − A_i) = var((B_i − A_i)/2) = p_i/n, so
+// E L1 ≈ √(2/π)·Σ_i √p_i / √n: it falls as 1/√n (4× over 16× the points),
+// and its size follows from the cell masses (read off the large run).
+TEST(Ifs, DensityConvergenceFallsAsOneOverRootN) {
+  const Ifs s = loadIfs(grammar("sierpinski"));
+  ChaosOptions o;
+  o.width = o.height = 64;
+  o.points = 100000;
+  const Density a = chaosGame(s, o);
+  o.points = 1600000;
+  const Density b = chaosGame(s, o);
+  EXPECT_EQ(a.convergence.allPoints, a.plotted);
+  EXPECT_NEAR(double(a.convergence.halfPoints), a.plotted / 2.0, 0.001 * double(a.plotted));
+  const double ratio = a.convergence.l1 / b.convergence.l1;
+  EXPECT_GT(ratio, 2.0) << a.convergence.l1 << " " << b.convergence.l1;
+  EXPECT_LT(ratio, 8.0) << a.convergence.l1 << " " << b.convergence.l1;
+  // Cell masses from the tone-mapped density: count = expm1(d·log1p(max)).
+  std::vector<double> mass;
+  double total = 0;
+  for (std::int64_t i = 0; i < b.density.size(); ++i) {
+    mass.push_back(std::expm1(double(b.density.data()[i]) * std::log1p(double(b.maxCount))));
+    total += mass.back();
+  }
+  double rootSum = 0;
+  for (double m : mass) rootSum += std::sqrt(m / total);
+  const double predicted = std::sqrt(2 / M_PI) * rootSum / std::sqrt(double(a.plotted));
+  EXPECT_GT(a.convergence.l1, predicted / 2) << predicted;
+  EXPECT_LT(a.convergence.l1, predicted * 2) << predicted;
+  EXPECT_GT(a.convergence.rms, 0.0);
+}
+
 }  // namespace
 }  // namespace proc::fractal

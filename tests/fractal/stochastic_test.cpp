@@ -96,6 +96,21 @@ TEST(Stochastic, FlamesParseRenderAndStayFinite) {
   }
 }
 
+// Issue 14: a flame's first-half-vs-all density difference falls as 1/√n
+// (ifs.hpp: it is distributed like the image's error): about 4× over 16×.
+TEST(Stochastic, FlameDensityConvergenceFallsAsOneOverRootN) {
+  const Flame f = parseFlame(
+      "map 0.5 0 0 0.5 0 0 0.5\nvar sinusoidal 1\ncolor 0.2\nmap 0.5 0.3 -0.3 0.5 0.4 0.1 0.5\nvar spherical "
+      "0.6\nvar swirl 0.4\n",
+      "f.ifs");
+  const FlameImage a = renderFlame(f, 100000, 64, 64, 1, {vec3(1, 0, 0), vec3(0, 0, 1)});
+  const FlameImage b = renderFlame(f, 1600000, 64, 64, 1, {vec3(1, 0, 0), vec3(0, 0, 1)});
+  EXPECT_EQ(a.convergence.allPoints, a.plotted);
+  const double ratio = a.convergence.l1 / b.convergence.l1;
+  EXPECT_GT(ratio, 2.0) << a.convergence.l1 << " " << b.convergence.l1;
+  EXPECT_LT(ratio, 8.0) << a.convergence.l1 << " " << b.convergence.l1;
+}
+
 }  // namespace
 }  // namespace proc::fractal
 

@@ -17,6 +17,7 @@
 #include "proc/core/error.hpp"
 #include "proc/core/format.hpp"
 #include "proc/core/memory.hpp"
+#include "proc/core/rng.hpp"
 #include "proc/core/simd.hpp"
 
 namespace proc::fractal {
@@ -473,6 +474,53 @@ std::int64_t escapeCount(dvec2 c, const EscapeParams& params) {
 
 EscapeImage renderEscape(const View& view, const EscapeParams& params, Stats* stats, ProgressSink* progress) {
   return render(view, params, true, stats, progress);
+}
+
+RoundingUncertainty roundingUncertainty(const View& view, const EscapeParams& params, std::uint64_t seed,
+                                        int ulps, std::int64_t every, Stats* stats) {
+  validate(params);
+  if (ulps < 1 || every < 1) throwInput("rounding check: ulps and every must be positive");
+  StageTimer timer(stats, "rounding check");
+  EscapeParams p = params;
+  p.guess = false, p.distance = false;
+  auto ulpOf = [](double m) {
+    m = std::max(std::abs(m), 0x1p-1022);
+    return std::nextafter(m, 1e308) - m;
+  };
+  RoundingUncertainty out;
+  out.ulps = ulps;
+  const double spacing = 2 * view.radius / double(view.height);
+  out.spacingOverUlp = spacing / ulpOf(std::hypot(view.cx, view.cy));
+  const std::int64_t pixels = view.width * view.height;
+  out.sampled = std::min(pixels, std::max<std::int64_t>(256, pixels / every));
+  std::atomic<std::int64_t> changed{0};
+  tbb::parallel_for(
+      tbb::blocked_range<std::int64_t>(0, out.sampled, 16), [&](const tbb::blocked_range<std::int64_t>& r) {
+        std::int64_t local = 0;
+        for (std::int64_t s = r.begin(); s < r.end(); ++s) {
+          const std::uint64_t h = rng::hash(seed, s, 0, 0xE5Cull);
+          const std::int64_t k = std::int64_t(h % std::uint64_t(pixels));
+          const double i = double(k % view.width), j = double(k / view.width);
+          const dvec2 c(view.cx + (i + 0.5 - double(view.width) / 2) * spacing,
+                        view.cy + (double(view.height) / 2 - j - 0.5) * spacing);
+          const double u = double(ulps) * ulpOf(glm::length(c));
+          const dvec2 moved(c.x + ((h >> 62) & 1 ? u : -u), c.y + ((h >> 63) & 1 ? u : -u));
+          if (escapePixel(c.x, c.y, p, spacing).count != escapePixel(moved.x, moved.y, p, spacing).count)
+            ++local;
+        }
+        changed += local;
+      });
+  out.changed = changed.load();
+  // Wilson score interval, z = 1.96.
+  const double n = double(out.sampled), f = double(out.changed) / n, z = 1.96, z2 = z * z;
+  const double centre = (f + z2 / (2 * n)) / (1 + z2 / n);
+  const double half = z / (1 + z2 / n) * std::sqrt(f * (1 - f) / n + z2 / (4 * n * n));
+  out.fraction = f, out.lo = std::max(0.0, centre - half), out.hi = std::min(1.0, centre + half);
+  if (stats) {
+    stats->setCount("rounding_sampled", out.sampled);
+    stats->setCount("rounding_changed", out.changed);
+  }
+  return out;
 }
 
 EscapeImage renderEscapeScalar(const View& view, const EscapeParams& params) {

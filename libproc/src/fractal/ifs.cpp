@@ -131,14 +131,38 @@ std::vector<std::uint64_t> thresholds(const Ifs& ifs) {
 std::size_t pick(const std::vector<std::uint64_t>& t, std::uint64_t h) {
   return std::size_t(std::lower_bound(t.begin(), t.end(), h) - t.begin());
 }
+template <class T>
+DensityConvergence convergenceOf(const T* half, const T* all, std::size_t cells) {
+  DensityConvergence out;
+  double na = 0, nb = 0;
+  for (std::size_t i = 0; i < cells; ++i) na += double(half[i]), nb += double(all[i]);
+  out.halfPoints = std::int64_t(na), out.allPoints = std::int64_t(nb);
+  if (!(na > 0) || !(nb > 0)) return out;
+  double l1 = 0, l2 = 0;
+  for (std::size_t i = 0; i < cells; ++i) {
+    const double d = double(half[i]) / na - double(all[i]) / nb;
+    l1 += std::abs(d), l2 += d * d;
+  }
+  out.l1 = l1;
+  out.rms = std::sqrt(l2 / double(cells)) * double(cells);
+  return out;
+}
 }  // namespace
+
+DensityConvergence densityConvergence(const std::uint32_t* half, const std::uint32_t* all,
+                                      std::size_t cells) {
+  return convergenceOf(half, all, cells);
+}
+DensityConvergence densityConvergence(const float* half, const float* all, std::size_t cells) {
+  return convergenceOf(half, all, cells);
+}
 
 Density chaosGame(const Ifs& ifs, const ChaosOptions& o, Stats* stats, ProgressSink* progress) {
   if (o.points < 1 || o.points > 100000000000LL) throwInput("points ", o.points, " must be in 1 … 1e11");
   if (o.burnIn < 0 || o.burnIn > 1000000) throwInput("burn-in ", o.burnIn, " must be in 0 … 1e6");
   if (o.width < 1 || o.height < 1 || o.width > 65536 || o.height > 65536)
     throwInput("image size out of range");
-  checkMemory(std::uint64_t(o.width) * std::uint64_t(o.height) * 12, "the density image");
+  checkMemory(std::uint64_t(o.width) * std::uint64_t(o.height) * 16, "the density image");
   StageTimer timer(stats, "chaos game");
   const auto t = thresholds(ifs);
   // First pass: the orbit's bounds (on a tenth of the points, at least 10^4).
@@ -159,13 +183,14 @@ Density chaosGame(const Ifs& ifs, const ChaosOptions& o, Stats* stats, ProgressS
   Density out;
   out.lo = mid - dvec2(double(o.width), double(o.height)) / (2 * scale);
   out.hi = mid + dvec2(double(o.width), double(o.height)) / (2 * scale);
-  std::vector<std::uint32_t> counts(std::size_t(o.width * o.height), 0);
+  std::vector<std::uint32_t> counts(std::size_t(o.width * o.height), 0), half;
   Progress prog(progress, "chaos game", o.points);
   q = dvec2(0.0);
   out.orbitLo = dvec2(1e300), out.orbitHi = dvec2(-1e300);
   for (std::int64_t k = 0; k < o.points + o.burnIn; ++k) {
     q = ifs.maps[pick(t, rng::hash(o.seed, k, 0, 0x1F5ull))].apply(q);
     if (k < o.burnIn) continue;
+    if (k - o.burnIn == o.points / 2) half = counts;  // the first ⌊n/2⌋ points
     out.orbitLo = glm::min(out.orbitLo, q), out.orbitHi = glm::max(out.orbitHi, q);
     const double x = (q.x - out.lo.x) * scale, y = (out.hi.y - q.y) * scale;
     if (x >= 0 && y >= 0 && x < double(o.width) && y < double(o.height)) {
@@ -178,6 +203,8 @@ Density chaosGame(const Ifs& ifs, const ChaosOptions& o, Stats* stats, ProgressS
   std::uint32_t maxCount = 0;
   for (std::uint32_t c : counts) maxCount = std::max(maxCount, c);
   out.maxCount = maxCount;
+  if (half.empty()) half.assign(counts.size(), 0);  // one point: no first half
+  out.convergence = densityConvergence(half.data(), counts.data(), counts.size());
   out.density = Grid<float>(o.width, o.height, 1.0);
   const double norm = std::log1p(double(std::max<std::uint32_t>(maxCount, 1)));
   for (std::size_t i = 0; i < counts.size(); ++i)

@@ -176,7 +176,7 @@ FlameImage renderFlame(const Flame& flame, std::int64_t points, std::int64_t wid
   if (flame.maps.empty() || palette.empty()) throwInput("a flame needs maps and a palette");
   if (points < 1 || width < 1 || height < 1 || width > 16384 || height > 16384)
     throwInput("flame size out of range");
-  checkMemory(std::uint64_t(width) * std::uint64_t(height) * 28, "the flame image");
+  checkMemory(std::uint64_t(width) * std::uint64_t(height) * 32, "the flame image");
   StageTimer timer(stats, "flame");
   std::vector<std::uint64_t> thresholds;
   double acc = 0;
@@ -202,12 +202,13 @@ FlameImage renderFlame(const Flame& flame, std::int64_t points, std::int64_t wid
   dvec2 size = glm::max(hi - lo, dvec2(1e-9));
   const double scale = std::min(double(width) / size.x, double(height) / size.y) / 1.1;
   const dvec2 mid = (lo + hi) / 2.0;
-  std::vector<float> hist(std::size_t(width * height), 0.0f);
+  std::vector<float> hist(std::size_t(width * height), 0.0f), half;
   std::vector<vec3> colour(std::size_t(width * height), vec3(0.0f));
   p = dvec2(0.1, 0.1);
   double c = 0.5;
   FlameImage out;
   for (std::int64_t k = 0; k < points + 20; ++k) {
+    if (k == 20 + points / 2) half = hist;  // the first ⌊n/2⌋ steps
     const FlameMap& m = flame.maps[pick(rng::hash(seed, k, 0, 0xF1Aull))];
     p = applyFlame(m, p);
     c = 0.5 * (c + m.color);
@@ -224,6 +225,8 @@ FlameImage renderFlame(const Flame& flame, std::int64_t points, std::int64_t wid
     colour[i] += palette[std::min(palette.size() - 1, std::size_t(c * double(palette.size() - 1) + 0.5))];
     ++out.plotted;
   }
+  if (half.empty()) half.assign(hist.size(), 0.0f);
+  out.convergence = densityConvergence(half.data(), hist.data(), hist.size());
   float maxCount = 0;
   for (float v : hist) maxCount = std::max(maxCount, v);
   out.width = width, out.height = height;

@@ -93,6 +93,27 @@ EscapeImage renderEscape(const View& view, const EscapeParams& params, Stats* st
 /// One point on the scalar path: the count as defined above.
 std::int64_t escapeCount(dvec2 c, const EscapeParams& params);
 
+/// How many pixels' counts double rounding leaves uncertain: on a seeded
+/// subsample (one pixel in `every`, at least 256, at most all; drawn with
+/// replacement) the count at the pixel centre c is recomputed at c moved by
+/// `ulps` units in the last place of |c| along each axis (random signs):
+/// a count that changes under a perturbation the size of one rounding of
+/// c is not determined by the view in double. (Julia: the moved point is
+/// the orbit's start.) fraction = changed / sampled with the Wilson 95 %
+/// interval [lo, hi]. spacingOverUlp = pixel spacing / ulp(|centre|): the
+/// pixel grid's resolution in units of double's; near 1 neighbouring pixels
+/// are the same double (parseView refuses below 2^-44·|c|, a ratio ≥ 256).
+/// Costs 2·sampled scalar pixels (parallel), ~2/every of a scalar render.
+/// Stats: time "rounding check", counts "rounding_sampled", "rounding_changed".
+struct RoundingUncertainty {
+  std::int64_t sampled = 0, changed = 0;
+  double fraction = 0, lo = 0, hi = 0;
+  double spacingOverUlp = 0;
+  int ulps = 0;
+};
+RoundingUncertainty roundingUncertainty(const View& view, const EscapeParams& params, std::uint64_t seed = 1,
+                                        int ulps = 4, std::int64_t every = 64, Stats* stats = nullptr);
+
 /// The same view with the scalar loop only (benchmarks, tests).
 EscapeImage renderEscapeScalar(const View& view, const EscapeParams& params);
 

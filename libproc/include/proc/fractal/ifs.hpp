@@ -42,17 +42,46 @@ struct ChaosOptions {
   std::int64_t width = 1024, height = 1024;
 };
 
+/// How far a chaos-game density has converged: the histogram of the first
+/// half of the points (A, n/2 points) against that of all n points, each
+/// normalised to unit mass, summed over the image grid.
+///
+/// Why this is the error of the full image: let p be the limit density and
+/// B the histogram of the second half. For a well-mixed orbit A and B are
+/// (nearly) independent estimates of p with the same per-cell variance
+/// 2σ²/n, and all = (A + B)/2. Then all − p has variance σ²/n, and
+/// all − A = (B − A)/2 has variance (2σ²/n + 2σ²/n)/4 = σ²/n as well: the
+/// difference is distributed like the error of the full image itself, no
+/// factor (exactly for the RMS in expectation, to the same scale for L1).
+/// Read it also as a convergence step: the change when the points doubled.
+/// It falls as 1/√n while the occupied cells hold many points each; it
+/// overstates when an orbit mixes slowly (consecutive halves correlate).
+struct DensityConvergence {
+  std::int64_t halfPoints = 0;  ///< plotted points in the first half
+  std::int64_t allPoints = 0;   ///< plotted points in all
+  double l1 = 0;                ///< Σ |a_i − b_i| over cells, in 0 … 2
+  double rms = 0;  ///< √(Σ (a_i − b_i)² / cells) · cells: RMS relative to a uniform density
+};
+
+/// The figure above from two histograms of `cells` cells each (the counts of
+/// the first half and of all points). 0s when either is empty. One pass.
+DensityConvergence densityConvergence(const std::uint32_t* half, const std::uint32_t* all, std::size_t cells);
+DensityConvergence densityConvergence(const float* half, const float* all, std::size_t cells);
+
 struct Density {
   Grid<float> density;               ///< log-density tone mapped to [0, 1]
   dvec2 lo{0.0}, hi{0.0};            ///< the bounds the image covers (the orbit's box, 2% margin)
   dvec2 orbitLo{0.0}, orbitHi{0.0};  ///< the box of every plotted point
   std::int64_t plotted = 0;
   std::int64_t maxCount = 0;
+  DensityConvergence convergence;  ///< first half against all points
 };
 
 /// The chaos game: one orbit, maps drawn by probability (hashed from seed
 /// and step: the same image on every machine and thread count), the first
-/// burnIn points dropped. Stats: time "chaos game", counts "points".
+/// burnIn points dropped. Stats: time "chaos game", counts "points";
+/// the histogram is copied once at the half-way point for `convergence`
+/// (one more W·H·4 bytes, one memcpy).
 Density chaosGame(const Ifs& ifs, const ChaosOptions& options, Stats* stats = nullptr,
                   ProgressSink* progress = nullptr);
 

@@ -62,6 +62,7 @@ struct FlameImage {
   Grid<float> rgb;  ///< width*3 × height, linear, log-density tone mapped
   std::int64_t width = 0, height = 0;
   std::int64_t plotted = 0;
+  DensityConvergence convergence;  ///< histogram of the first half of the points against all (ifs.hpp)
 };
 
 /// Renders by the chaos game: colour = average of the maps' colours along

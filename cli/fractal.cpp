@@ -112,7 +112,7 @@ int run(FractalOptions& o) {
   std::optional<fractal::RoundingUncertainty> rounding;
   if (!o.common.quiet || o.common.json)
     withThreads(o.common.threads, [&] {
-      rounding = fractal::roundingUncertainty(view, exact, parseSeed(o.seed), 4, 64, &stats);
+      rounding = fractal::roundingUncertainty(view, exact, parseSeed(o.seed), 4, 256, &stats);
     });
   const fractal::EscapeImage& src = o.spp > 1 && !o.out.empty() ? samples : counts;
   io::Metadata meta = baseMetadata("fractal");

@@ -159,7 +159,7 @@ TEST(Escape, ViewsDoubleCannotResolveAreRefused) {
 TEST(Escape, RoundingUncertaintyIsSmallWhenShallowAndLargeAtTheLimit) {
   const EscapeParams p = mandelbrot(1000);
   const View shallow{-0.5, 0.0, 1.25, 320, 240};
-  const RoundingUncertainty a = roundingUncertainty(shallow, p);
+  const RoundingUncertainty a = roundingUncertainty(shallow, p, 1, 4, 64);
   EXPECT_EQ(a.sampled, 320 * 240 / 64);
   EXPECT_NEAR(a.spacingOverUlp, (2.5 / 240) / 0x1p-53, 1e-9 * a.spacingOverUlp);
   EXPECT_LT(a.fraction, 0.01);

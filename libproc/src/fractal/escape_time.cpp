@@ -515,7 +515,9 @@ RoundingUncertainty roundingUncertainty(const View& view, const EscapeParams& pa
   const double n = double(out.sampled), f = double(out.changed) / n, z = 1.96, z2 = z * z;
   const double centre = (f + z2 / (2 * n)) / (1 + z2 / n);
   const double half = z / (1 + z2 / n) * std::sqrt(f * (1 - f) / n + z2 / (4 * n * n));
-  out.fraction = f, out.lo = std::max(0.0, centre - half), out.hi = std::min(1.0, centre + half);
+  out.fraction = f;
+  out.lo = out.changed == 0 ? 0.0 : std::max(0.0, centre - half);
+  out.hi = out.changed == out.sampled ? 1.0 : std::min(1.0, centre + half);
   if (stats) {
     stats->setCount("rounding_sampled", out.sampled);
     stats->setCount("rounding_changed", out.changed);

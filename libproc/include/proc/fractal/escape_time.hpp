@@ -112,7 +112,7 @@ struct RoundingUncertainty {
   int ulps = 0;
 };
 RoundingUncertainty roundingUncertainty(const View& view, const EscapeParams& params, std::uint64_t seed = 1,
-                                        int ulps = 4, std::int64_t every = 64, Stats* stats = nullptr);
+                                        int ulps = 4, std::int64_t every = 256, Stats* stats = nullptr);
 
 /// The same view with the scalar loop only (benchmarks, tests).
 EscapeImage renderEscapeScalar(const View& view, const EscapeParams& params);

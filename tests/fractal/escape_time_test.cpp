@@ -183,6 +183,8 @@ TEST(Escape, RoundingUncertaintyIsSmallWhenShallowAndLargeAtTheLimit) {
   // Half the pixels have |c| < 1 (ulp 2^-53): the mean move is 3·2^-52.
   const double moveOverSpacing = 3 * 0x1p-52 / (1e-13 / 64);
   const double predicted = (differH + differV) / (63.0 * 63.0) * moveOverSpacing;
+  RecordProperty("shallow_changed", std::to_string(a.changed) + " of " + std::to_string(a.sampled));
+  RecordProperty("deep_fraction", std::to_string(b.fraction) + " predicted " + std::to_string(predicted));
   EXPECT_GT(b.fraction, predicted / 3) << predicted;
   EXPECT_LT(b.fraction, predicted * 3) << predicted;
 }

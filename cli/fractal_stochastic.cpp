@@ -13,6 +13,7 @@
 #include "proc/io/srgb.hpp"
 #include "proc/io/svg.hpp"
 #include "proc/noise/texture.hpp"
+#include "structure_function_report.hpp"
 
 namespace proc::cli {
 
@@ -49,10 +50,18 @@ int runStochastic(FractalOptions& o) {
     return 0;
   }
   if (o.kind == "plasma") {
-    img.pixels = fractal::plasma(w, h, o.hurst, seed, ramp, &stats);
+    Grid<float> field;
+    img.pixels = fractal::plasma(w, h, o.hurst, seed, ramp, &stats, &field);
+    // Measured on the terrain before the ramp (the colours are not fBm).
+    report.parameters()["hurst"] = o.hurst;
+    reportStructureFunction(report, o.common, field, o.hurst);
     io::encodeSrgb(img, io::SrgbPrecision::kFloat);
   } else if (o.kind == "clouds") {
     img.pixels = fractal::clouds(w, h, seed, ramp);
+    if (!(o.common.quiet && !o.common.json))
+      report.results()["structure_function"] = {
+          {"measured_hurst", nullptr},
+          {"reason", "lattice-noise octaves (the clouds texture), not fBm by construction: no target slope"}};
     io::encodeSrgb(img, io::SrgbPrecision::kFloat);
   } else if (o.kind == "flame") {
     if (o.file.empty())

@@ -15,6 +15,7 @@
 #include "proc/mesh/heightfield_mesh.hpp"
 #include "proc/terrain/analysis.hpp"
 #include "proc/terrain/diamond_square.hpp"
+#include "structure_function_report.hpp"
 #include "terrain_options.hpp"
 #include "verbs.hpp"
 
@@ -173,6 +174,8 @@ int run(TerrainOptions& o) {
     const auto [lo, hi] = maps::heightRange(height);
     stats.setMetric("height_min", lo, "world units");
     stats.setMetric("height_max", hi, "world units");
+    // Both methods are fBm by construction (σ(d) ∝ d^H per level).
+    reportStructureFunction(report, o.common, height, p.hurst);
     const std::pair<float, float> range = fixedRange.value_or(std::pair<float, float>(lo, hi));
     if (fixedRange) {
       stats.setCount("height_clipped", maps::countOutside(height, range.first, range.second));

@@ -144,5 +144,18 @@ TEST(FractalCli, MengerMeshReadsBackWithTheExactCounts) {
   EXPECT_EQ(io::readImage(dir / "s.png").width, 64);
 }
 
+// Plasma is diamond-square through a ramp: the figure is the terrain's, in
+// --json under results.
+TEST(FractalCli, PlasmaReportsTheStructureFunctionSlope) {
+  TempDir dir;
+  const RunResult r = runProc("fractal plasma --size 512 --hurst 0.5 -o " + (dir / "p.png") + " --json -q");
+  ASSERT_EQ(r.exitCode, 0) << r.err;
+  const auto j = nlohmann::json::parse(r.out);
+  const auto& sf = j["results"]["structure_function"];
+  EXPECT_DOUBLE_EQ(sf["requested_hurst"].get<double>(), 0.5);
+  EXPECT_NEAR(sf["measured_hurst"].get<double>(), 0.5, 0.12);
+  EXPECT_EQ(sf["lag_max"], 64);
+}
+
 }  // namespace
 }  // namespace proc::test

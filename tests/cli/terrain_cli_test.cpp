@@ -195,5 +195,35 @@ TEST(TerrainCli, AnalyzeReportsHurstAndCreases) {
   EXPECT_NEAR(j["stats"]["metrics"]["crease_score"]["value"].get<double>(), 1.0, 0.1);
 }
 
+// Issue 14: a plain run reports its accuracy figure — the requested H and the
+// one the subsampled structure function measures — in --json and in the
+// summary. Expected from S(r) ∝ r^(2H): measured ≈ requested (±0.12 for one
+// 513² diamond-square terrain over lags 2 … 64; see
+// Terrain.SubsampledStructureFunctionTracksRequestedHurst), and higher H
+// measures higher.
+TEST(TerrainCli, PlainRunReportsTheStructureFunctionSlope) {
+  double previous = -1;
+  for (const double hurst : {0.3, 0.8}) {
+    const RunResult r =
+        runProc("terrain --size 513 --seed 3 --roughness " + std::to_string(hurst) + " --json");
+    ASSERT_EQ(r.exitCode, 0) << r.err;
+    const auto j = nlohmann::json::parse(r.out);
+    const auto& sf = j["results"]["structure_function"];
+    EXPECT_DOUBLE_EQ(sf["requested_hurst"].get<double>(), hurst);
+    const double measured = sf["measured_hurst"].get<double>(), ci = sf["confidence_95"].get<double>();
+    EXPECT_NEAR(measured, hurst, 0.12);
+    EXPECT_GT(measured, previous);
+    previous = measured;
+    EXPECT_GT(ci, 0.0);
+    EXPECT_NEAR(sf["interval_95"][0].get<double>(), measured - ci, 1e-12);
+    EXPECT_EQ(sf["lag_min"], 2);
+    EXPECT_EQ(sf["lag_max"], 64);
+    EXPECT_EQ(sf["lags"].size(), 6u);
+    EXPECT_EQ(sf["pairs"].get<std::int64_t>(), 6 * sf["pairs_per_lag"].get<std::int64_t>());
+    EXPECT_GT(j["stats"]["times"]["structure function"].get<double>(), 0.0);
+    EXPECT_NE(r.err.find("metric structure_function.hurst: "), std::string::npos) << r.err;
+  }
+}
+
 }  // namespace
 }  // namespace proc::test

@@ -70,6 +70,40 @@ TEST(Analysis, SpectralSynthesisRecoversHurst) {
   }
 }
 
+// The subsampled fit against an independent construction (spectral synthesis,
+// 512²: lags 2 … 64): the analytic law S ∝ r^(2H) says measured = requested.
+// Same tolerance as the exhaustive estimator above (4 seeds, ±0.08).
+TEST(Analysis, SubsampledStructureFunctionRecoversSpectralHurst) {
+  for (double h : {0.3, 0.5, 0.8}) {
+    double structure = 0;
+    for (std::uint64_t seed = 1; seed <= 4; ++seed) {
+      const auto fit = structureFunctionFit(spectralField(512, h, seed));
+      ASSERT_TRUE(fit.has_value());
+      EXPECT_EQ(fit->lags, (std::vector<std::int64_t>{2, 4, 8, 16, 32, 64}));
+      EXPECT_EQ(fit->pairsPerLag, 100000);
+      structure += fit->hurst / 4;
+    }
+    EXPECT_NEAR(structure, h, 0.08) << "H " << h;
+  }
+}
+
+// A ramp 0.5·x: the pairs along x differ by r/2, those along y (every other
+// run of 64: 49 984 of the 10^5) by 0, so S(r) = 0.50016 · r²/4 exactly:
+// H = 1 with no residual. Too small a
+// grid (fewer than three lags), or a flat one, has no fit.
+TEST(Analysis, SubsampledStructureFunctionOfARampAndItsLimits) {
+  Grid<float> g(256, 256);
+  for (std::int64_t y = 0; y < 256; ++y)
+    for (std::int64_t x = 0; x < 256; ++x) g(x, y) = float(0.5 * x);
+  const auto fit = structureFunctionFit(g);
+  ASSERT_TRUE(fit.has_value());
+  EXPECT_NEAR(fit->hurst, 1.0, 1e-6);
+  EXPECT_NEAR(fit->structure[0], 0.50016, 1e-6);
+  EXPECT_LT(fit->confidence, 1e-6);
+  EXPECT_FALSE(structureFunctionFit(Grid<float>(63, 200)).has_value());
+  EXPECT_FALSE(structureFunctionFit(Grid<float>(256, 256, 3.0f, 1.0)).has_value());
+}
+
 // A V-shaped valley along row 64: the only non-zero second difference is on
 // that row. 31 of the 254 interior rows (and 31 of the 254 interior columns)
 // are lattice lines, so the score is (254 + 254) / (31 + 31) = 8.19 when row 64

@@ -4,6 +4,7 @@
 
 #include <cmath>
 #include <limits>
+#include <vector>
 
 #include "proc/core/error.hpp"
 #include "proc/core/memory.hpp"
@@ -52,6 +53,32 @@ INSTANTIATE_TEST_SUITE_P(Terrain, HurstLaw,
                            return std::string(ds ? "DiamondSquare" : "SquareSquare") + "_H0" +
                                   std::to_string(int(std::get<1>(p.param) * 10));
                          });
+
+// The accuracy figure every `proc terrain` run reports: the subsampled
+// structure-function fit (10^5 seeded pairs per lag, lags 2 … 128) of one
+// default-size 1025² diamond-square terrain per H. Expected: the analytic
+// S(r) ∝ r^(2H), so measured H = requested H. Tolerance ±0.1: the exhaustive
+// estimator averaged over 4 seeds is within 0.06 (HurstLaw above — the
+// generator's own bias, largest at low H where the coarse levels dominate);
+// one seed adds the scatter of the coarsest lags (r = 128 leaves only ~64
+// independent cells per axis), and subsampling 10^5 pairs adds ~0.5 % to each
+// S(r), < 0.005 in H. The three must also be ordered: the figure tracks H.
+TEST(Terrain, SubsampledStructureFunctionTracksRequestedHurst) {
+  std::vector<double> measured;
+  for (const double hurst : {0.3, 0.5, 0.8}) {
+    const auto fit =
+        structureFunctionFit(generate(params(Method::kDiamondSquare, hurst, 7), {0, 0, 1025, 1025}));
+    ASSERT_TRUE(fit.has_value());
+    EXPECT_NEAR(fit->hurst, hurst, 0.1) << "H " << hurst;
+    EXPECT_EQ(fit->lags.front(), 2);
+    EXPECT_EQ(fit->lags.back(), 128);
+    EXPECT_GT(fit->confidence, 0.0);
+    EXPECT_LT(fit->confidence, 0.1) << "H " << hurst;
+    measured.push_back(fit->hurst);
+  }
+  EXPECT_LT(measured[0], measured[1]);
+  EXPECT_LT(measured[1], measured[2]);
+}
 
 // Miller (1986): diamond-square creases along its early subdivision lines;
 // square-square subdivision does not.

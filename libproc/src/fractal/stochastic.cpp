@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <sstream>
+#include <utility>
 
 #include <glm/common.hpp>
 
@@ -322,15 +323,17 @@ std::vector<float> colourScalar(const Grid<float>& g, float lo, float hi, const 
 }  // namespace
 
 std::vector<float> plasma(std::int64_t width, std::int64_t height, double hurst, std::uint64_t seed,
-                          const noise::Ramp& ramp, Stats* stats) {
+                          const noise::Ramp& ramp, Stats* stats, Grid<float>* field) {
   terrain::TerrainParams tp;
   tp.hurst = hurst;
   tp.amplitude = 1;
   tp.seed = seed;
   tp.latticeLog2 = terrain::coveringLatticeLog2(std::max(width, height), false);
-  const Grid<float> g = terrain::generate(tp, {0, 0, width, height}, stats);
+  Grid<float> g = terrain::generate(tp, {0, 0, width, height}, stats);
   const auto [lo, hi] = std::minmax_element(g.data(), g.data() + g.size());
-  return colourScalar(g, *lo, *hi, ramp);
+  std::vector<float> rgb = colourScalar(g, *lo, *hi, ramp);
+  if (field) *field = std::move(g);
+  return rgb;
 }
 
 std::vector<float> clouds(std::int64_t width, std::int64_t height, std::uint64_t seed,

@@ -1,5 +1,6 @@
 #include "proc/terrain/analysis.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <complex>
 #include <vector>
@@ -7,6 +8,7 @@
 #include <kiss_fftnd.h>
 
 #include "proc/core/error.hpp"
+#include "proc/core/rng.hpp"
 
 namespace proc::terrain {
 
@@ -30,7 +32,70 @@ double fitSlope(const std::vector<double>& x, const std::vector<double>& y) {
   return sxy / sxx;
 }
 
+// t(0.975, dof), the two-sided 95 % quantile of Student's t.
+double studentT975(int dof) {
+  static const double kTable[] = {12.7062, 4.30265, 3.18245, 2.77645, 2.57058, 2.44691, 2.36462,
+                                  2.30600, 2.26216, 2.22814, 2.20099, 2.17881, 2.16037, 2.14479,
+                                  2.13145, 2.11991, 2.10982, 2.10092, 2.09302, 2.08596};
+  PROC_CHECK(dof >= 1);
+  return dof <= 20 ? kTable[dof - 1] : 1.95996 + 2.4 / double(dof);
+}
+
 }  // namespace
+
+std::optional<StructureFunctionFit> structureFunctionFit(const Grid<float>& h, std::int64_t pairsPerLag,
+                                                         std::uint64_t seed) {
+  const std::int64_t side = std::min(h.width(), h.height());
+  StructureFunctionFit fit;
+  for (std::int64_t r = 2; r <= side / 8; r *= 2) fit.lags.push_back(r);
+  if (fit.lags.size() < 3 || pairsPerLag < 2) return std::nullopt;
+  fit.pairsPerLag = pairsPerLag;
+  std::vector<double> logR, logS;
+  // Pairs come in runs of up to 64 consecutive first points along a row, so
+  // the reads stream through the cache; runs alternate between the axes.
+  const std::int64_t runLength = std::min<std::int64_t>(64, side / 2);
+  for (const std::int64_t r : fit.lags) {
+    double sum = 0;
+    for (std::int64_t run = 0, done = 0; done < pairsPerLag; ++run) {
+      const bool alongX = (run & 1) == 0;
+      const std::int64_t n = std::min(runLength, pairsPerLag - done);
+      const std::uint64_t bits = rng::hash(seed, r, run, 0x5F);
+      // Two 32-bit uniforms → the run's first point, where the run and p + r fit.
+      const std::int64_t spanX = h.width() - runLength - (alongX ? r : 0) + 1;
+      const std::int64_t spanY = h.height() - (alongX ? 0 : r);
+      const auto x0 = std::int64_t(((bits & 0xFFFFFFFFu) * std::uint64_t(spanX)) >> 32);
+      const auto y = std::int64_t(((bits >> 32) * std::uint64_t(spanY)) >> 32);
+      const float* a = h.row(y) + x0;
+      const float* b = alongX ? a + r : h.row(y + r) + x0;
+      double runSum = 0;
+      for (std::int64_t k = 0; k < n; ++k) {
+        const double diff = double(b[k]) - double(a[k]);
+        runSum += diff * diff;
+      }
+      sum += runSum;
+      done += n;
+    }
+    const double s = sum / double(pairsPerLag);
+    if (!(s > 0) || !std::isfinite(s)) return std::nullopt;
+    fit.structure.push_back(s);
+    logR.push_back(std::log(double(r)));
+    logS.push_back(std::log(s));
+  }
+  const double slope = fitSlope(logR, logS);
+  const std::size_t m = logR.size();
+  double mx = 0, my = 0;
+  for (std::size_t i = 0; i < m; ++i) mx += logR[i] / double(m), my += logS[i] / double(m);
+  double rss = 0, sxx = 0;
+  for (std::size_t i = 0; i < m; ++i) {
+    const double e = logS[i] - (my + slope * (logR[i] - mx));
+    rss += e * e;
+    sxx += (logR[i] - mx) * (logR[i] - mx);
+  }
+  fit.hurst = 0.5 * slope;
+  fit.standardError = 0.5 * std::sqrt(rss / double(m - 2) / sxx);
+  fit.confidence = studentT975(int(m) - 2) * fit.standardError;
+  return fit;
+}
 
 double hurstFromStructureFunction(const Grid<float>& h, std::int64_t minLag, std::int64_t maxLag) {
   if (minLag < 1 || maxLag <= minLag || maxLag >= std::min(h.width(), h.height()))

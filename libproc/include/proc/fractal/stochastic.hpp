@@ -108,8 +108,10 @@ std::optional<BoxCount> dlaDimension(const Grid<std::uint8_t>& cluster, const Dl
 /// exponent and seed, amplitude 1, on the lattice covering max(width,
 /// height), window at the origin) mapped linearly from its min … max onto the
 /// ramp. Linear RGB, out[(y·width + x)·3 + c]. Stats: terrain::generate's.
+/// `field`, when given, receives the terrain before colouring (for
+/// terrain::structureFunctionFit).
 std::vector<float> plasma(std::int64_t width, std::int64_t height, double hurst, std::uint64_t seed,
-                          const noise::Ramp& ramp, Stats* stats = nullptr);
+                          const noise::Ramp& ramp, Stats* stats = nullptr, Grid<float>* field = nullptr);
 
 /// Clouds: the kClouds texture preset's pattern t ∈ [0, 1] for `seed` at
 /// (4x/width, 4y/width) for pixel (x, y) — four texture units across the

@@ -144,8 +144,9 @@ TEST(FractalCli, MengerMeshReadsBackWithTheExactCounts) {
   EXPECT_EQ(io::readImage(dir / "s.png").width, 64);
 }
 
-// Plasma is diamond-square through a ramp: the figure is the terrain's, in
-// --json under results.
+// Plasma is diamond-square through a ramp: the figure is the terrain's (before
+// the colours), in --json under results; ±0.15 as for a 513² terrain (see
+// TerrainCli.PlainRunReportsTheStructureFunctionSlope).
 TEST(FractalCli, PlasmaReportsTheStructureFunctionSlope) {
   TempDir dir;
   const RunResult r = runProc("fractal plasma --size 512 --hurst 0.5 -o " + (dir / "p.png") + " --json -q");
@@ -153,7 +154,7 @@ TEST(FractalCli, PlasmaReportsTheStructureFunctionSlope) {
   const auto j = nlohmann::json::parse(r.out);
   const auto& sf = j["results"]["structure_function"];
   EXPECT_DOUBLE_EQ(sf["requested_hurst"].get<double>(), 0.5);
-  EXPECT_NEAR(sf["measured_hurst"].get<double>(), 0.5, 0.12);
+  EXPECT_NEAR(sf["measured_hurst"].get<double>(), 0.5, 0.15);
   EXPECT_EQ(sf["lag_max"], 64);
 }
 

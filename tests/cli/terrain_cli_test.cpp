@@ -197,8 +197,9 @@ TEST(TerrainCli, AnalyzeReportsHurstAndCreases) {
 
 // Issue 14: a plain run reports its accuracy figure — the requested H and the
 // one the subsampled structure function measures — in --json and in the
-// summary. Expected from S(r) ∝ r^(2H): measured ≈ requested (±0.12 for one
-// 513² diamond-square terrain over lags 2 … 64; see
+// summary. Expected from S(r) ∝ r^(2H): measured ≈ requested, ±0.15 for one
+// 513² diamond-square terrain over lags 2 … 64 (over 24 seeds: bias −0.003 at
+// H = 0.3 and −0.077 at H = 0.8, scatter 0.011 and 0.031 per terrain; see
 // Terrain.SubsampledStructureFunctionTracksRequestedHurst), and higher H
 // measures higher.
 TEST(TerrainCli, PlainRunReportsTheStructureFunctionSlope) {
@@ -211,7 +212,7 @@ TEST(TerrainCli, PlainRunReportsTheStructureFunctionSlope) {
     const auto& sf = j["results"]["structure_function"];
     EXPECT_DOUBLE_EQ(sf["requested_hurst"].get<double>(), hurst);
     const double measured = sf["measured_hurst"].get<double>(), ci = sf["confidence_95"].get<double>();
-    EXPECT_NEAR(measured, hurst, 0.12);
+    EXPECT_NEAR(measured, hurst, 0.15);
     EXPECT_GT(measured, previous);
     previous = measured;
     EXPECT_GT(ci, 0.0);

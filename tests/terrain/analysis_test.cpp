@@ -87,8 +87,9 @@ TEST(Analysis, SubsampledStructureFunctionRecoversSpectralHurst) {
   }
 }
 
-// A ramp 0.5·x: the pairs along x differ by r/2, those along y (every other
-// run of 64: 49 984 of the 10^5) by 0, so S(r) = 0.50016 · r²/4 exactly:
+// A ramp 0.5·x: the pairs along x differ by r/2, those along y (the odd runs
+// of 128 on a 256² grid: 49 952 of the 10^5) by 0, so S(r) = 0.50048 · r²/4
+// exactly:
 // H = 1 with no residual. Too small a
 // grid (fewer than three lags), or a flat one, has no fit.
 TEST(Analysis, SubsampledStructureFunctionOfARampAndItsLimits) {
@@ -98,7 +99,7 @@ TEST(Analysis, SubsampledStructureFunctionOfARampAndItsLimits) {
   const auto fit = structureFunctionFit(g);
   ASSERT_TRUE(fit.has_value());
   EXPECT_NEAR(fit->hurst, 1.0, 1e-6);
-  EXPECT_NEAR(fit->structure[0], 0.50016, 1e-6);
+  EXPECT_NEAR(fit->structure[0], 0.50048, 1e-6);
   EXPECT_LT(fit->confidence, 1e-6);
   EXPECT_FALSE(structureFunctionFit(Grid<float>(63, 200)).has_value());
   EXPECT_FALSE(structureFunctionFit(Grid<float>(256, 256, 3.0f, 1.0)).has_value());

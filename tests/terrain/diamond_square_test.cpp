@@ -55,26 +55,31 @@ INSTANTIATE_TEST_SUITE_P(Terrain, HurstLaw,
                          });
 
 // The accuracy figure every `proc terrain` run reports: the subsampled
-// structure-function fit (10^5 seeded pairs per lag, lags 2 … 128) of one
-// default-size 1025² diamond-square terrain per H. Expected: the analytic
-// S(r) ∝ r^(2H), so measured H = requested H. Tolerance ±0.1: the exhaustive
-// estimator averaged over 4 seeds is within 0.06 (HurstLaw above — the
-// generator's own bias, largest at low H where the coarse levels dominate);
-// one seed adds the scatter of the coarsest lags (r = 128 leaves only ~64
-// independent cells per axis), and subsampling 10^5 pairs adds ~0.5 % to each
-// S(r), < 0.005 in H. The three must also be ordered: the figure tracks H.
+// structure-function fit (10^5 seeded pairs per lag, lags 2 … 128) of
+// default-size 1025² diamond-square terrains, 4 seeds per H. Expected: the
+// analytic S(r) ∝ r^(2H), so measured H = requested H. Tolerance ±0.1 on the
+// mean of 4: over 24 seeds the fit is biased by −0.003, −0.03 and −0.064 at
+// H = 0.3, 0.5, 0.8 — the generator's bias, not the subsample's: the
+// exhaustive estimator over the same lags shows −0.002, −0.026, −0.058 — and
+// scatters by 0.010, 0.017, 0.028 per terrain (0.014 for a mean of 4 at
+// H = 0.8), so ±0.1 leaves over 2.5 standard deviations past the bias. The
+// three means must also be ordered: the figure tracks H.
 TEST(Terrain, SubsampledStructureFunctionTracksRequestedHurst) {
   std::vector<double> measured;
   for (const double hurst : {0.3, 0.5, 0.8}) {
-    const auto fit =
-        structureFunctionFit(generate(params(Method::kDiamondSquare, hurst, 7), {0, 0, 1025, 1025}));
-    ASSERT_TRUE(fit.has_value());
-    EXPECT_NEAR(fit->hurst, hurst, 0.1) << "H " << hurst;
-    EXPECT_EQ(fit->lags.front(), 2);
-    EXPECT_EQ(fit->lags.back(), 128);
-    EXPECT_GT(fit->confidence, 0.0);
-    EXPECT_LT(fit->confidence, 0.1) << "H " << hurst;
-    measured.push_back(fit->hurst);
+    double mean = 0;
+    for (std::uint64_t seed = 1; seed <= 4; ++seed) {
+      const auto fit =
+          structureFunctionFit(generate(params(Method::kDiamondSquare, hurst, seed), {0, 0, 1025, 1025}));
+      ASSERT_TRUE(fit.has_value());
+      EXPECT_EQ(fit->lags.front(), 2);
+      EXPECT_EQ(fit->lags.back(), 128);
+      EXPECT_GT(fit->confidence, 0.0);
+      EXPECT_LT(fit->confidence, 0.05) << "H " << hurst;
+      mean += fit->hurst / 4;
+    }
+    EXPECT_NEAR(mean, hurst, 0.1) << "H " << hurst;
+    measured.push_back(mean);
   }
   EXPECT_LT(measured[0], measured[1]);
   EXPECT_LT(measured[1], measured[2]);

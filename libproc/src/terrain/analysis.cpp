@@ -6,6 +6,7 @@
 #include <vector>
 
 #include <kiss_fftnd.h>
+#include <tbb/parallel_for.h>
 
 #include "proc/core/error.hpp"
 #include "proc/core/rng.hpp"
@@ -51,10 +52,14 @@ std::optional<StructureFunctionFit> structureFunctionFit(const Grid<float>& h, s
   if (fit.lags.size() < 3 || pairsPerLag < 2) return std::nullopt;
   fit.pairsPerLag = pairsPerLag;
   std::vector<double> logR, logS;
-  // Pairs come in runs of up to 64 consecutive first points along a row, so
+  // Pairs come in runs of up to 256 consecutive first points along a row, so
   // the reads stream through the cache; runs alternate between the axes.
-  const std::int64_t runLength = std::min<std::int64_t>(64, side / 2);
-  for (const std::int64_t r : fit.lags) {
+  // One task per lag, each summed in a fixed order: the same bits for any
+  // thread count.
+  const std::int64_t runLength = std::min<std::int64_t>(256, side / 2);
+  fit.structure.assign(fit.lags.size(), 0.0);
+  tbb::parallel_for(std::size_t{0}, fit.lags.size(), [&](std::size_t li) {
+    const std::int64_t r = fit.lags[li];
     double sum = 0;
     for (std::int64_t run = 0, done = 0; done < pairsPerLag; ++run) {
       const bool alongX = (run & 1) == 0;
@@ -67,18 +72,27 @@ std::optional<StructureFunctionFit> structureFunctionFit(const Grid<float>& h, s
       const auto y = std::int64_t(((bits >> 32) * std::uint64_t(spanY)) >> 32);
       const float* a = h.row(y) + x0;
       const float* b = alongX ? a + r : h.row(y + r) + x0;
+      // Sixteen interleaved float partial sums of at most 16 terms each
+      // (vectorisable without reassociation), added up in double per run.
+      float lane[16] = {};
+      std::int64_t k = 0;
+      for (; k + 16 <= n; k += 16)
+        for (int l = 0; l < 16; ++l) {
+          const float diff = b[k + l] - a[k + l];
+          lane[l] += diff * diff;
+        }
       double runSum = 0;
-      for (std::int64_t k = 0; k < n; ++k) {
-        const double diff = double(b[k]) - double(a[k]);
-        runSum += diff * diff;
-      }
+      for (; k < n; ++k) runSum += double(b[k] - a[k]) * double(b[k] - a[k]);
+      for (const float v : lane) runSum += double(v);
       sum += runSum;
       done += n;
     }
-    const double s = sum / double(pairsPerLag);
+    fit.structure[li] = sum / double(pairsPerLag);
+  });
+  for (std::size_t li = 0; li < fit.lags.size(); ++li) {
+    const double s = fit.structure[li];
     if (!(s > 0) || !std::isfinite(s)) return std::nullopt;
-    fit.structure.push_back(s);
-    logR.push_back(std::log(double(r)));
+    logR.push_back(std::log(double(fit.lags[li])));
     logS.push_back(std::log(s));
   }
   const double slope = fitSlope(logR, logS);

@@ -29,8 +29,8 @@ struct StructureFunctionFit {
 
 /// H from the structure function on a subsample, cheap enough for every run:
 /// for each lag r = 2, 4, 8, … up to min(width, height) / 8, S(r) is the mean
-/// of (h(p + r·e) − h(p))² over `pairsPerLag` pairs, in runs of 64 consecutive
-/// first points p along a row (min(64, side/2) on small grids), the runs
+/// of (h(p + r·e) − h(p))² over `pairsPerLag` pairs, in runs of 256 consecutive
+/// first points p along a row (min(256, side/2) on small grids), the runs
 /// alternating e = x̂ and e = ŷ; each run starts at a point drawn uniformly,
 /// with replacement, from a hash of (seed, lag, run) — the same pairs on
 /// every run of the program. Least squares of log S on log r: H = slope / 2

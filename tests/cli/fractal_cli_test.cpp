@@ -190,5 +190,19 @@ TEST(FractalCli, IfsReportsItsDensityConvergence) {
   EXPECT_NE(r.err.find("metric density_convergence_l1: "), std::string::npos) << r.err;
 }
 
+// Plasma is diamond-square through a ramp: the figure is the terrain's (before
+// the colours), in --json under results; ±0.15 as for a 513² terrain (see
+// TerrainCli.PlainRunReportsTheStructureFunctionSlope).
+TEST(FractalCli, PlasmaReportsTheStructureFunctionSlope) {
+  TempDir dir;
+  const RunResult r = runProc("fractal plasma --size 512 --hurst 0.5 -o " + (dir / "p.png") + " --json -q");
+  ASSERT_EQ(r.exitCode, 0) << r.err;
+  const auto j = nlohmann::json::parse(r.out);
+  const auto& sf = j["results"]["structure_function"];
+  EXPECT_DOUBLE_EQ(sf["requested_hurst"].get<double>(), 0.5);
+  EXPECT_NEAR(sf["measured_hurst"].get<double>(), 0.5, 0.15);
+  EXPECT_EQ(sf["lag_max"], 64);
+}
+
 }  // namespace
 }  // namespace proc::test

@@ -10,6 +10,7 @@
 
 #include "proc/core/error.hpp"
 #include "proc/core/rng.hpp"
+#include "proc/core/student_t.hpp"
 
 namespace proc::terrain {
 
@@ -31,15 +32,6 @@ double fitSlope(const std::vector<double>& x, const std::vector<double>& y) {
     sxx += (x[i] - mx) * (x[i] - mx);
   }
   return sxy / sxx;
-}
-
-// t(0.975, dof), the two-sided 95 % quantile of Student's t.
-double studentT975(int dof) {
-  static const double kTable[] = {12.7062, 4.30265, 3.18245, 2.77645, 2.57058, 2.44691, 2.36462,
-                                  2.30600, 2.26216, 2.22814, 2.20099, 2.17881, 2.16037, 2.14479,
-                                  2.13145, 2.11991, 2.10982, 2.10092, 2.09302, 2.08596};
-  PROC_CHECK(dof >= 1);
-  return dof <= 20 ? kTable[dof - 1] : 1.95996 + 2.4 / double(dof);
 }
 
 }  // namespace

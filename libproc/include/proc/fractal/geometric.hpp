@@ -12,6 +12,7 @@
 
 #include "proc/core/grid.hpp"
 #include "proc/core/stats.hpp"
+#include "proc/core/student_t.hpp"
 #include "proc/core/types.hpp"
 #include "proc/mesh/path2d.hpp"
 #include "proc/mesh/tri_mesh.hpp"
@@ -129,8 +130,8 @@ double massRadiusDimension(const Grid<std::uint8_t>& image, dvec2 centre, double
 /// (pixel size 1); 0 for an empty image.
 double radiusOfGyration(const Grid<std::uint8_t>& image);
 
-/// t(0.975, dof): the two-sided 95 % quantile of Student's t (dof ≥ 1).
-double studentT975(int dof);
+/// t(0.975, dof), from core (the terrain module's fits use it too).
+using proc::studentT975;
 
 /// Points along a polyline, `perSegment` per segment (for box counting).
 std::vector<dvec2> samplePolyline(const std::vector<dvec2>& line, int perSegment);

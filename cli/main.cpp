@@ -2,6 +2,7 @@
 // errors to exit codes (0 ok, 1 runtime failure, 2 bad usage or input,
 // 128+N after signal N) and prints each error once, on stderr.
 #include <algorithm>
+#include <cctype>
 #include <cerrno>
 #include <cstdio>
 #include <cstring>
@@ -64,9 +65,16 @@ std::string explain(const CLI::App& app, const CLI::App* sub, int argc, char** a
   for (const CLI::App* a = sub; a; a = a->get_parent())
     for (const CLI::Option* o : a->get_options([](const CLI::Option*) { return true; }))
       for (const std::string& l : o->get_lnames()) known.push_back("--" + l);
+  for (const CLI::App* a = sub; a; a = a->get_parent())
+    for (const CLI::Option* o : a->get_options([](const CLI::Option*) { return true; }))
+      for (const std::string& s : o->get_snames()) known.push_back("-" + s);
   for (int i = 1; i < argc; ++i) {
     const std::string_view a = argv[i];
     if (a == "--") break;
+    // A short option: one letter is too little to guess from.
+    if (a.size() == 2 && a[0] == '-' && a[1] != '-' && !std::isdigit(static_cast<unsigned char>(a[1])) &&
+        std::find(known.begin(), known.end(), a) == known.end())
+      return proc::cat("unknown option '", a, "'");
     if (!a.starts_with("--") || a.size() == 2) continue;
     const std::string_view name = a.substr(0, a.find('='));
     if (std::find(known.begin(), known.end(), name) != known.end()) continue;
@@ -74,6 +82,25 @@ std::string explain(const CLI::App& app, const CLI::App* sub, int argc, char** a
     return proc::cat("unknown option '", name, "'", proc::didYouMean(name, names));
   }
   return e.what();
+}
+
+// The length of a leading "file:line:col" or "file:line" in an error
+// message (followed by ": "), else 0. Messages carry their place as text when
+// a caller adds its own (a scene's object around a mesh file's error).
+std::size_t placeLength(std::string_view what) {
+  for (std::size_t colon = what.find(':'); colon != std::string_view::npos && colon > 0;
+       colon = what.find(':', colon + 1)) {
+    std::size_t i = colon, fields = 0;
+    while (i < what.size() && what[i] == ':' && fields < 2) {
+      std::size_t j = i + 1;
+      while (j < what.size() && std::isdigit(static_cast<unsigned char>(what[j]))) ++j;
+      if (j == i + 1) break;
+      ++fields, i = j;
+    }
+    if (fields > 0 && what.substr(i, 2) == ": ") return i;
+    if (what.substr(colon, 2) == ": ") return 0;  // "file: message" has no line
+  }
+  return 0;
 }
 
 }  // namespace
@@ -115,7 +142,11 @@ int main(int argc, char** argv) {
   }
   for (const auto& verb : verbs) {
     if (!verb.command->parsed()) continue;
-    const std::string name = "proc " + verb.command->get_name();
+    std::string name = "proc " + verb.command->get_name();  // and its parsed subcommand
+    for (const CLI::App* sub = verb.command; !sub->get_subcommands().empty();) {
+      sub = sub->get_subcommands().front();
+      name += " " + sub->get_name();
+    }
     try {
       proc::cli::checkNumericOptions(*verb.command);
       const int code = verb.run();
@@ -127,7 +158,14 @@ int main(int argc, char** argv) {
       }
       return code;
     } catch (const proc::Error& e) {
-      std::cerr << name << ": error: " << e.what() << "\n";
+      // An error at a place in a file is in the compilers' form, which
+      // editors jump to: "file:line:col: error: message".
+      const std::string what = e.what();
+      const std::size_t place = placeLength(what);
+      if (place > 0)
+        std::cerr << what.substr(0, place) << ": error: " << what.substr(place + 2) << "\n";
+      else
+        std::cerr << name << ": error: " << what << "\n";
       return e.exitCode();
     } catch (const std::bad_alloc&) {
       std::cerr << name << ": error: out of memory (lower --size or --memory-limit)\n";

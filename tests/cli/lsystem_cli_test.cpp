@@ -59,7 +59,8 @@ TEST(LsystemCli, ErrorsAndLimits) {
   std::ofstream(dir / "bad.lsys") << "axiom: F\nF -> F[+F\n";
   const RunResult bad = runProc("lsystem " + (dir / "bad.lsys"));
   EXPECT_EQ(bad.exitCode, 2);
-  EXPECT_NE(bad.err.find(dir / "bad.lsys" + ":2:7: unbalanced brackets"), std::string::npos) << bad.err;
+  EXPECT_NE(bad.err.find(dir / "bad.lsys" + ":2:7: error: unbalanced brackets"), std::string::npos)
+      << bad.err;
   const RunResult missing = runProc("lsystem " + (dir / "none.lsys"));
   EXPECT_EQ(missing.exitCode, 2);  // a missing input is bad input (README, "Exit codes")
   EXPECT_NE(missing.err.find(dir / "none.lsys" + ": file not found"), std::string::npos) << missing.err;
@@ -87,8 +88,7 @@ TEST(LsystemCli, DeepExpressionNestingIsOneLineAndExitTwo) {
     std::ofstream(dir / "deep.lsys") << "axiom: F(" << expr << ")\n";
     const RunResult r = runProc("lsystem " + (dir / "deep.lsys") + " -q");
     EXPECT_EQ(r.exitCode, 2) << r.err.substr(0, 200);
-    EXPECT_EQ(r.err, "proc lsystem: error: " + (dir / "deep.lsys") + where +
-                         " expression nested deeper than 256 levels\n");
+    EXPECT_EQ(r.err, (dir / "deep.lsys") + where + " error: expression nested deeper than 256 levels\n");
   }
 }
 

@@ -72,8 +72,8 @@ TEST(RenderCli, BadInputFailsOnceWithNoOutput) {
   std::ofstream(dir / "bad.toml") << "[render]\nshadow = false\n";
   const RunResult r = runProc("render " + (dir / "bad.toml") + " -o " + (dir / "x.png"));
   EXPECT_EQ(r.exitCode, 2);
-  EXPECT_EQ(r.err, "proc render: error: " + (dir / "bad.toml") +
-                       ":2:1: unknown key 'shadow' in [render] (did you mean 'shadows'?)\n");
+  EXPECT_EQ(r.err,
+            (dir / "bad.toml") + ":2:1: error: unknown key 'shadow' in [render] (did you mean 'shadows'?)\n");
   EXPECT_FALSE(std::filesystem::exists(dir / "x.png"));
   std::ofstream(dir / "s.toml") << kScene;
   EXPECT_EQ(runProc("render " + (dir / "s.toml") + " -o " + (dir / "x.png") + " --spp 5").exitCode, 2);

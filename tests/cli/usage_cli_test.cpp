@@ -3,9 +3,12 @@
 // the form "proc VERB: error: …", exit 2, and nothing written.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <filesystem>
 #include <fstream>
 #include <string>
+#include <utility>
+#include <vector>
 
 #include <nlohmann/json.hpp>
 
@@ -15,6 +18,8 @@
 
 namespace proc::test {
 namespace {
+
+std::string grammar(const std::string& name) { return std::string(PROC_GRAMMARS) + "/" + name + ".lsys"; }
 
 // One line of stderr (a trailing newline), exit 2, no output file.
 void expectOneLine(const RunResult& r, const std::string& line, const std::filesystem::path& out) {
@@ -110,6 +115,79 @@ TEST(UsageCli, EscapeTimeColourImagesAsExrAndTiff) {
   EXPECT_EQ(r.exitCode, 2) << r.err;
   EXPECT_NE(r.err.find("the colour image is written as .png"), std::string::npos) << r.err;
   EXPECT_FALSE(std::filesystem::exists(dir / "j.r16"));
+}
+
+// Every verb: a bad flag is a usage error (exit 2) in the form "proc VERB:
+// error: …"; a missing input is bad input (exit 2), an output in a missing
+// folder a runtime failure (exit 1); an error at a place in a file is
+// "file:line:col: error: …". One line each, nothing written.
+TEST(UsageCli, EveryVerbReportsErrorsInOneForm) {
+  TempDir dir;
+  const std::string out = dir / "o.png";
+  const std::vector<std::pair<std::string, std::string>> verbs = {
+      {"terrain", "terrain --size 33 --height " + out},
+      {"noise", "noise --size 16 -o " + out},
+      {"noise sample", "noise sample"},
+      {"lsystem", "lsystem " + grammar("abop-1.24a")},
+      {"lsystem check", "lsystem check " + grammar("abop-1.24a")},
+      {"render", "render " + (dir / "none.toml") + " -o " + out},
+      {"preview", "preview " + (dir / "none.obj") + " -o " + out},
+      {"fractal", "fractal mandelbrot --size 8x8 -o " + out},
+  };
+  for (const auto& [verb, command] : verbs) {
+    const RunResult r = runProc(command + " --bogus-flag </dev/null");
+    EXPECT_EQ(r.exitCode, 2) << verb;
+    EXPECT_EQ(r.err,
+              "proc " + verb + ": error: unknown option '--bogus-flag' (see 'proc " + verb + " --help')\n");
+    EXPECT_FALSE(std::filesystem::exists(out)) << verb;
+  }
+  // Missing inputs.
+  for (const auto& [verb, args] : std::vector<std::pair<std::string, std::string>>{
+           {"lsystem", dir / "none.lsys"},
+           {"lsystem check", dir / "none.lsys"},
+           {"render", (dir / "none.toml") + " -o " + out},
+           {"preview", (dir / "none.obj") + " -o " + out},
+           {"fractal", "ifs --file " + (dir / "none.ifs") + " -o " + out}}) {
+    const RunResult r = runProc(verb + " " + args);
+    EXPECT_EQ(r.exitCode, 2) << verb;
+    EXPECT_EQ(r.err.rfind("proc " + verb + ": error: " + dir.path().string() + "/none.", 0), 0u) << r.err;
+    EXPECT_NE(r.err.find(": file not found\n"), std::string::npos) << r.err;
+    EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
+    EXPECT_FALSE(std::filesystem::exists(out)) << verb;
+  }
+  // Outputs in a folder that does not exist.
+  const std::string lost = dir / "no/such/o.png";
+  for (const auto& [verb, args] : std::vector<std::pair<std::string, std::string>>{
+           {"terrain", "--size 33 --height " + lost},
+           {"noise", "--size 16 -o " + lost},
+           {"fractal", "mandelbrot --size 8x8 -o " + lost},
+           {"lsystem", grammar("abop-1.24a") + " --svg " + (dir / "no/such/p.svg")}}) {
+    const RunResult r = runProc(verb + " " + args);
+    EXPECT_EQ(r.exitCode, 1) << verb;
+    EXPECT_EQ(r.err.rfind("proc " + verb + ": error: ", 0), 0u) << r.err;
+    EXPECT_NE(r.err.find("does not exist"), std::string::npos) << r.err;
+  }
+  // A place in a file: the compilers' form, for a grammar, a scene and stdin.
+  { std::ofstream(dir / "bad.lsys") << "axiom: F\nF -> F[+F\n"; }
+  { std::ofstream(dir / "bad.toml") << "[camera]\nfovy = 40\n"; }
+  const RunResult g = runProc("lsystem " + (dir / "bad.lsys") + " -q");
+  EXPECT_EQ(g.exitCode, 2);
+  EXPECT_EQ(g.err.rfind((dir / "bad.lsys") + ":2:7: error: unbalanced brackets", 0), 0u) << g.err;
+  const RunResult s = runProc("render " + (dir / "bad.toml") + " -o " + out);
+  EXPECT_EQ(s.exitCode, 2);
+  EXPECT_EQ(s.err,
+            (dir / "bad.toml") + ":2:1: error: unknown key 'fovy' in [camera] (did you mean 'fov'?)\n");
+  const RunResult n = runProc("noise sample <" + (dir / "bad.lsys"));
+  EXPECT_EQ(n.exitCode, 2);
+  EXPECT_EQ(n.err, "<stdin>:1: error: 'axiom:' is not a number (expected x y, x y z or x y z w)\n");
+}
+
+// A short option no verb has is named as it is (one letter is too little to
+// guess from); a negative number is still a value.
+TEST(UsageCli, AnUnknownShortOptionIsNamed) {
+  TempDir dir;
+  expectOneLine(runProc("lsystem " + grammar("abop-1.24a") + " -o " + (dir / "p.obj")),
+                "proc lsystem: error: unknown option '-o' (see 'proc lsystem --help')", dir / "p.obj");
 }
 
 }  // namespace

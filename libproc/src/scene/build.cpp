@@ -188,6 +188,13 @@ void buildScene(const SceneDesc& s, render::Scene& out, Stats* stats, ProgressSi
         case ObjectType::kPlane: addMesh(planeMesh(o.extent)); break;
       }
     } catch (const Error& e) {
+      // An error at a place in the object's own file keeps that place, the
+      // one to fix; the object is named after it.
+      if (e.location() && e.location()->line > 0)
+        throw Error(e.kind(), *e.location(),
+                    o.where.find(':') == std::string::npos
+                        ? e.message()
+                        : cat(e.message(), " (object '", o.name, "' at ", o.where, ")"));
       throw Error(e.kind(), cat(o.where, ": object '", o.name, "': ", e.what()));
     }
     for (int id = firstId; id < out.objectCount(); ++id) out.setObjectName(id, cat("'", o.name, "'"));

@@ -10,15 +10,15 @@ from open import VERBS, args
 CASES = []
 for verb, (_, name) in VERBS.items():
     quoted = name.replace(".", r"\.")
-    CASES.append(Case(f"missing_{verb}", args(verb), message=rf"^proc [a-z]+: error: {quoted}: file not found$"))
+    CASES.append(Case(f"missing_{verb}", args(verb), message=rf"^proc [a-z]+( [a-z]+)?: error: {quoted}: file not found$"))
 
 # Files a scene names: missing is exit 2 too, at the scene's key.
 CASES += [
     Case("missing_scene_mesh", ["render", "s.toml", "-o", "r.png", "--quiet"], files={"s.toml": MESH_SCENE},
-         message=r"s\.toml:\d+:\d+: file 'm\.obj' not found"),
+         message=r"s\.toml:\d+:\d+: error: file 'm\.obj' not found"),
     Case("missing_scene_environment", ["render", "s.toml", "-o", "r.png", "--quiet"],
          files={"s.toml": MESH_SCENE + '\n[environment]\ntype = "image"\nfile = "sky.png"\n', "m.obj": OBJ},
-         message=r"s\.toml:\d+:\d+: file 'sky\.png' not found"),
+         message=r"s\.toml:\d+:\d+: error: file 'sky\.png' not found"),
 ]
 
 # Runtime failures: exit 1, for every verb.

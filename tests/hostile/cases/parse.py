@@ -43,7 +43,7 @@ CASES = [
     Case("long_chain_many_steps", ["lsystem", "g.lsys", "--quiet"], exit=0,
          files={"g.lsys": lambda: chain(2000, 20000)}, timeout=20),
     Case("module_name_too_long", ["lsystem", "g.lsys", "--quiet"],
-         files={"g.lsys": "module: " + "x" * 100 + "\naxiom: F\n"}, message=r"g\.lsys:1:9: module name longer than 64"),
+         files={"g.lsys": "module: " + "x" * 100 + "\naxiom: F\n"}, message=r"g\.lsys:1:9: error: module name longer than 64"),
     Case("fifty_megabyte_line", ["lsystem", "g.lsys", "--quiet"], files={"g.lsys": lambda: long_line(50 * MiB)},
          message=r"g\.lsys: grammar file of 50\.0 MiB is larger than", timeout=10),
     Case("hundred_thousand_scene_objects", ["render", "s.toml", "-o", "r.png", "--size", "32", "--quiet"], exit=0,

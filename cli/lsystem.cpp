@@ -35,6 +35,7 @@ struct LsystemOptions {
 struct CheckOptions {
   std::string file;
   bool strict = false;
+  CommonOptions common;
 };
 
 const char* kFooter = R"FOOTER(Grammar files: docs/FORMATS.md (axiom:, iterations:, angle:, define:, module:,
@@ -189,12 +190,47 @@ int runDerive(LsystemOptions& o) {
   return 0;
 }
 
-int runCheck(const CheckOptions& o) {
+// "file:line:col: warning: message" as {file, line, column, message}.
+nlohmann::ordered_json finding(const std::string& w) {
+  nlohmann::ordered_json f;
+  const std::size_t at = w.find(": warning: ");
+  std::string where = at == std::string::npos ? "" : w.substr(0, at);
+  int numbers[2] = {0, 0};
+  for (int k = 1; k >= 0; --k) {
+    const std::size_t colon = where.rfind(':');
+    if (colon == std::string::npos) break;
+    const std::string n = where.substr(colon + 1);
+    if (n.empty() || n.find_first_not_of("0123456789") != std::string::npos || n.size() > 9) break;
+    numbers[k] = std::stoi(n);
+    where.resize(colon);
+  }
+  f["file"] = where;
+  f["line"] = numbers[0];
+  f["column"] = numbers[1];
+  f["message"] = at == std::string::npos ? w : w.substr(at + 11);
+  return f;
+}
+
+int runCheck(CheckOptions& o) {
+  applyCommonOptions(o.common);
+  Timer total;
   const lsystem::Grammar g = lsystem::loadGrammar(o.file);
   const auto warnings = lsystem::lint(g);
-  for (const std::string& w : warnings) std::cout << w << "\n";
+  // The findings are the data: on stdout as text, or in the JSON object.
+  const bool jsonOnStdout = o.common.json && o.common.jsonFile.empty();
+  if (!jsonOnStdout)
+    for (const std::string& w : warnings) std::cout << w << "\n";
   checkStdout();
-  if (warnings.empty()) std::cerr << o.file << ": no problems found\n";
+  CommonOptions quiet = o.common;
+  quiet.quiet = true;  // the summary is the findings themselves
+  Report report("lsystem check", quiet);
+  report.parameters()["grammar"] = o.file;
+  report.parameters()["strict"] = o.strict;
+  auto& findings = report.results()["findings"] = nlohmann::ordered_json::array();
+  for (const std::string& w : warnings) findings.push_back(finding(w));
+  report.stats().addCount("findings", std::int64_t(warnings.size()));
+  report.finish(total.seconds());
+  if (warnings.empty() && !o.common.quiet) std::cerr << o.file << ": no problems found\n";
   return o.strict && !warnings.empty() ? 1 : 0;
 }
 
@@ -231,6 +267,7 @@ Verb registerLsystem(CLI::App& app) {
       "check", "Lint a grammar: rules that never apply, weights, contexts, unused symbols");
   check->add_option("file", checkOptions->file, "Grammar file")->required();
   check->add_flag("--strict", checkOptions->strict, "Exit 1 when there are warnings");
+  addCommonOptions(*check, checkOptions->common);
   cmd->require_subcommand(0, 1);
   // The positional FILE of `lsystem` is required only without `check`.
   cmd->get_option("file")->required(false);

@@ -214,7 +214,7 @@ Verb registerRender(CLI::App& app) {
       "  proc render gallery/terrain.toml -o terrain.png --spp 4\n"
       "  proc render scene.toml -o s.exr --aov depth,normal,id --size 1920x1080\n"
       "  proc render scene.toml -o s.png --save-scene resolved.toml");
-  return {cmd, [o] { return run(scene::loadScene(o->input), *o, "proc render"); }};
+  return {cmd, [o] { return run(scene::loadScene(o->input), *o, "render"); }};
 }
 
 Verb registerPreview(CLI::App& app) {
@@ -230,7 +230,7 @@ Verb registerPreview(CLI::App& app) {
       "Examples:\n"
       "  proc preview out/terrain/height.png -o terrain.png\n"
       "  proc preview grammars/tree.lsys -o tree.png --size 1280x960");
-  return {cmd, [o] { return run(scene::sceneForFile(o->input), *o, "proc preview"); }};
+  return {cmd, [o] { return run(scene::sceneForFile(o->input), *o, "preview"); }};
 }
 
 }  // namespace proc::cli

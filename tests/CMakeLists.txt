@@ -75,4 +75,9 @@ if(Python3_FOUND)
                      --proc $<TARGET_FILE:proc_cli> --class ${class})
     set_tests_properties(hostile.${class} PROPERTIES LABELS hostile SKIP_RETURN_CODE 77 TIMEOUT 300)
   endforeach()
+  # Every verb's --json object against docs/report.schema.json (issue 17).
+  add_test(NAME json.reports
+           COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/json/check_reports.py
+                   --proc $<TARGET_FILE:proc_cli> --root ${PROJECT_SOURCE_DIR})
+  set_tests_properties(json.reports PROPERTIES LABELS cli SKIP_RETURN_CODE 77 TIMEOUT 600)
 endif()

@@ -3,6 +3,8 @@
 #include <sys/stat.h>
 #include <unistd.h>
 
+#include <algorithm>
+#include <cctype>
 #include <cerrno>
 #include <charconv>
 #include <chrono>
@@ -51,6 +53,98 @@ void addCommonOptions(CLI::App& app, CommonOptions& o) {
       ->group(g);
 }
 
+namespace {
+
+// What applyCommonOptions saw, for baseMetadata: one run per process.
+struct RunProvenance {
+  std::string commandLine;
+  std::string compression;
+  std::vector<std::pair<std::string, std::string>> attribs;
+};
+RunProvenance& provenance() {
+  static RunProvenance p;
+  return p;
+}
+
+std::string shellQuote(std::string_view a) {
+  const bool plain = !a.empty() && std::all_of(a.begin(), a.end(), [](char c) {
+    return std::isalnum(static_cast<unsigned char>(c)) || std::strchr("-_./=:,+@%^", c) != nullptr;
+  });
+  if (plain) return std::string(a);
+  std::string q = "'";
+  for (char c : a) q += c == '\'' ? std::string("'\\''") : std::string(1, c);
+  return q + "'";
+}
+
+// --attrib NAME=VALUE: a name PNG, EXR, TIFF and glTF all keep (1 … 79 of
+// letters, digits and _ : . -), not ours (proc:) nor OpenImageIO's settings;
+// a value without control characters.
+std::pair<std::string, std::string> parseAttrib(const std::string& text) {
+  const std::size_t eq = text.find('=');
+  if (eq == std::string::npos)
+    throw Error(ErrorKind::kUsage, cat("--attrib ", text, ": expected NAME=VALUE"));
+  std::string name = text.substr(0, eq), value = text.substr(eq + 1);
+  const bool nameOk = !name.empty() && name.size() <= 79 && std::all_of(name.begin(), name.end(), [](char c) {
+    return std::isalnum(static_cast<unsigned char>(c)) || std::strchr("_:.-", c) != nullptr;
+  });
+  if (!nameOk)
+    throw Error(ErrorKind::kUsage,
+                cat("--attrib ", text, ": NAME must be 1 … 79 letters, digits, '_', ':', '.' or '-'"));
+  if (name.starts_with("proc:") || name.starts_with("oiio:") || name == "compression" ||
+      name == "ImageDescription" || name == "DateTime")
+    throw Error(ErrorKind::kUsage, cat("--attrib ", name,
+                                       ": a reserved name (proc:*, oiio:*, compression, "
+                                       "ImageDescription and DateTime are set by proc; see --compression)"));
+  if (value.size() > 65536)
+    throw Error(ErrorKind::kUsage, cat("--attrib ", name, ": the value is over 64 KiB"));
+  for (char c : value)
+    if (static_cast<unsigned char>(c) < 0x20 || c == 0x7f)
+      throw Error(ErrorKind::kUsage, cat("--attrib ", name, ": the value has a control character"));
+  return {std::move(name), std::move(value)};
+}
+
+}  // namespace
+
+void setCommandLine(int argc, char** argv) {
+  // Options that cannot change an output (threads, reporting, the memory
+  // limit) are left out, so the same work gives the same bytes.
+  auto quiet = [](std::string_view a) {
+    return a == "-q" || a == "--quiet" || a == "--json" || a.starts_with("--json=") ||
+           a.starts_with("--threads=") || a.starts_with("--memory-limit=");
+  };
+  std::string line = "proc";
+  for (int i = 1; i < argc; ++i) {
+    const std::string_view a = argv[i];
+    if (a == "--") {
+      for (; i < argc; ++i) line += " " + shellQuote(argv[i]);
+      break;
+    }
+    if (quiet(a)) continue;
+    if ((a == "--threads" || a == "--memory-limit") && i + 1 < argc) {
+      ++i;
+      continue;
+    }
+    line += " " + shellQuote(a);
+  }
+  provenance().commandLine = line;
+}
+
+const std::string& commandLine() { return provenance().commandLine; }
+
+void addOutputOptions(CLI::App& app, CommonOptions& o) {
+  auto* g = "Output";
+  app.add_option(
+         "--compression", o.compression,
+         "EXR: none, rle, zips, zip, piz, pxr24, b44, b44a, dwaa, dwab (zip/zips:1…9, dwaa/dwab:LEVEL); "
+         "TIFF: none, lzw, zip, packbits (default zip)")
+      ->group(g);
+  app.add_option("--attrib", o.attribs,
+                 "NAME=VALUE: metadata for every image and GLB written (repeat for more)")
+      ->expected(1)
+      ->multi_option_policy(CLI::MultiOptionPolicy::TakeAll)
+      ->group(g);
+}
+
 void addMeshPrecisionOption(CLI::App& app, int& precision, const std::string& group) {
   auto* opt = app.add_option("--precision", precision,
                              "Digits after the decimal point in text meshes (.obj .off, 0 … 17; default: the "
@@ -68,6 +162,14 @@ void reportMeshWrite(Stats& stats, const io::MeshWriteResult& written, int preci
 
 void applyCommonOptions(CommonOptions& o) {
   o.json = o.jsonOption && o.jsonOption->count() > 0;
+  provenance().attribs.clear();
+  for (const std::string& a : o.attribs) {
+    auto kv = parseAttrib(a);
+    for (const auto& [k, v] : provenance().attribs)
+      if (k == kv.first) throw Error(ErrorKind::kUsage, cat("--attrib ", k, " is given twice"));
+    provenance().attribs.push_back(std::move(kv));
+  }
+  provenance().compression = o.compression;
   if (!o.memoryLimit.empty()) setMemoryLimit(parseByteSize(o.memoryLimit));
   const char* env = std::getenv("PROC_SIMD");
   setSimdMode(o.simd == "scalar" || (env && std::string(env) == "scalar") ? SimdMode::kScalar
@@ -203,6 +305,25 @@ bool isImageFormatFree(const std::string& kind) {
 
 void checkOutputs(std::vector<OutputPlan> outputs, const std::vector<std::string>& inputs,
                   const CommonOptions* common) {
+  if (common && !common->compression.empty()) {
+    // --compression is for the EXR and TIFF outputs: every one must take it,
+    // and there must be one.
+    bool any = false;
+    for (const auto& o : outputs) {
+      if (o.path.empty() || isImageFormatFree(o.kind) || o.kind == "mesh" || o.kind == "svg") continue;
+      const auto format = io::imageFormatFromPath(o.path);
+      if (format != io::ImageFormat::kExr && format != io::ImageFormat::kTiff) continue;
+      io::checkCompression(*format, common->compression);
+      const bool oneChannel = o.kind == "height" || o.kind == "bump" || o.kind == "slope" ||
+                              o.kind == "curvature" || o.kind == "iterations" || o.kind == "depth" ||
+                              o.kind == "id";
+      if (oneChannel && format == io::ImageFormat::kExr && common->compression.starts_with("dwa"))
+        usage(cat(o.path, ": --compression ", common->compression, ": DWA compresses colour (RGB) only; the ",
+                  o.kind, " map has one channel (use zip, piz or pxr24)"));
+      any = true;
+    }
+    if (!any) usage(cat("--compression ", common->compression, ": no .exr or .tif output to compress"));
+  }
   if (common && !common->jsonFile.empty()) outputs.push_back({"json", common->jsonFile});
   // The files a write adds beside its output.
   const std::size_t given = outputs.size();
@@ -376,7 +497,12 @@ std::unique_ptr<ProgressSink> makeProgressSink(const CommonOptions& options) {
 }
 
 io::Metadata baseMetadata(const std::string& command) {
-  return {{"proc:version", kVersion}, {"proc:command", command}};
+  const RunProvenance& p = provenance();
+  io::Metadata m = {{"proc:version", kVersion}, {"proc:command", command}};
+  if (!p.commandLine.empty()) m.emplace_back("proc:command_line", p.commandLine);
+  for (const auto& kv : p.attribs) m.push_back(kv);
+  if (!p.compression.empty()) m.emplace_back("compression", p.compression);
+  return m;
 }
 
 namespace {

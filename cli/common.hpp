@@ -30,10 +30,23 @@ struct CommonOptions {
   std::string memoryLimit;
   std::string simd = "auto";
   CLI::Option* jsonOption = nullptr;
+  // Output options (addOutputOptions), of the verbs that write files.
+  std::string compression;           ///< EXR/TIFF compression; empty: zip
+  std::vector<std::string> attribs;  ///< NAME=VALUE metadata for every image and GLB
 };
 
 /// Adds --threads, --quiet, --json[=FILE], --memory-limit, --simd to a verb.
 void addCommonOptions(CLI::App& app, CommonOptions& options);
+
+/// --compression and --attrib NAME=VALUE (repeatable), for the verbs that
+/// write images or meshes; checked by applyCommonOptions and checkOutputs,
+/// carried into every output by baseMetadata.
+void addOutputOptions(CLI::App& app, CommonOptions& options);
+
+/// The command line of this run (set once by main), shell-quoted: the
+/// provenance every output carries as proc:command_line.
+void setCommandLine(int argc, char** argv);
+const std::string& commandLine();
 
 /// --precision N of the verbs that write meshes: digits after the decimal
 /// point in text mesh formats (OBJ, OFF, MTL), 0 … 17 (else a usage error);
@@ -124,7 +137,9 @@ class Report {
 /// nothing with --quiet (returns null).
 std::unique_ptr<ProgressSink> makeProgressSink(const CommonOptions& options);
 
-/// Metadata every output carries: version and command.
+/// Metadata every output carries: proc:version, proc:command (the verb),
+/// proc:command_line, the --attrib pairs, and the --compression choice (as
+/// the key "compression", which the image writer takes as its setting).
 io::Metadata baseMetadata(const std::string& command);
 
 }  // namespace proc::cli

@@ -416,6 +416,7 @@ Verb registerFractal(CLI::App& app) {
   cmd->add_flag("--guess", o->guess,
                 "Solid guessing (Mariani–Silver): skip the inside of one-count rectangles");
   addCommonOptions(*cmd, o->common);
+  addOutputOptions(*cmd, o->common);
   cmd->footer(
       "Pixel (i, j) of a WxH image is centred at c = centre + ((i + 0.5 - W/2)*2R/H, (H/2 - j - 0.5)*2R/H).\n"
       "mandelbrot zooms to any depth: where double's rounding would change counts (estimated "

@@ -261,6 +261,7 @@ Verb registerLsystem(CLI::App& app) {
   cmd->add_option("--parts", o.parts, "What the mesh contains: tubes, polygons, surfaces (comma-separated)")
       ->capture_default_str();
   addCommonOptions(*cmd, o.common);
+  addOutputOptions(*cmd, o.common);
   cmd->footer(kFooter);
   // `proc lsystem check FILE` (a subcommand, so `check` is not read as a file name).
   CLI::App* check = cmd->add_subcommand(

@@ -88,6 +88,8 @@ std::string explain(const CLI::App& app, const CLI::App* sub, int argc, char** a
 // message (followed by ": "), else 0. Messages carry their place as text when
 // a caller adds its own (a scene's object around a mesh file's error).
 std::size_t placeLength(std::string_view what) {
+  // A file name here has no space and is not an option ("--compression zip:12: …").
+  if (what.starts_with("-") || what.substr(0, what.find(':')).find(' ') != std::string_view::npos) return 0;
   for (std::size_t colon = what.find(':'); colon != std::string_view::npos && colon > 0;
        colon = what.find(':', colon + 1)) {
     std::size_t i = colon, fields = 0;
@@ -107,6 +109,7 @@ std::size_t placeLength(std::string_view what) {
 
 int main(int argc, char** argv) {
   proc::installSignalHandlers();
+  proc::cli::setCommandLine(argc, argv);
   CLI::App app{"proc: procedural content generator (libproc " + std::string(proc::kVersion) + ")"};
   app.name("proc");
   app.set_version_flag("--version", std::string("proc ") + proc::kVersion);

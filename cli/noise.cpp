@@ -32,6 +32,7 @@ struct NoiseOptions {
   std::string convention = "opengl";
   double heightScale = 0.05;
   int bits = 8;
+  CLI::Option* bitsOption = nullptr;  ///< --bits 16 given: EXR outputs are half
   std::string range = "bound";
   bool exactDeviation = false;
   CommonOptions common;
@@ -56,8 +57,12 @@ Examples:
   proc noise --origin 1e14,0 --height far.exr --exact-deviation --json
   echo "3.14 42 7" | proc noise sample)";
 
-io::PixelType pixelType(const std::string& path, int bits) {
-  if (io::imageFormatFromPath(path) == io::ImageFormat::kExr) return io::PixelType::kFloat;
+// --bits 16 given: EXR outputs are half floats (float unless asked).
+bool exrHalf(const NoiseOptions& o) { return o.bitsOption && o.bitsOption->count() > 0 && o.bits == 16; }
+
+io::PixelType pixelType(const std::string& path, int bits, bool half = false) {
+  if (io::imageFormatFromPath(path) == io::ImageFormat::kExr)
+    return half ? io::PixelType::kHalf : io::PixelType::kFloat;
   return bits == 8 ? io::PixelType::kUInt8 : io::PixelType::kUInt16;
 }
 
@@ -113,8 +118,9 @@ int runNoise(NoiseOptions& o) {
                                        std::pair(o.bump, 1), std::pair(o.normal, 3)}) {
     const auto format = io::imageFormatFromPath(path);
     if (!path.empty() && format)
-      writer = std::max(writer, io::imageWriteBytes(*format, width, height, channels,
-                                                    pixelType(path, path == o.normal ? 16 : o.bits)));
+      writer =
+          std::max(writer, io::imageWriteBytes(*format, width, height, channels,
+                                               pixelType(path, path == o.normal ? 16 : o.bits, exrHalf(o))));
   }
   checkMemory(addSat(mulSat(samples, 4 + 8 + 12 + 12), writer), cat("noise ", width, "x", height));
 
@@ -205,7 +211,7 @@ int runNoise(NoiseOptions& o) {
       image.metadata = meta;
       image.metadata.emplace_back("proc:kind", ramp ? "colour" : "value");
       image.metadata.emplace_back("proc:range", cat(shortest(lo), ",", shortest(hi)));
-      io::writeImage(o.out, image, pixelType(o.out, o.bits), progress.get(), report.outputs());
+      io::writeImage(o.out, image, pixelType(o.out, o.bits, exrHalf(o)), progress.get(), report.outputs());
       report.addOutput(ramp ? "colour" : "value", o.out, ramp && !exr ? "sRGB" : "linear", width, height);
     }
     if (!o.height.empty()) {
@@ -214,16 +220,20 @@ int runNoise(NoiseOptions& o) {
       io::Metadata m = meta;
       m.emplace_back("proc:kind", "height");
       io::HeightMapWriteOptions hw;
+      hw.exrHalf = exrHalf(o);
       hw.range = std::pair(lo, hi);
       io::writeHeightMap(o.height, field, std::move(m), hw, progress.get(), report.outputs());
-      report.addOutput("height", o.height, floating ? "float" : cat("16-bit, ", o.range, " mapped to [0,1]"),
-                       width, height);
+      report.addOutput(
+          "height", o.height,
+          floating ? (hw.exrHalf ? "half" : "float") : cat("16-bit, ", o.range, " mapped to [0,1]"), width,
+          height);
     }
     if (!o.bump.empty()) {
       StageTimer timer(&stats, "write bump");
       io::Metadata m = meta;
       m.emplace_back("proc:kind", "bump");
       io::HeightMapWriteOptions hw;
+      hw.exrHalf = exrHalf(o);
       hw.range = std::pair(lo, hi);
       hw.normaliseFloat = true;
       io::writeHeightMap(o.bump, field, std::move(m), hw, progress.get(), report.outputs());
@@ -241,7 +251,7 @@ int runNoise(NoiseOptions& o) {
       image.metadata.emplace_back("proc:kind", "normal");
       image.metadata.emplace_back("proc:normal_convention", o.convention);
       image.metadata.emplace_back("proc:height_scale", shortest(o.heightScale));
-      io::writeImage(o.normal, image, pixelType(o.normal, 16), progress.get(), report.outputs());
+      io::writeImage(o.normal, image, pixelType(o.normal, 16, exrHalf(o)), progress.get(), report.outputs());
       report.addOutput("normal", o.normal, o.convention + ", analytic gradient", width, height);
     }
   });
@@ -294,16 +304,18 @@ Verb registerNoise(CLI::App& app) {
       ->capture_default_str()
       ->check(CLI::IsMember({"bound", "observed"}))
       ->group("Outputs");
-  cmd->add_option("--bits", o.bits, "Bits per channel of PNG/TIFF images (8 or 16)")
-      ->capture_default_str()
-      ->check(CLI::IsMember({8, 16}))
-      ->group("Outputs");
+  o.bitsOption =
+      cmd->add_option("--bits", o.bits, "Bits per channel of PNG/TIFF images (8 or 16); 16 makes EXR half")
+          ->capture_default_str()
+          ->check(CLI::IsMember({8, 16}))
+          ->group("Outputs");
   cmd->add_flag("--exact-deviation", o.exactDeviation,
                 "Stats: also run the double path on every sample and report the measured maximum "
                 "deviation from it (simd_max_deviation) instead of the analytic bound; costs the double "
                 "path's time (values only: --normal and --preset already run the double path)")
       ->group(g);
   addCommonOptions(*cmd, o.common);
+  addOutputOptions(*cmd, o.common);
   cmd->footer(kNoiseFooter);
 
   CLI::App* sample = cmd->add_subcommand("sample", "Evaluate points from stdin: value and gradient per line");

@@ -2,9 +2,12 @@
 // map or grammar with an automatic camera and a sun.
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <filesystem>
+#include <fstream>
 #include <iostream>
 #include <sstream>
+#include <string_view>
 
 #include "common.hpp"
 #include "proc/core/error.hpp"
@@ -50,6 +53,7 @@ void addRenderFlags(CLI::App& cmd, RenderOptions& o) {
       "--aov", o.aov,
       "Also write debugging images, comma-separated: depth, normal, id — as OUTPUT-stem.depth.exr etc.");
   addCommonOptions(cmd, o.common);
+  addOutputOptions(cmd, o.common);
 }
 
 std::string aovPath(const std::string& output, const std::string& aov) {
@@ -64,6 +68,35 @@ io::Image colorImage(render::Frame& f, bool linear, bool eightBit) {
   img.pixels = std::move(f.color);
   if (!linear) io::encodeSrgb(img, eightBit ? io::SrgbPrecision::kCode8 : io::SrgbPrecision::kFloat);
   return img;
+}
+
+// FNV-1a, 64 bits: a fingerprint of what a picture was made from (not a
+// guard against forgery).
+struct Fnv1a {
+  std::uint64_t h = 0xcbf29ce484222325ull;
+  void add(std::string_view bytes) {
+    for (const char c : bytes) h = (h ^ static_cast<unsigned char>(c)) * 0x100000001b3ull;
+  }
+};
+
+// The scene's hash: its resolved form (every value explicit, as
+// --save-scene writes it) and the bytes of every file it reads, so a saved
+// scene and the one it came from hash alike and an edited mesh does not.
+std::string sceneHash(const std::string& resolved, const std::vector<std::string>& files) {
+  Fnv1a f;
+  f.add(resolved);
+  std::vector<char> buffer(1 << 16);
+  for (const std::string& path : files) {
+    f.add(cat("\0", std::filesystem::path(path).filename().string(), "\0"));
+    std::ifstream in(path, std::ios::binary);
+    while (in) {
+      in.read(buffer.data(), std::streamsize(buffer.size()));
+      f.add(std::string_view(buffer.data(), std::size_t(in.gcount())));
+    }
+  }
+  char hex[17];
+  std::snprintf(hex, sizeof hex, "%016llx", static_cast<unsigned long long>(f.h));
+  return hex;
 }
 
 // Every file the scene reads: the scene itself, meshes, height maps,
@@ -151,15 +184,28 @@ int run(scene::SceneDesc desc, RenderOptions& o, const std::string& command) {
   Stats& stats = report.stats();
   render::Scene rs;
   render::Frame frame;
+  io::Metadata meta;
   withThreads(o.common.threads, [&] {
     scene::buildScene(desc, rs, &stats, progress.get());
     rs.commit(desc.quality, &stats);
     for (const std::string& w : rs.warnings()) report.warn(w);
-    if (!o.saveScene.empty()) {
-      const render::Bounds b = rs.bounds();
-      const std::string text = scene::saveScene(desc, &b);
-      io::writeAll(report.outputs()->add(o.saveScene).fd(), text.data(), text.size(), o.saveScene);
-    }
+    const render::Bounds b = rs.bounds();
+    const std::string resolved = scene::saveScene(desc, &b);
+    if (!o.saveScene.empty())
+      io::writeAll(report.outputs()->add(o.saveScene).fd(), resolved.data(), resolved.size(), o.saveScene);
+    std::vector<std::string> read;  // what the scene reads, the scene file itself aside
+    for (const std::string& in : sceneInputs(desc))
+      if (!in.empty() && in != desc.path && std::find(read.begin(), read.end(), in) == read.end())
+        read.push_back(in);
+    meta = baseMetadata(command);
+    meta.emplace_back("proc:input", o.input);
+    meta.emplace_back("proc:scene_hash", sceneHash(resolved, read));
+    std::string seeds;
+    for (const auto& obj : desc.objects)
+      if (obj.seedSet || obj.seed != 0) seeds += cat(seeds.empty() ? "" : ",", obj.name, "=", obj.seed);
+    if (!seeds.empty()) meta.emplace_back("proc:seeds", seeds);
+    meta.emplace_back("proc:size", cat(desc.settings.width, "x", desc.settings.height));
+    meta.emplace_back("proc:spp", cat(desc.settings.spp));
     const render::Camera camera = scene::resolveCamera(desc, rs.bounds());
     frame =
         rs.render(camera, scene::resolveLights(desc), scene::resolveSettings(desc), &stats, progress.get());
@@ -169,7 +215,9 @@ int run(scene::SceneDesc desc, RenderOptions& o, const std::string& command) {
   {
     StageTimer t(&stats, "write image");
     const bool linear = format == io::ImageFormat::kExr;
-    io::writeImage(o.output, colorImage(frame, linear, format == io::ImageFormat::kPng),
+    io::Image color = colorImage(frame, linear, format == io::ImageFormat::kPng);
+    color.metadata = meta;
+    io::writeImage(o.output, color,
                    linear
                        ? io::PixelType::kFloat
                        : (format == io::ImageFormat::kPng ? io::PixelType::kUInt8 : io::PixelType::kUInt16),
@@ -177,8 +225,10 @@ int run(scene::SceneDesc desc, RenderOptions& o, const std::string& command) {
     for (const std::string& a : aovs) {
       const std::string path = aovPath(o.output, a);
       const std::vector<float>& data = a == "depth" ? frame.depth : a == "normal" ? frame.normal : frame.id;
-      io::writeImage(path, aovImage(frame, data, a == "normal" ? 3 : 1), io::PixelType::kFloat, nullptr,
-                     report.outputs());
+      io::Image aov = aovImage(frame, data, a == "normal" ? 3 : 1);
+      aov.metadata = meta;
+      aov.metadata.emplace_back("proc:aov", a);
+      io::writeImage(path, aov, io::PixelType::kFloat, nullptr, report.outputs());
     }
   }
   report.addOutput("image", o.output, cat(frame.width, "x", frame.height, ", ", desc.settings.spp, " spp"),

@@ -38,10 +38,14 @@ io::PixelType integerType(int bits) {
   return bits == 8 ? io::PixelType::kUInt8 : bits == 32 ? io::PixelType::kFloat : io::PixelType::kUInt16;
 }
 
+// --bits 16 given with an EXR output: half floats (float unless asked).
+bool exrHalf(const TerrainOptions& o) { return o.bitsOption && o.bitsOption->count() > 0 && o.bits == 16; }
+
 io::HeightMapWriteOptions mapOptions(const TerrainOptions& o, std::optional<std::pair<float, float>> range,
                                      bool normaliseFloat = false) {
   io::HeightMapWriteOptions w;
   w.bits = o.bits;
+  w.exrHalf = exrHalf(o);
   w.rawFlip = o.rawFlip;
   if (range) w.range = std::pair<double, double>(range->first, range->second);
   w.normaliseFloat = normaliseFloat;
@@ -83,10 +87,15 @@ int run(TerrainOptions& o) {
     window = {w[0], w[1], w[2], w[3]};
   }
   terrain::validate(p, window);
-  if (o.bits == 32)
-    for (const std::string& path : {o.height, o.normal, o.bump, o.slope, o.curvature})
-      if (!path.empty() && io::imageFormatFromPath(path) == io::ImageFormat::kPng)
-        throw Error(ErrorKind::kUsage, cat(path, ": PNG holds 8 or 16 bits; --bits 32 needs .tif or .exr"));
+  for (const std::string& path : {o.height, o.normal, o.bump, o.slope, o.curvature}) {
+    if (path.empty()) continue;
+    if (o.bits == 32 && io::imageFormatFromPath(path) == io::ImageFormat::kPng)
+      throw Error(ErrorKind::kUsage, cat(path, ": PNG holds 8 or 16 bits; --bits 32 needs .tif or .exr"));
+    if (o.bits == 8 && o.bitsOption && o.bitsOption->count() > 0 &&
+        io::imageFormatFromPath(path) == io::ImageFormat::kExr)
+      throw Error(ErrorKind::kUsage,
+                  cat(path, ": EXR holds half (--bits 16) or float (--bits 32), not 8 bits"));
+  }
   if (!(o.heightScale > 0 && std::isfinite(o.heightScale)))
     throw Error(ErrorKind::kUsage, "--height-scale must be a positive finite number");
   if (o.decimate && o.mesh.empty()) throw Error(ErrorKind::kUsage, "--decimate needs --mesh");
@@ -121,9 +130,10 @@ int run(TerrainOptions& o) {
   auto writerBytes = [&](const std::string& path, int channels) -> std::uint64_t {
     const auto format = io::imageFormatFromPath(path);
     if (!format) return 0;
-    const io::PixelType type = *format == io::ImageFormat::kExr ? io::PixelType::kFloat
-                               : o.bits == 32                   ? io::PixelType::kFloat
-                                                                : integerType(o.bits);
+    const io::PixelType type = *format == io::ImageFormat::kExr
+                                   ? (exrHalf(o) ? io::PixelType::kHalf : io::PixelType::kFloat)
+                               : o.bits == 32 ? io::PixelType::kFloat
+                                              : integerType(o.bits);
     return io::imageWriteBytes(*format, window.width, window.height, channels, type);
   };
   std::uint64_t stage = terrain::estimateMemory(p, window);
@@ -239,12 +249,13 @@ int run(TerrainOptions& o) {
       const auto format = *io::imageFormatFromPath(o.normal);
       if (format == io::ImageFormat::kRaw16)
         throw Error(ErrorKind::kUsage, "--normal: RAW holds one channel; use .png, .exr or .tif");
+      const bool exr = format == io::ImageFormat::kExr;
       const io::PixelType type =
-          format == io::ImageFormat::kExr ? io::PixelType::kFloat : integerType(o.bits);
+          exr ? (exrHalf(o) ? io::PixelType::kHalf : io::PixelType::kFloat) : integerType(o.bits);
       io::writeImage(o.normal, image, type, progress.get(), report.outputs());
       report.addOutput("normal", o.normal,
                        cat(maps::conventionName(no.convention), ", ",
-                           format == io::ImageFormat::kExr ? "float" : cat(o.bits, "-bit")),
+                           exr ? (exrHalf(o) ? "half" : "float") : cat(o.bits, "-bit")),
                        image.width, image.height);
     }
     if (!o.slope.empty()) {

@@ -76,15 +76,19 @@ void addTerrainOptions(CLI::App& cmd, TerrainOptions& o) {
   cmd.add_option("--height-scale", o.heightScale, "Vertical scale applied to maps and mesh")
       ->capture_default_str()
       ->group(out);
-  cmd.add_option("--bits", o.bits, "Bits per channel of PNG/TIFF outputs: 8, 16, or 32 (float, TIFF only)")
-      ->capture_default_str()
-      ->check(CLI::IsMember({8, 16, 32}))
-      ->group(out);
+  o.bitsOption =
+      cmd.add_option("--bits", o.bits,
+                     "Bits per channel: PNG/TIFF 8 or 16, or 32 (float TIFF); EXR 16 (half) or 32 (float, "
+                     "the default)")
+          ->capture_default_str()
+          ->check(CLI::IsMember({8, 16, 32}))
+          ->group(out);
   cmd.add_flag("--raw-flip", o.rawFlip, "Write RAW rows bottom-up (Unity's orientation)")->group(out);
   cmd.add_flag("--analyze", o.analyze,
                "Measure the result: Hurst exponent (structure function, spectrum), crease score")
       ->group(out);
   addCommonOptions(cmd, o.common);
+  addOutputOptions(cmd, o.common);
 }
 
 }  // namespace proc::cli

@@ -28,6 +28,7 @@ struct TerrainOptions {
   std::string heightRange;
   double heightScale = 1.0;
   int bits = 16;
+  CLI::Option* bitsOption = nullptr;  ///< given: EXR outputs are half (16) or float (32)
   bool rawFlip = false;
   bool analyze = false;
   CommonOptions common;

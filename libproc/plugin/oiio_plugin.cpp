@@ -2,6 +2,7 @@
 // src/io/oiio_plugin_api.hpp, loaded by libproc on first use.
 #include <sstream>
 #include <string>
+#include <string_view>
 
 #include <OpenImageIO/imageio.h>
 
@@ -46,16 +47,23 @@ extern "C" __attribute__((visibility("default"))) const char* proc_oiio_write(
   // unless DateTime is set: an empty one keeps reruns byte-identical.
   spec.attribute("DateTime", "");
   const std::string f = format;
+  // "compression" is how the pixels are packed (checked by libproc), not metadata.
+  std::string compression = "zip";
+  for (int i = 0; i < count; ++i)
+    if (std::string_view(keys[i]) == "compression") compression = values[i];
   if (f == "tiff") {
     // TIFF drops custom attributes: keep them as ImageDescription lines.
     std::string description;
-    for (int i = 0; i < count; ++i) description += std::string(keys[i]) + "=" + values[i] + "\n";
+    for (int i = 0; i < count; ++i)
+      if (std::string_view(keys[i]) != "compression")
+        description += std::string(keys[i]) + "=" + values[i] + "\n";
     if (!description.empty()) spec.attribute("ImageDescription", description);
-    spec.attribute("compression", "zip");
   } else {
-    for (int i = 0; i < count; ++i) spec.attribute(keys[i], values[i]);  // strings: PNG drops floats
-    if (f == "openexr") spec.attribute("compression", "zip");
+    for (int i = 0; i < count; ++i)
+      if (std::string_view(keys[i]) != "compression")
+        spec.attribute(keys[i], values[i]);  // strings: PNG drops floats
   }
+  if (f == "tiff" || f == "openexr") spec.attribute("compression", compression);
   if (!out->open(path, spec)) return fail("cannot write: " + out->geterror());
   if (!out->write_image(OIIO::TypeDesc::FLOAT, pixels, OIIO::AutoStride, OIIO::AutoStride, OIIO::AutoStride,
                         progress, opaque))
@@ -80,6 +88,16 @@ extern "C" __attribute__((visibility("default"))) const char* proc_oiio_write(
       back->spec().nchannels != channels) {
     OIIO::geterror();  // clear the global error of the failed open
     return fail("cannot write: the file does not read back (disk full?)");
+  }
+  // OpenImageIO falls back to zip for a compression it cannot apply: say so.
+  if (f == "openexr" || f == "tiff") {
+    const std::string asked = compression.substr(0, compression.find(':'));
+    const std::string got = back->spec().get_string_attribute("compression");
+    if (!got.empty() && got != asked && !(asked == "zip" && got == "zips") &&
+        !(f == "tiff" && asked == "zip" && got == "deflate")) {
+      back->close();
+      return fail("cannot write: OpenImageIO wrote " + got + " compression instead of " + asked);
+    }
   }
   back->close();
   return nullptr;

@@ -55,7 +55,10 @@ TEST(RenderCli, RendersPngAndExrWithAovsAndStats) {
   EXPECT_EQ(io::readImage(dir / "n.exr").storedType, io::PixelType::kFloat);
 }
 
-TEST(RenderCli, SavedSceneRendersTheSameBytes) {
+// The saved (resolved) scene renders the same picture, and its provenance
+// names the same scene: proc:scene_hash covers the resolved scene, not the
+// file's text (the two files differ: auto camera against explicit).
+TEST(RenderCli, SavedSceneRendersTheSamePicture) {
   TempDir dir;
   std::ofstream(dir / "s.toml") << kScene;
   ASSERT_EQ(runProc("render " + (dir / "s.toml") + " -o " + (dir / "a.png") + " --save-scene " +
@@ -63,8 +66,15 @@ TEST(RenderCli, SavedSceneRendersTheSameBytes) {
                 .exitCode,
             0);
   ASSERT_EQ(runProc("render " + (dir / "r.toml") + " -o " + (dir / "b.png") + " -q").exitCode, 0);
-  EXPECT_EQ(readText(dir / "a.png"), readText(dir / "b.png"));
+  const io::Image a = io::readImage(dir / "a.png"), b = io::readImage(dir / "b.png");
+  EXPECT_EQ(a.pixels, b.pixels);
   EXPECT_NE(readText(dir / "r.toml").find("auto = false"), std::string::npos);
+  EXPECT_NE(readText(dir / "s.toml"), readText(dir / "r.toml"));
+  EXPECT_EQ(a.get("proc:scene_hash").size(), 16u);
+  EXPECT_EQ(a.get("proc:scene_hash"), b.get("proc:scene_hash"));
+  EXPECT_EQ(a.get("proc:input"), dir / "s.toml");
+  EXPECT_EQ(a.get("proc:command_line"), "proc render " + (dir / "s.toml") + " -o " + (dir / "a.png") +
+                                            " --save-scene " + (dir / "r.toml"));
 }
 
 TEST(RenderCli, BadInputFailsOnceWithNoOutput) {

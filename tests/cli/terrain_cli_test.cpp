@@ -51,14 +51,23 @@ TEST(TerrainCli, WritesEveryOutputAndJson) {
   EXPECT_EQ(mesh.triangleCount(), 2u * 128u * 128u);
 }
 
+// The same command in two folders: the same bytes, whatever --threads says
+// (the recorded command line leaves it out, as it cannot change the output).
 TEST(TerrainCli, SameArgumentsSameBytesForAnyThreadCount) {
-  TempDir dir;
-  ASSERT_EQ(runProc("terrain --size 513 --seed 3 -q --threads 1 -o " + (dir / "a.exr")).exitCode, 0);
-  ASSERT_EQ(runProc("terrain --size 513 --seed 3 -q --threads 2 -o " + (dir / "b.exr")).exitCode, 0);
-  EXPECT_EQ(readText(dir / "a.exr"), readText(dir / "b.exr"));
-  ASSERT_EQ(runProc("terrain --size 513 --seed 3 -q -o " + (dir / "a.png")).exitCode, 0);
-  ASSERT_EQ(runProc("terrain --size 513 --seed 3 -q -o " + (dir / "b.png")).exitCode, 0);
-  EXPECT_EQ(readText(dir / "a.png"), readText(dir / "b.png"));
+  TempDir a, b;
+  ASSERT_EQ(runProc("terrain --size 513 --seed 3 -q --threads 1 -o h.exr", "cd " + a.path().string() + " &&")
+                .exitCode,
+            0);
+  ASSERT_EQ(runProc("terrain --size 513 --seed 3 -q --threads 2 -o h.exr", "cd " + b.path().string() + " &&")
+                .exitCode,
+            0);
+  EXPECT_EQ(readText(a / "h.exr"), readText(b / "h.exr"));
+  ASSERT_EQ(runProc("terrain --size 513 --seed 3 -q -o h.png", "cd " + a.path().string() + " &&").exitCode,
+            0);
+  ASSERT_EQ(
+      runProc("terrain --size 513 --seed 3 -o h.png --threads=1", "cd " + b.path().string() + " &&").exitCode,
+      0);
+  EXPECT_EQ(readText(a / "h.png"), readText(b / "h.png"));
 }
 
 TEST(TerrainCli, WindowMatchesCropOfTheFullRun) {

@@ -46,13 +46,16 @@ std::string writeHeightMap(const std::string& path, const Grid<float>& heights, 
     writeRaw16(path, image, raw, outputs);
     return "16-bit RAW";
   }
-  const PixelType type = floating             ? PixelType::kFloat
+  const bool half = *format == ImageFormat::kExr && options.exrHalf;
+  const PixelType type = half                 ? PixelType::kHalf
+                         : floating           ? PixelType::kFloat
                          : options.bits == 8  ? PixelType::kUInt8
                          : options.bits == 32 ? PixelType::kFloat
                                               : PixelType::kUInt16;
   writeImage(path, image, type, progress, outputs);
-  return floating ? cat("float ", imageFormatName(*format))
-                  : cat(options.bits, "-bit ", imageFormatName(*format));
+  return half       ? cat("half ", imageFormatName(*format))
+         : floating ? cat("float ", imageFormatName(*format))
+                    : cat(options.bits, "-bit ", imageFormatName(*format));
 }
 
 namespace {

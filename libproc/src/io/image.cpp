@@ -276,12 +276,20 @@ void writePng(const std::string& path, int fd, const Image& image, PixelType typ
     png_set_sRGB(w.png, w.info, PNG_sRGB_INTENT_PERCEPTUAL);
   else
     png_set_gAMA(w.png, w.info, 1.0);
-  std::vector<png_text> texts(image.metadata.size());
-  for (std::size_t i = 0; i < image.metadata.size(); ++i) {
-    texts[i].compression = PNG_TEXT_COMPRESSION_NONE;
-    texts[i].key = const_cast<char*>(image.metadata[i].first.c_str());
-    texts[i].text = const_cast<char*>(image.metadata[i].second.c_str());
-    texts[i].text_length = image.metadata[i].second.size();
+  std::vector<png_text> texts;
+  for (const auto& [key, value] : image.metadata) {
+    if (key == "compression") continue;  // EXR's and TIFF's, not metadata
+    png_text t{};
+    // tEXt is Latin-1: a value with UTF-8 (a command line, a path) is iTXt.
+    const bool ascii = std::all_of(value.begin(), value.end(), [](char c) { return (c & 0x80) == 0; });
+    t.compression = ascii ? PNG_TEXT_COMPRESSION_NONE : PNG_ITXT_COMPRESSION_NONE;
+    t.key = const_cast<char*>(key.c_str());
+    t.text = const_cast<char*>(value.c_str());
+    if (ascii)
+      t.text_length = value.size();
+    else
+      t.itxt_length = value.size();
+    texts.push_back(t);
   }
   if (!texts.empty()) png_set_text(w.png, w.info, texts.data(), int(texts.size()));
   png_write_info(w.png, w.info);
@@ -390,7 +398,10 @@ Image readPng(const std::string& path) {
   int count = 0;
   png_get_text(r.png, r.info, &texts, &count);
   for (int i = 0; i < count; ++i)
-    image.metadata.emplace_back(texts[i].key, std::string(texts[i].text, texts[i].text_length));
+    image.metadata.emplace_back(
+        texts[i].key,
+        std::string(texts[i].text, texts[i].compression >= PNG_ITXT_COMPRESSION_NONE ? texts[i].itxt_length
+                                                                                     : texts[i].text_length));
   // sRGB when marked so, or when an 8-bit file says nothing (most 8-bit
   // pictures are sRGB); linear with gAMA 1.0 (ours) or 16-bit without marks.
   int intent = 0;
@@ -404,6 +415,41 @@ Image readPng(const std::string& path) {
 }
 
 }  // namespace
+
+void checkCompression(ImageFormat format, std::string_view compression) {
+  const std::size_t colon = compression.find(':');
+  const std::string_view name = compression.substr(0, colon);
+  const std::string_view level = colon == std::string_view::npos ? "" : compression.substr(colon + 1);
+  const bool levelled = name == "zip" || name == "zips" || name == "dwaa" || name == "dwab";
+  std::vector<std::string_view> names;
+  switch (format) {
+    case ImageFormat::kExr:
+      names = {"none", "rle", "zips", "zip", "piz", "pxr24", "b44", "b44a", "dwaa", "dwab"};
+      break;
+    case ImageFormat::kTiff: names = {"none", "lzw", "zip", "packbits"}; break;
+    case ImageFormat::kPng:
+    case ImageFormat::kRaw16: names = {}; break;
+  }
+  std::string list;
+  for (std::string_view n : names) list += cat(list.empty() ? "" : ", ", n);
+  if (names.empty())
+    throw Error(ErrorKind::kUsage, cat("--compression ", compression, ": ", imageFormatName(format),
+                                       " has no compression choice (only .exr and .tif do)"));
+  if (std::find(names.begin(), names.end(), name) == names.end())
+    throw Error(ErrorKind::kUsage, cat("--compression ", compression, ": ", imageFormatName(format),
+                                       " takes ", list, didYouMean(name, names)));
+  if (colon != std::string_view::npos) {
+    const bool digits =
+        !level.empty() && level.size() <= 4 && level.find_first_not_of("0123456789") == level.npos;
+    const int n = digits ? std::stoi(std::string(level)) : -1;
+    const bool ok = format == ImageFormat::kExr && levelled &&
+                    (name.starts_with("zip") ? n >= 1 && n <= 9 : n >= 1 && n <= 1000);
+    if (!ok)
+      throw Error(ErrorKind::kUsage,
+                  cat("--compression ", compression,
+                      ": a level is for EXR zip and zips (1 … 9) and dwaa and dwab (1 … 1000)"));
+  }
+}
 
 void writeImage(const std::string& path, const Image& image, PixelType requested, ProgressSink* sink,
                 OutputSet* outputs) {
@@ -434,6 +480,24 @@ void writeImage(const std::string& path, const Image& image, PixelType requested
                 cat(path, ": PNG holds 8- or 16-bit integers; use .exr or .tif for float"));
   if (*format == ImageFormat::kExr && (type == PixelType::kUInt8 || type == PixelType::kUInt16))
     throw Error(ErrorKind::kUsage, cat(path, ": EXR holds half or float pixels"));
+  if (*format == ImageFormat::kExr || *format == ImageFormat::kTiff)
+    for (const auto& [k, v] : image.metadata)
+      if (k == "compression") {
+        checkCompression(*format, v);
+        if (*format == ImageFormat::kExr && v.starts_with("dwa") && image.channels < 3)
+          throw Error(
+              ErrorKind::kUsage,
+              cat(path, ": --compression ", v, ": DWA compresses colour (RGB) only; OpenImageIO writes a ",
+                  image.channels, "-channel image as zip (use zip, piz or pxr24)"));
+      }
+  if (type == PixelType::kHalf) {
+    // A half holds ±65504: beyond it a value would be written as infinity.
+    float worst = 0.0f;
+    for (const float v : image.pixels) worst = std::max(worst, std::abs(v));
+    if (worst > kHalfMax)
+      throwInput(path, ": a value of magnitude ", shortest(double(worst)),
+                 " does not fit a half float (±65504): write float (--bits 32)");
+  }
 
   OutputSet local;
   OutputSet& set = outputSetOr(outputs, local);

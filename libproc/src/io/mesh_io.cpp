@@ -98,7 +98,8 @@ void writeGlb(const std::string& path, const TriMesh& m, const Metadata& metadat
   model.asset.version = "2.0";
   model.asset.generator = cat("libproc ", kVersion);
   tinygltf::Value::Object extras;
-  for (const auto& [k, v] : metadata) extras[k] = tinygltf::Value(v);
+  for (const auto& [k, v] : metadata)
+    if (k != "compression") extras[k] = tinygltf::Value(v);  // an image's, not metadata
   if (!extras.empty()) model.asset.extras = tinygltf::Value(extras);
 
   std::vector<unsigned char> bin;

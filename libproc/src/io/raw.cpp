@@ -45,7 +45,8 @@ void writeRaw16(const std::string& path, const Image& image, const RawOptions& o
   side["byte_order"] = "little";
   side["flip_vertical"] = options.flipVertical;
   side["metadata"] = nlohmann::ordered_json::object();
-  for (const auto& [k, v] : image.metadata) side["metadata"][k] = v;
+  for (const auto& [k, v] : image.metadata)
+    if (k != "compression") side["metadata"][k] = v;
   // Both in one set: a reader never finds data without its description.
   OutputSet local;
   OutputSet& set = outputSetOr(outputs, local);

@@ -23,6 +23,9 @@ struct HeightMapWriteOptions {
   /// Bits per sample of PNG/TIFF: 8 or 16, or 32 = float TIFF (PNG cannot
   /// hold 32: writeImage's usage error). EXR is always float, RAW always 16.
   int bits = 16;
+  /// EXR only: half floats (11 significant bits, ±65504; a value beyond is
+  /// refused) instead of float.
+  bool exrHalf = false;
   /// RAW only: bottom row first (Unity's orientation).
   bool rawFlip = false;
   /// World range mapped to [0, 1] in integer formats. Without one, integer

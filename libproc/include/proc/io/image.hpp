@@ -6,7 +6,10 @@
 //
 // Metadata: inputs only (version, seed, parameters) as string key/value
 // pairs: EXR and PNG attributes, TIFF's ImageDescription ("key=value" lines),
-// the RAW sidecar.
+// the RAW sidecar. The key "compression" is, as in OpenImageIO's ImageSpec,
+// not metadata but how EXR and TIFF pixels are compressed (default zip;
+// checkCompression lists the choices); PNG and RAW ignore it, and readImage
+// reports the one an EXR or TIFF file uses under that key.
 #pragma once
 
 #include <cstdint>
@@ -51,6 +54,16 @@ std::string_view imageFormatName(ImageFormat format);
 /// The extensions writeImage accepts, for error messages.
 std::string_view imageExtensions();
 
+/// Throws Error(kUsage) unless `compression` is one `format` can write: EXR
+/// none, rle, zips, zip, piz, pxr24, b44, b44a, dwaa, dwab (zip, zips, dwaa
+/// and dwab also with a level, "dwaa:45"); TIFF none, lzw, zip, packbits.
+/// PNG and RAW take none (PNG is always deflated).
+void checkCompression(ImageFormat format, std::string_view compression);
+
+/// The largest finite half float: a kHalf write refuses larger magnitudes
+/// (they would become infinities).
+inline constexpr float kHalfMax = 65504.0f;
+
 /// kAuto resolves to: PNG/TIFF/RAW → uint16, EXR → float.
 PixelType resolvePixelType(ImageFormat format, PixelType requested);
 
@@ -75,7 +88,8 @@ std::uint64_t imageWriteBytes(ImageFormat format, std::int64_t width, std::int64
 /// pixel type the format cannot hold (PNG float, RAW other than 16-bit or
 /// more than one channel), Error(kIo) on failure (e.g. a full disk), and
 /// the memory-limit error of checkMemory when the image's pixels plus
-/// imageWriteBytes exceed it (before anything is written).
+/// imageWriteBytes exceed it (before anything is written); Error(kInput)
+/// for a kHalf image with a value beyond ±kHalfMax.
 void writeImage(const std::string& path, const Image& image, PixelType type = PixelType::kAuto,
                 ProgressSink* progress = nullptr, OutputSet* outputs = nullptr);
 

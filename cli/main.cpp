@@ -123,6 +123,7 @@ int main(int argc, char** argv) {
   verbs.push_back(proc::cli::registerRender(app));
   verbs.push_back(proc::cli::registerPreview(app));
   verbs.push_back(proc::cli::registerFractal(app));
+  verbs.push_back(proc::cli::registerInfo(app));
 
   try {
     app.parse(argc, argv);

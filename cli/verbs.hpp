@@ -19,5 +19,6 @@ Verb registerLsystem(CLI::App& app);
 Verb registerRender(CLI::App& app);
 Verb registerPreview(CLI::App& app);
 Verb registerFractal(CLI::App& app);
+Verb registerInfo(CLI::App& app);
 
 }  // namespace proc::cli

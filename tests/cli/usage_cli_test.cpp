@@ -33,7 +33,7 @@ TEST(UsageCli, AMistypedVerbIsNamedWithTheClosestVerb) {
   expectOneLine(
       runProc("terain --size 33 -o " + (dir / "x.png")),
       "proc: error: unknown verb 'terain' (did you mean 'terrain'?) (verbs: terrain, noise, lsystem, "
-      "render, preview, fractal) (see 'proc --help')",
+      "render, preview, fractal, info) (see 'proc --help')",
       dir / "x.png");
   // Nothing close: the list alone.
   const RunResult r = runProc("xyzzy");
@@ -133,6 +133,7 @@ TEST(UsageCli, EveryVerbReportsErrorsInOneForm) {
       {"render", "render " + (dir / "none.toml") + " -o " + out},
       {"preview", "preview " + (dir / "none.obj") + " -o " + out},
       {"fractal", "fractal mandelbrot --size 8x8 -o " + out},
+      {"info", "info " + grammar("abop-1.24a")},
   };
   for (const auto& [verb, command] : verbs) {
     const RunResult r = runProc(command + " --bogus-flag </dev/null");
@@ -147,7 +148,8 @@ TEST(UsageCli, EveryVerbReportsErrorsInOneForm) {
            {"lsystem check", dir / "none.lsys"},
            {"render", (dir / "none.toml") + " -o " + out},
            {"preview", (dir / "none.obj") + " -o " + out},
-           {"fractal", "ifs --file " + (dir / "none.ifs") + " -o " + out}}) {
+           {"fractal", "ifs --file " + (dir / "none.ifs") + " -o " + out},
+           {"info", dir / "none.png"}}) {
     const RunResult r = runProc(verb + " " + args);
     EXPECT_EQ(r.exitCode, 2) << verb;
     EXPECT_EQ(r.err.rfind("proc " + verb + ": error: " + dir.path().string() + "/none.", 0), 0u) << r.err;

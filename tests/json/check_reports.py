@@ -54,6 +54,10 @@ def commands(root):
                      "-o", "{d}/f.png"], None),
         ("fractal", ["fractal", "plasma", "--size", "33", "-o", "{d}/pl.png"], None),
         ("fractal", ["fractal", "dla", "--size", "32", "--points", "50", "-o", "{d}/dla.png"], None),
+        # After the runs above: what they wrote, and the inputs they read.
+        ("info", ["info", "{d}/h.png", "{d}/h.exr", "{d}/t.obj", "{d}/p.glb", "{d}/me.ply", "{d}/m.exr",
+                  f"{g}/abop-2.6a.lsys", f"{gallery}/plants.toml", f"{g}/ifs/fern.ifs", f"{g}/ifs/flame.ifs"],
+         None),
     ]
 
 
@@ -99,7 +103,7 @@ def main():
                 problems.append(f"{where} --json: stdout is not one JSON object: {e}")
                 continue
             problems += check_object(obj, verb, validator, where + " --json")
-            if verb not in ("noise sample", "lsystem check") and "done in" not in r.stderr.decode():
+            if verb not in ("noise sample", "lsystem check", "info") and "done in" not in r.stderr.decode():
                 problems.append(f"{where} --json: no summary on stderr")
             verbs_seen.add(verb)
             # --json=FILE: the same shape in the file; stdout keeps the verb's data.
@@ -111,7 +115,11 @@ def main():
                 continue
             with open(report) as f:
                 problems += check_object(json.load(f), verb, validator, where + " --json=FILE")
-            if stdin:
+            if stdin or verb == "info":
+                if verb == "info":
+                    if not r.stdout.decode().startswith(argv[1] + ": image,"):
+                        problems.append(f"{where} --json=FILE: the text form is missing from stdout")
+                    continue
                 # The same numbers as the text form, point by point.
                 text = [[float(x) for x in line.split()] for line in r.stdout.decode().splitlines()]
                 listed = [[s["value"]] + s["gradient"] for s in obj["results"]["samples"]]

@@ -307,7 +307,7 @@ T load(const unsigned char* p) {
 
 vec3 loadVec3(const unsigned char* p) { return {load<float>(p), load<float>(p + 4), load<float>(p + 8)}; }
 
-TriMesh readGlb(const std::string& path) {
+TriMesh readGlb(const std::string& path, Metadata* metadata) {
   std::vector<unsigned char> file;
   {
     InputFile in(path);
@@ -327,6 +327,13 @@ TriMesh readGlb(const std::string& path) {
   if (!loader.LoadBinaryFromMemory(&model, &err, &warn, file.data(), unsigned(file.size()), baseDir))
     throwInput(path, ": cannot read GLB: ", err);
   file = {};
+  if (metadata) {
+    if (!model.asset.generator.empty()) metadata->emplace_back("asset.generator", model.asset.generator);
+    if (model.asset.extras.IsObject())
+      for (const std::string& key : model.asset.extras.Keys())
+        if (const tinygltf::Value& v = model.asset.extras.Get(key); v.IsString())
+          metadata->emplace_back(key, v.Get<std::string>());
+  }
   const GlbReader reader(path, model);
   constexpr int kFloat = TINYGLTF_COMPONENT_TYPE_FLOAT;
   TriMesh out;
@@ -584,11 +591,11 @@ void writeMesh(const std::string& path, const TriMesh& mesh, const Metadata& met
   if (result) *result = done;
 }
 
-TriMesh readMesh(const std::string& path) {
+TriMesh readMesh(const std::string& path, Metadata* metadata) {
   const auto format = meshFormatFromPath(path);
   if (!format)
     throw Error(ErrorKind::kUsage, cat(path, ": unknown mesh format (use ", meshExtensions(), ")"));
-  TriMesh m = *format == MeshFormat::kGlb ? readGlb(path) : readWithOpenMesh(path, *format);
+  TriMesh m = *format == MeshFormat::kGlb ? readGlb(path, metadata) : readWithOpenMesh(path, *format);
   // What validateMesh checks as invariants is, for a file, bad input.
   if (m.indices.size() % 3 != 0) throwInput(path, ": ", m.indices.size(), " indices, not whole triangles");
   for (std::size_t i = 0; i < m.indices.size(); ++i)

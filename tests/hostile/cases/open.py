@@ -21,6 +21,14 @@ VERBS = {
     "fractal_ifs": (["fractal", "ifs", "--file", "{in}", "-o", "f.png", "--points", "1000", "--quiet"], "f.ifs"),
     "fractal_flame": (["fractal", "flame", "--file", "{in}", "-o", "f.png", "--points", "1000", "--quiet"],
                       "f.ifs"),
+    "info_obj": (["info", "{in}"], "m.obj"),
+    "info_glb": (["info", "{in}"], "m.glb"),
+    "info_png": (["info", "{in}"], "h.png"),
+    "info_exr": (["info", "{in}"], "h.exr"),
+    "info_r16": (["info", "{in}"], "h.r16"),
+    "info_lsys": (["info", "{in}"], "g.lsys"),
+    "info_toml": (["info", "{in}"], "s.toml"),
+    "info_ifs": (["info", "{in}"], "f.ifs"),
 }
 
 

@@ -83,7 +83,9 @@ void writeMesh(const std::string& path, const mesh::TriMesh& mesh, const Metadat
 /// whose triangle count does not match its size, indices out of range,
 /// coordinates that are not finite (also once converted to float), no faces
 /// (a text file named .obj). Positions are relative to the origin (the
-/// centre of the bounds) for OpenMesh's formats.
-mesh::TriMesh readMesh(const std::string& path);
+/// centre of the bounds) for OpenMesh's formats. `metadata`, if given,
+/// receives a GLB's asset.generator and the string values of asset.extras
+/// (what writeMesh wrote there); the other formats carry none.
+mesh::TriMesh readMesh(const std::string& path, Metadata* metadata = nullptr);
 
 }  // namespace proc::io

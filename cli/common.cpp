@@ -16,6 +16,7 @@
 #include <fstream>
 #include <iostream>
 #include <limits>
+#include <map>
 #include <mutex>
 #include <set>
 #include <system_error>
@@ -130,6 +131,22 @@ void setCommandLine(int argc, char** argv) {
 }
 
 const std::string& commandLine() { return provenance().commandLine; }
+
+namespace {
+std::map<const CLI::Option*, std::vector<std::string>>& completionTable() {
+  static std::map<const CLI::Option*, std::vector<std::string>> table;
+  return table;
+}
+}  // namespace
+
+void setCompletionValues(const CLI::Option* option, std::vector<std::string> values) {
+  completionTable()[option] = std::move(values);
+}
+
+const std::vector<std::string>* completionValues(const CLI::Option* option) {
+  const auto it = completionTable().find(option);
+  return it == completionTable().end() ? nullptr : &it->second;
+}
 
 void addOutputOptions(CLI::App& app, CommonOptions& o) {
   auto* g = "Output";

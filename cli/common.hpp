@@ -48,6 +48,11 @@ void addOutputOptions(CLI::App& app, CommonOptions& options);
 void setCommandLine(int argc, char** argv);
 const std::string& commandLine();
 
+/// Values shell completion offers for a positional that CLI11 does not
+/// check against a set (fractal kinds); options with IsMember need none.
+void setCompletionValues(const CLI::Option* option, std::vector<std::string> values);
+const std::vector<std::string>* completionValues(const CLI::Option* option);
+
 /// --precision N of the verbs that write meshes: digits after the decimal
 /// point in text mesh formats (OBJ, OFF, MTL), 0 … 17 (else a usage error);
 /// -1, the default, is the shortest form that reads back exactly.

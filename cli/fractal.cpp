@@ -2,6 +2,7 @@
 // Ship, Newton basins) as colour images and raw iteration counts; the other
 // families are in fractal_geometric.cpp and fractal_stochastic.cpp.
 #include <algorithm>
+#include <array>
 #include <optional>
 #include <string>
 #include <string_view>
@@ -24,6 +25,14 @@
 namespace proc::cli {
 
 namespace {
+// Every kind `proc fractal` draws, for the unknown-kind message and completion.
+constexpr std::array<std::string_view, 20> kFractalKinds = {
+    "mandelbrot", "julia", "multibrot",  "burning-ship", "newton",    "koch",   "snowflake",
+    "dragon",     "levy",  "sierpinski", "carpet",       "cantor",    "menger", "sierpinski-tetrahedron",
+    "ifs",        "flame", "plasma",     "clouds",       "coastline", "dla"};
+}  // namespace
+
+namespace {
 
 std::pair<std::string, std::string> splitComplex(const std::string& text, const char* flag) {
   const auto comma = text.find(',');
@@ -42,10 +51,7 @@ int run(FractalOptions& o) {
   applyCommonOptions(o.common);
   const auto formula = fractal::parseFormula(o.kind);
   if (!formula) {
-    static const std::vector<std::string_view> kinds = {
-        "mandelbrot", "julia", "multibrot",  "burning-ship", "newton",    "koch",   "snowflake",
-        "dragon",     "levy",  "sierpinski", "carpet",       "cantor",    "menger", "sierpinski-tetrahedron",
-        "ifs",        "flame", "plasma",     "clouds",       "coastline", "dla"};
+    const std::vector<std::string_view> kinds(kFractalKinds.begin(), kFractalKinds.end());
     std::string list;
     for (std::string_view k : kinds) list += cat(list.empty() ? "" : ", ", k);
     throw Error(ErrorKind::kUsage,
@@ -95,10 +101,6 @@ int run(FractalOptions& o) {
   checkOutputs(plan, {}, &o.common);
   const auto [re, im] = splitComplex(o.center, "--center");
   fractal::ViewText text{re, im, o.radius};
-  if (o.method != "auto" && o.method != "double" && o.method != "perturbation")
-    throw Error(ErrorKind::kUsage, cat("--method ", o.method, ": use auto, double or perturbation"));
-  if (o.number != "auto" && o.number != "double" && o.number != "floatexp")
-    throw Error(ErrorKind::kUsage, cat("--number ", o.number, ": use auto, double or floatexp"));
   if (!(o.blaTolerance > 0 && o.blaTolerance < 1))
     throw Error(ErrorKind::kUsage,
                 cat("--bla-tolerance ", shortest(o.blaTolerance), ": use a number in (0, 1)"));
@@ -350,13 +352,15 @@ int run(FractalOptions& o) {
 Verb registerFractal(CLI::App& app) {
   auto o = std::make_shared<FractalOptions>();
   CLI::App* cmd = app.add_subcommand(
-      "fractal", "Escape-time fractals: Mandelbrot, Julia, Multibrot, Burning Ship, Newton");
-  cmd->add_option(
-         "kind", o->kind,
-         "Escape time: mandelbrot, julia, multibrot, burning-ship, newton. Drawn: koch, snowflake, dragon, "
-         "levy, sierpinski, carpet, cantor. Solid: menger, sierpinski-tetrahedron. ifs, flame (with --file). "
-         "Stochastic: plasma, clouds, coastline, dla")
-      ->required();
+      "fractal", "Fractals: escape-time (deep zoom), drawn and solid, IFS and flames, stochastic");
+  auto* kind = cmd->add_option("kind", o->kind,
+                               "Escape time: mandelbrot, julia, multibrot, burning-ship, newton. Drawn: "
+                               "koch, snowflake, dragon, "
+                               "levy, sierpinski, carpet, cantor. Solid: menger, sierpinski-tetrahedron. "
+                               "ifs, flame (with --file). "
+                               "Stochastic: plasma, clouds, coastline, dla")
+                   ->required();
+  setCompletionValues(kind, {kFractalKinds.begin(), kFractalKinds.end()});
   cmd->add_option("--level", o->level, "Construction level of a geometric fractal")->capture_default_str();
   cmd->add_option("--svg", o->svg, "Drawing of a geometric fractal (SVG)");
   cmd->add_option("--mesh", o->mesh, "Mesh of a solid fractal (.glb .obj .ply .stl .off)");
@@ -392,16 +396,19 @@ Verb registerFractal(CLI::App& app) {
   cmd->add_option("--ramp", o->ramp, "Colour ramp: a name or stops 0:#000000,1:#ffffff")
       ->capture_default_str();
   cmd->add_option("--colouring,--coloring", o->colouring, "smooth (continuous count), histogram or distance")
-      ->capture_default_str();
+      ->capture_default_str()
+      ->check(CLI::IsMember({"smooth", "histogram", "distance"}));
   cmd->add_option("--spp", o->spp, "n: n×n samples per pixel for the colour image")->capture_default_str();
   cmd->add_flag("--no-interior-check", o->noInterior, "No cardioid/bulb test or periodicity checking");
   cmd->add_option(
          "--method", o->method,
          "mandelbrot: auto (perturbation where double's rounding would change counts), double, perturbation")
-      ->capture_default_str();
+      ->capture_default_str()
+      ->check(CLI::IsMember({"auto", "double", "perturbation"}));
   cmd->add_option("--number", o->number,
                   "Perturbation deltas: auto (double, extended exponent below 2^-500), double, floatexp")
-      ->capture_default_str();
+      ->capture_default_str()
+      ->check(CLI::IsMember({"auto", "double", "floatexp"}));
   cmd->add_flag("--no-bla", o->noBla, "Perturbation without bilinear approximation (iterate every step)");
   cmd->add_option(
          "--bla-tolerance", o->blaTolerance,

@@ -124,6 +124,7 @@ int main(int argc, char** argv) {
   verbs.push_back(proc::cli::registerPreview(app));
   verbs.push_back(proc::cli::registerFractal(app));
   verbs.push_back(proc::cli::registerInfo(app));
+  verbs.push_back(proc::cli::registerCompletion(app));
 
   try {
     app.parse(argc, argv);

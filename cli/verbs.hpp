@@ -20,5 +20,7 @@ Verb registerRender(CLI::App& app);
 Verb registerPreview(CLI::App& app);
 Verb registerFractal(CLI::App& app);
 Verb registerInfo(CLI::App& app);
+/// `proc completion SHELL`: reads the whole command line definition.
+Verb registerCompletion(CLI::App& app);
 
 }  // namespace proc::cli

@@ -80,4 +80,9 @@ if(Python3_FOUND)
            COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/json/check_reports.py
                    --proc $<TARGET_FILE:proc_cli> --root ${PROJECT_SOURCE_DIR})
   set_tests_properties(json.reports PROPERTIES LABELS cli SKIP_RETURN_CODE 77 TIMEOUT 600)
+  # The man page built from --help (cli/man_page.py) covers every verb.
+  add_test(NAME man.page
+           COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/cli/check_man_page.py
+                   --proc $<TARGET_FILE:proc_cli> --page ${PROJECT_BINARY_DIR}/cli/proc.1)
+  set_tests_properties(man.page PROPERTIES LABELS cli)
 endif()

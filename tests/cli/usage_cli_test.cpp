@@ -33,7 +33,7 @@ TEST(UsageCli, AMistypedVerbIsNamedWithTheClosestVerb) {
   expectOneLine(
       runProc("terain --size 33 -o " + (dir / "x.png")),
       "proc: error: unknown verb 'terain' (did you mean 'terrain'?) (verbs: terrain, noise, lsystem, "
-      "render, preview, fractal, info) (see 'proc --help')",
+      "render, preview, fractal, info, completion) (see 'proc --help')",
       dir / "x.png");
   // Nothing close: the list alone.
   const RunResult r = runProc("xyzzy");

@@ -106,6 +106,40 @@ std::pair<std::string, std::string> parseAttrib(const std::string& text) {
 
 }  // namespace
 
+namespace {
+
+// The length of a leading "file:line:col" or "file:line" in an error
+// message (followed by ": "), else 0. Messages carry their place as text when
+// a caller adds its own (a scene's object around a mesh file's error).
+std::size_t placeLength(std::string_view what) {
+  // A file name here has no space and is not an option ("--compression zip:12: …").
+  if (what.starts_with("-") || what.substr(0, what.find(':')).find(' ') != std::string_view::npos) return 0;
+  for (std::size_t colon = what.find(':'); colon != std::string_view::npos && colon > 0;
+       colon = what.find(':', colon + 1)) {
+    std::size_t i = colon, fields = 0;
+    while (i < what.size() && what[i] == ':' && fields < 2) {
+      std::size_t j = i + 1;
+      while (j < what.size() && std::isdigit(static_cast<unsigned char>(what[j]))) ++j;
+      if (j == i + 1) break;
+      ++fields, i = j;
+    }
+    if (fields > 0 && what.substr(i, 2) == ": ") return i;
+    if (what.substr(colon, 2) == ": ") return 0;  // "file: message" has no line
+  }
+  return 0;
+}
+
+}  // namespace
+
+std::string errorLine(const std::string& verb, const Error& e) {
+  // An error at a place in a file is in the compilers' form, which editors
+  // jump to: "file:line:col: error: message".
+  const std::string what = e.what();
+  const std::size_t place = placeLength(what);
+  if (place > 0) return cat(what.substr(0, place), ": error: ", what.substr(place + 2));
+  return cat(verb, ": error: ", what);
+}
+
 void setCommandLine(int argc, char** argv) {
   // Options that cannot change an output (threads, reporting, the memory
   // limit) are left out, so the same work gives the same bytes.

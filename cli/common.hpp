@@ -13,6 +13,7 @@
 #include <CLI/CLI.hpp>
 #include <nlohmann/json.hpp>
 
+#include "proc/core/error.hpp"
 #include "proc/core/progress.hpp"
 #include "proc/core/stats.hpp"
 #include "proc/io/image.hpp"
@@ -42,6 +43,11 @@ void addCommonOptions(CLI::App& app, CommonOptions& options);
 /// write images or meshes; checked by applyCommonOptions and checkOutputs,
 /// carried into every output by baseMetadata.
 void addOutputOptions(CLI::App& app, CommonOptions& options);
+
+/// The one line an error is reported as: "file:line:col: error: …" when the
+/// message starts at a place in a file, else "VERB: error: …" (VERB as
+/// "proc lsystem check").
+std::string errorLine(const std::string& verb, const Error& e);
 
 /// The command line of this run (set once by main), shell-quoted: the
 /// provenance every output carries as proc:command_line.

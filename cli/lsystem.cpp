@@ -1,9 +1,12 @@
 // proc lsystem: derive an L-system grammar (and, with the turtle, draw it);
 // `proc lsystem check` lints a grammar.
 #include <algorithm>
+#include <cstdio>
+#include <filesystem>
 #include <iostream>
 
 #include "common.hpp"
+#include "picture.hpp"
 #include "proc/core/error.hpp"
 #include "proc/core/parallel.hpp"
 #include "proc/io/mesh_io.hpp"
@@ -13,6 +16,7 @@
 #include "proc/lsystem/plant.hpp"
 #include "proc/lsystem/turtle.hpp"
 #include "verbs.hpp"
+#include "watch.hpp"
 
 namespace proc::cli {
 
@@ -29,6 +33,11 @@ struct LsystemOptions {
   std::optional<int> sides;
   int precision = -1;
   std::string parts = "tubes,polygons,surfaces";
+  std::string preview;  ///< a rendered picture of the plant
+  std::string previewSize = "960x720";
+  std::string traceImages;  ///< a folder: one picture per derivation step
+  bool watch = false;
+  int watchRuns = 0;  ///< hidden: stop --watch after N runs (tests)
   CommonOptions common;
 };
 
@@ -66,7 +75,19 @@ nlohmann::ordered_json vec(const dvec3& v) { return {v.x, v.y, v.z}; }
 int runDerive(LsystemOptions& o) {
   Timer total;
   applyCommonOptions(o.common);
-  checkOutputs({{"mesh", o.mesh}, {"svg", o.svg}}, {o.file}, &o.common);
+  checkOutputs({{"mesh", o.mesh}, {"svg", o.svg}, {"image", o.preview}}, {o.file}, &o.common);
+  PictureOptions picture;
+  {
+    const auto [w, h] = parseSize(o.previewSize, "--preview-size", 1, 16384);
+    picture.width = int(w), picture.height = int(h);
+  }
+  if (!o.traceImages.empty()) {
+    std::error_code ec;
+    if (std::filesystem::exists(o.traceImages, ec) && !std::filesystem::is_directory(o.traceImages, ec))
+      throw Error(ErrorKind::kUsage, cat("--trace-images ", o.traceImages, ": not a folder"));
+    std::filesystem::create_directories(o.traceImages, ec);
+    if (ec) throwIo("--trace-images ", o.traceImages, ": cannot create the folder: ", ec.message());
+  }
   lsystem::PlantMeshOptions parts;
   parts.tubes = parts.polygons = parts.surfaces = false;
   for (const std::string& part : splitList(o.parts)) {
@@ -89,22 +110,47 @@ int runDerive(LsystemOptions& o) {
   d.iterations = o.iterations;
   if (o.seed) d.seed = parseSeed(*o.seed);
   d.maxModules = o.maxModules;
-  d.traceSteps = o.trace;
-  if (o.trace > 0)
+  const int iterations = o.iterations.value_or(g.iterations);
+  const std::uint64_t seed = d.seed.value_or(g.seed);
+  io::Metadata meta = baseMetadata("lsystem");
+  meta.emplace_back("proc:grammar", o.file);
+  meta.emplace_back("proc:iterations", std::to_string(iterations));
+  meta.emplace_back("proc:seed", std::to_string(seed));
+  lsystem::PlantMeshOptions stepParts = parts;
+  stepParts.sides = o.sides.value_or(lsystem::TurtleSettings::from(g).sides);
+  d.traceSteps = o.traceImages.empty() ? o.trace : std::max(o.trace, iterations);
+  int traceImages = 0;
+  if (d.traceSteps > 0 || !o.traceImages.empty())
     d.trace = [&](int step, const lsystem::ModuleString& s) {
-      std::cerr << "step " << step << " (" << s.size() << " modules): ";
-      lsystem::writeString(std::cerr, g, s);
-      std::cerr << "\n";
+      if (o.trace > 0 && step <= o.trace) {
+        std::cerr << "step " << step << " (" << s.size() << " modules): ";
+        lsystem::writeString(std::cerr, g, s);
+        std::cerr << "\n";
+      }
+      if (o.traceImages.empty()) return;
+      // Step k's string drawn and rendered, each picture framed on its own.
+      StageTimer t(&report.stats(), "trace images");
+      const lsystem::TurtleSettings settings = lsystem::TurtleSettings::from(g);
+      lsystem::TurtleResult turtle =
+          lsystem::drawDerivation(g, s, settings, seed, o.maxModules, nullptr, nullptr);
+      lsystem::PlantMesh plant = lsystem::plantMesh(turtle, settings, stepParts, nullptr);
+      io::Metadata m = meta;
+      m.emplace_back("proc:step", std::to_string(step));
+      char name[32];
+      std::snprintf(name, sizeof name, "step-%03d.png", step);
+      const std::string path = (std::filesystem::path(o.traceImages) / name).string();
+      renderPlantPicture(std::move(plant.mesh), o.file, picture, path, std::move(m), nullptr, nullptr);
+      ++traceImages;
     };
   auto progress = makeProgressSink(o.common);
   lsystem::Derivation result;
   withThreads(o.common.threads, [&] { result = lsystem::derive(g, d, &report.stats(), progress.get()); });
   for (const std::string& w : result.warnings) std::cerr << w << "\n";
-  const int iterations = o.iterations.value_or(g.iterations);
+  if (traceImages > 0) report.note(cat(traceImages, " step pictures in ", o.traceImages));
   auto& p = report.parameters();
   p["grammar"] = o.file;
   p["iterations"] = iterations;
-  p["seed"] = std::to_string(d.seed.value_or(g.seed));
+  p["seed"] = std::to_string(seed);
   p["max_modules"] = o.maxModules;
   report.results()["modules_per_step"] = result.modulesPerStep;
   const double seconds = report.stats().time("derive");
@@ -123,7 +169,7 @@ int runDerive(LsystemOptions& o) {
     std::cout << "\n";
     checkStdout();
   }
-  if (!o.mesh.empty() || !o.svg.empty()) {
+  if (!o.mesh.empty() || !o.svg.empty() || !o.preview.empty()) {
     const lsystem::TurtleSettings settings = lsystem::TurtleSettings::from(g);
     std::vector<std::string> warnings;
     lsystem::TurtleResult turtle = lsystem::drawDerivation(
@@ -145,10 +191,6 @@ int runDerive(LsystemOptions& o) {
     r["bounds_max"] = vec(turtle.boundsMax);
     r["max_depth"] = turtle.maxDepth;
     r["frame_error"] = lsystem::orthonormalityError(turtle.final);
-    io::Metadata meta = baseMetadata("lsystem");
-    meta.emplace_back("proc:grammar", o.file);
-    meta.emplace_back("proc:iterations", std::to_string(iterations));
-    meta.emplace_back("proc:seed", std::to_string(d.seed.value_or(g.seed)));
     if (!o.svg.empty()) {
       if (turtle.boundsMax.z - turtle.boundsMin.z >
           1e-9 * std::max(1.0, turtle.boundsMax.y - turtle.boundsMin.y))
@@ -159,7 +201,7 @@ int runDerive(LsystemOptions& o) {
       report.addOutput("svg", o.svg,
                        cat(turtle.segments, " segments, ", turtle.polygons.size(), " polygons"));
     }
-    if (!o.mesh.empty()) {
+    if (!o.mesh.empty() || !o.preview.empty()) {
       parts.sides = o.sides.value_or(settings.sides);
       lsystem::PlantMesh plant = lsystem::plantMesh(turtle, settings, parts, &report.stats());
       if (plant.unknownSurfaces)
@@ -174,16 +216,27 @@ int runDerive(LsystemOptions& o) {
       if (plant.tubeTriangles) r["cylinder_error"] = plant.cylinderError;
       auto progress2 = makeProgressSink(o.common);
       const mesh::TriMesh& m = plant.mesh;
-      if (io::meshFormatFromPath(o.mesh) == io::MeshFormat::kGlb)
-        io::checkGlbSize(m.vertexCount(), m.triangleCount(), true, true, true);
-      StageTimer t(&report.stats(), "write mesh");
-      io::MeshWriteResult written;
-      io::writeMesh(o.mesh, m, meta, progress2.get(), report.outputs(), {o.precision}, &written);
-      reportMeshWrite(report.stats(), written, o.precision);
-      t.stop();
-      report.addOutput("mesh", o.mesh,
-                       cat(m.vertexCount(), " vertices, ", m.triangleCount(), " triangles, ",
-                           m.materials.size(), " materials"));
+      if (!o.mesh.empty()) {
+        if (io::meshFormatFromPath(o.mesh) == io::MeshFormat::kGlb)
+          io::checkGlbSize(m.vertexCount(), m.triangleCount(), true, true, true);
+        StageTimer t(&report.stats(), "write mesh");
+        io::MeshWriteResult written;
+        io::writeMesh(o.mesh, m, meta, progress2.get(), report.outputs(), {o.precision}, &written);
+        reportMeshWrite(report.stats(), written, o.precision);
+        t.stop();
+        report.addOutput("mesh", o.mesh,
+                         cat(m.vertexCount(), " vertices, ", m.triangleCount(), " triangles, ",
+                             m.materials.size(), " materials"));
+      }
+      if (!o.preview.empty()) {
+        StageTimer t(&report.stats(), "preview");
+        renderPlantPicture(std::move(plant.mesh), o.file, picture, o.preview, meta, report.outputs(),
+                           &report.stats(), progress2.get());
+        t.stop();
+        report.addOutput("image", o.preview,
+                         cat(picture.width, "x", picture.height, ", ", picture.spp, " spp"), picture.width,
+                         picture.height);
+      }
     }
   }
   report.finish(total.seconds());
@@ -260,6 +313,16 @@ Verb registerLsystem(CLI::App& app) {
   cmd->add_option("--sides", o.sides, "Sides of the branch tubes, 3 … 256 (default: 'sides:' or 8)");
   cmd->add_option("--parts", o.parts, "What the mesh contains: tubes, polygons, surfaces (comma-separated)")
       ->capture_default_str();
+  cmd->add_option("--preview", o.preview,
+                  "Render the plant as 'proc preview' frames it: .png, .exr or .tif (no second derivation)");
+  cmd->add_option("--preview-size", o.previewSize, "Size of --preview and --trace-images pictures, WxH")
+      ->capture_default_str();
+  cmd->add_option("--trace-images", o.traceImages,
+                  "Folder for one picture per derivation step: step-000.png (the axiom) … step-N.png");
+  cmd->add_flag("--watch", o.watch,
+                "Derive and write again whenever the grammar changes (inotify); a bad edit prints its error "
+                "and keeps the last good outputs; Ctrl-C ends");
+  cmd->add_option("--watch-runs", o.watchRuns, "Stop --watch after N runs")->group("");
   addCommonOptions(*cmd, o.common);
   addOutputOptions(*cmd, o.common);
   cmd->footer(kFooter);
@@ -275,6 +338,10 @@ Verb registerLsystem(CLI::App& app) {
   return {cmd, [options, checkOptions, check] {
             if (check->parsed()) return runCheck(*checkOptions);
             if (options->file.empty()) throw Error(ErrorKind::kUsage, "lsystem: a grammar FILE is required");
+            if (options->watch)
+              return watchLoop(
+                  "proc lsystem", [options] { return runDerive(*options); },
+                  [options] { return std::vector<std::string>{options->file}; }, options->watchRuns);
             return runDerive(*options);
           }};
 }

@@ -84,27 +84,6 @@ std::string explain(const CLI::App& app, const CLI::App* sub, int argc, char** a
   return e.what();
 }
 
-// The length of a leading "file:line:col" or "file:line" in an error
-// message (followed by ": "), else 0. Messages carry their place as text when
-// a caller adds its own (a scene's object around a mesh file's error).
-std::size_t placeLength(std::string_view what) {
-  // A file name here has no space and is not an option ("--compression zip:12: …").
-  if (what.starts_with("-") || what.substr(0, what.find(':')).find(' ') != std::string_view::npos) return 0;
-  for (std::size_t colon = what.find(':'); colon != std::string_view::npos && colon > 0;
-       colon = what.find(':', colon + 1)) {
-    std::size_t i = colon, fields = 0;
-    while (i < what.size() && what[i] == ':' && fields < 2) {
-      std::size_t j = i + 1;
-      while (j < what.size() && std::isdigit(static_cast<unsigned char>(what[j]))) ++j;
-      if (j == i + 1) break;
-      ++fields, i = j;
-    }
-    if (fields > 0 && what.substr(i, 2) == ": ") return i;
-    if (what.substr(colon, 2) == ": ") return 0;  // "file: message" has no line
-  }
-  return 0;
-}
-
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -163,14 +142,7 @@ int main(int argc, char** argv) {
       }
       return code;
     } catch (const proc::Error& e) {
-      // An error at a place in a file is in the compilers' form, which
-      // editors jump to: "file:line:col: error: message".
-      const std::string what = e.what();
-      const std::size_t place = placeLength(what);
-      if (place > 0)
-        std::cerr << what.substr(0, place) << ": error: " << what.substr(place + 2) << "\n";
-      else
-        std::cerr << name << ": error: " << what << "\n";
+      std::cerr << proc::cli::errorLine(name, e) << "\n";
       return e.exitCode();
     } catch (const std::bad_alloc&) {
       std::cerr << name << ": error: out of memory (lower --size or --memory-limit)\n";

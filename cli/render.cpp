@@ -10,6 +10,7 @@
 #include <string_view>
 
 #include "common.hpp"
+#include "picture.hpp"
 #include "proc/core/error.hpp"
 #include "proc/core/format.hpp"
 #include "proc/core/parallel.hpp"
@@ -19,6 +20,7 @@
 #include "proc/render/renderer.hpp"
 #include "proc/scene/scene.hpp"
 #include "verbs.hpp"
+#include "watch.hpp"
 
 namespace proc::cli {
 
@@ -35,6 +37,8 @@ struct RenderOptions {
   bool fast = false;
   std::string aov;
   std::string saveScene;
+  bool watch = false;
+  int watchRuns = 0;  ///< hidden: stop --watch after N runs (tests)
   CommonOptions common;
 };
 
@@ -52,6 +56,10 @@ void addRenderFlags(CLI::App& cmd, RenderOptions& o) {
   cmd.add_option(
       "--aov", o.aov,
       "Also write debugging images, comma-separated: depth, normal, id — as OUTPUT-stem.depth.exr etc.");
+  cmd.add_flag("--watch", o.watch,
+               "Render again whenever the input or a file it reads changes (inotify); a bad edit prints its "
+               "error and keeps the last good picture; Ctrl-C ends");
+  cmd.add_option("--watch-runs", o.watchRuns, "Stop --watch after N runs")->group("");
   addCommonOptions(cmd, o.common);
   addOutputOptions(cmd, o.common);
 }
@@ -248,6 +256,30 @@ int run(scene::SceneDesc desc, RenderOptions& o, const std::string& command) {
 
 }  // namespace
 
+void renderPlantPicture(mesh::TriMesh mesh, const std::string& grammar, const PictureOptions& options,
+                        const std::string& out, io::Metadata metadata, io::OutputSet* outputs, Stats* stats,
+                        ProgressSink* progress) {
+  scene::SceneDesc desc = scene::sceneForFile(grammar);
+  desc.settings.width = options.width;
+  desc.settings.height = options.height;
+  desc.settings.spp = options.spp;
+  render::Scene rs;
+  std::vector<render::Material> materials = scene::meshMaterials(mesh);
+  rs.addMesh(std::move(mesh), glm::dmat4(1.0), std::move(materials));
+  rs.commit(desc.quality, stats);
+  render::Frame frame = rs.render(scene::resolveCamera(desc, rs.bounds()), scene::resolveLights(desc),
+                                  scene::resolveSettings(desc), stats, progress);
+  const auto format = io::imageFormatFromPath(out);
+  const bool linear = format == io::ImageFormat::kExr, png = format == io::ImageFormat::kPng;
+  io::Image image = colorImage(frame, linear, png);
+  image.metadata = std::move(metadata);
+  image.metadata.emplace_back("proc:size", cat(options.width, "x", options.height));
+  image.metadata.emplace_back("proc:spp", cat(options.spp));
+  io::writeImage(out, image,
+                 linear ? io::PixelType::kFloat : (png ? io::PixelType::kUInt8 : io::PixelType::kUInt16),
+                 nullptr, outputs);
+}
+
 Verb registerRender(CLI::App& app) {
   auto o = std::make_shared<RenderOptions>();
   CLI::App* cmd = app.add_subcommand("render", "Render a scene file (TOML) with the Embree ray caster");
@@ -264,7 +296,19 @@ Verb registerRender(CLI::App& app) {
       "  proc render gallery/terrain.toml -o terrain.png --spp 4\n"
       "  proc render scene.toml -o s.exr --aov depth,normal,id --size 1920x1080\n"
       "  proc render scene.toml -o s.png --save-scene resolved.toml");
-  return {cmd, [o] { return run(scene::loadScene(o->input), *o, "render"); }};
+  return {cmd, [o] {
+            auto once = [o] { return run(scene::loadScene(o->input), *o, "render"); };
+            if (!o->watch) return once();
+            // The scene and every file it names; while it does not parse, the scene alone.
+            auto inputs = [o] {
+              try {
+                return sceneInputs(scene::loadScene(o->input));
+              } catch (const Error&) {
+                return std::vector<std::string>{o->input};
+              }
+            };
+            return watchLoop("proc render", once, inputs, o->watchRuns);
+          }};
 }
 
 Verb registerPreview(CLI::App& app) {
@@ -280,7 +324,12 @@ Verb registerPreview(CLI::App& app) {
       "Examples:\n"
       "  proc preview out/terrain/height.png -o terrain.png\n"
       "  proc preview grammars/tree.lsys -o tree.png --size 1280x960");
-  return {cmd, [o] { return run(scene::sceneForFile(o->input), *o, "preview"); }};
+  return {cmd, [o] {
+            auto once = [o] { return run(scene::sceneForFile(o->input), *o, "preview"); };
+            if (!o->watch) return once();
+            return watchLoop(
+                "proc preview", once, [o] { return std::vector<std::string>{o->input}; }, o->watchRuns);
+          }};
 }
 
 }  // namespace proc::cli

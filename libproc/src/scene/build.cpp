@@ -52,12 +52,6 @@ render::Material fromMesh(const mesh::Material& m) {
   return r;
 }
 
-std::vector<render::Material> meshMaterials(const mesh::TriMesh& m) {
-  std::vector<render::Material> out;
-  for (const mesh::Material& mm : m.materials) out.push_back(fromMesh(mm));
-  return out;
-}
-
 mesh::TriMesh planeMesh(dvec2 size) {
   mesh::TriMesh m;
   const float hx = float(size.x / 2), hz = float(size.y / 2);
@@ -69,6 +63,12 @@ mesh::TriMesh planeMesh(dvec2 size) {
 }
 
 }  // namespace
+
+std::vector<render::Material> meshMaterials(const mesh::TriMesh& m) {
+  std::vector<render::Material> out;
+  for (const mesh::Material& mm : m.materials) out.push_back(fromMesh(mm));
+  return out;
+}
 
 render::Settings resolveSettings(const SceneDesc& s) {
   render::Settings st = s.settings;

@@ -121,4 +121,8 @@ std::vector<render::Light> resolveLights(const SceneDesc& scene);
 /// The render settings with the environment image loaded (if any).
 render::Settings resolveSettings(const SceneDesc& scene);
 
+/// A mesh's own materials (OBJ/GLB colours, a plant's palette) as the
+/// renderer's, one per mesh::Material.
+std::vector<render::Material> meshMaterials(const mesh::TriMesh& mesh);
+
 }  // namespace proc::scene

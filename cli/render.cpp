@@ -195,7 +195,7 @@ int run(scene::SceneDesc desc, RenderOptions& o, const std::string& command) {
   io::Metadata meta;
   withThreads(o.common.threads, [&] {
     scene::buildScene(desc, rs, &stats, progress.get());
-    rs.commit(desc.quality, &stats);
+    rs.commit(desc.quality, &stats, progress.get());
     for (const std::string& w : rs.warnings()) report.warn(w);
     const render::Bounds b = rs.bounds();
     const std::string resolved = scene::saveScene(desc, &b);
@@ -266,7 +266,7 @@ void renderPlantPicture(mesh::TriMesh mesh, const std::string& grammar, const Pi
   render::Scene rs;
   std::vector<render::Material> materials = scene::meshMaterials(mesh);
   rs.addMesh(std::move(mesh), glm::dmat4(1.0), std::move(materials));
-  rs.commit(desc.quality, stats);
+  rs.commit(desc.quality, stats, progress);
   render::Frame frame = rs.render(scene::resolveCamera(desc, rs.bounds()), scene::resolveLights(desc),
                                   scene::resolveSettings(desc), stats, progress);
   const auto format = io::imageFormatFromPath(out);

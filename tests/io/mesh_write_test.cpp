@@ -4,6 +4,12 @@
 // write fails.
 #include <gtest/gtest.h>
 
+#include <algorithm>
+
+#include <vector>
+
+#include <map>
+
 #include <signal.h>
 #include <sys/resource.h>
 
@@ -332,6 +338,37 @@ struct LastFraction : ProgressSink {
   void update(std::string_view, double fraction) override { last = fraction; }
   void finish(std::string_view) override { finished = true; }
 };
+
+// Reading reports "check mesh" (OBJ) and "read mesh" as the bytes are
+// consumed (both of OpenMesh's passes over an OBJ), never going back, and
+// gives the same mesh as reading without a sink.
+TEST(MeshRead, ProgressFollowsTheBytes) {
+  struct Stages : ProgressSink {
+    std::map<std::string, std::vector<double>> seen;
+    std::vector<std::string> finished;
+    void update(std::string_view stage, double f) override { seen[std::string(stage)].push_back(f); }
+    void finish(std::string_view stage) override { finished.emplace_back(stage); }
+  };
+  test::TempDir dir;
+  const mesh::TriMesh m = terrainMesh(301, 301, {0, 0});  // an OBJ of ~7 MB: several 1 MiB windows
+  for (const char* ext : {"obj", "ply"}) {
+    const std::string path = dir / (std::string("m.") + ext);
+    writeMesh(path, m);
+    Stages sink;
+    const mesh::TriMesh a = readMesh(path, nullptr, &sink), b = readMesh(path);
+    EXPECT_EQ(a.indices, b.indices) << ext;
+    EXPECT_EQ(a.positions, b.positions) << ext;
+    ASSERT_TRUE(sink.seen.count("read mesh")) << ext;
+    for (const auto& [stage, fractions] : sink.seen) {
+      for (std::size_t i = 1; i < fractions.size(); ++i) EXPECT_GE(fractions[i], fractions[i - 1]) << stage;
+      // Up to the last 1 MiB window.
+      EXPECT_GT(fractions.back(), 0.8) << ext << " " << stage;
+      EXPECT_LE(fractions.back(), 1.0) << ext << " " << stage;
+    }
+    EXPECT_EQ(sink.seen.count("check mesh"), std::string(ext) == "obj" ? 1u : 0u);
+    EXPECT_EQ(std::count(sink.finished.begin(), sink.finished.end(), "read mesh"), 1) << ext;
+  }
+}
 
 TEST(MeshWrite, ProgressAdvancesToTheEnd) {
   test::TempDir dir;

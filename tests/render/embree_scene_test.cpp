@@ -4,10 +4,14 @@
 
 #include <cmath>
 #include <cstdint>
+#include <mutex>
 #include <string>
+#include <string_view>
+#include <vector>
 
 #include "fixtures.hpp"
 #include "proc/core/error.hpp"
+#include "proc/core/progress.hpp"
 #include "proc/mesh/curve_set.hpp"
 #include "proc/mesh/tri_mesh.hpp"
 #include "proc/render/renderer.hpp"
@@ -55,6 +59,37 @@ TEST(Render, DegenerateTrianglesAndBadNormalsGiveNoNaN) {
     expectFinite(f);
     EXPECT_EQ(stats.count("nan_samples"), 0);
   }
+}
+
+// The BVH build reports its progress (Embree's monitor) as one "bvh"
+// stage: fractions in [0, 1], never decreasing, and the stage finished.
+TEST(Render, BvhBuildReportsProgress) {
+  struct Recorder : ProgressSink {
+    std::vector<double> fractions;
+    int finished = 0;
+    std::mutex mutex;
+    void update(std::string_view stage, double f) override {
+      std::lock_guard lock(mutex);
+      EXPECT_EQ(stage, "bvh");
+      fractions.push_back(f);
+    }
+    void finish(std::string_view stage) override {
+      EXPECT_EQ(stage, "bvh");
+      ++finished;
+    }
+  } recorder;
+  Scene scene;
+  scene.addMesh(uvSphere(600, 400, 1.0), dmat4(1.0), {Material{}});
+  scene.commit(BuildQuality::kHigh, nullptr, &recorder);
+  ASSERT_FALSE(recorder.fractions.empty());
+  for (std::size_t i = 0; i < recorder.fractions.size(); ++i) {
+    EXPECT_GE(recorder.fractions[i], 0.0);
+    EXPECT_LE(recorder.fractions[i], 1.0);
+    if (i > 0) {
+      EXPECT_GE(recorder.fractions[i], recorder.fractions[i - 1]);
+    }
+  }
+  EXPECT_EQ(recorder.finished, 1);
 }
 
 TEST(Render, CurvesRenderAsRoundTubes) {

@@ -121,7 +121,9 @@ std::uint32_t u32le(const std::string& b, std::size_t at) {
 
 // ---- OBJ --------------------------------------------------------------------
 
-MeshExpectation checkObj(std::string& text, const std::string& path) {
+MeshExpectation checkObj(std::string& text, const std::string& path, ProgressSink* sink) {
+  Progress progress(sink, "check mesh", std::int64_t(text.size()));
+  std::size_t reported = 0;
   std::uint64_t counts[3] = {0, 0, 0};  // v, vt, vn
   const char* names[3] = {"vertex", "texture coordinate", "normal"};
   const char* plurals[3] = {"vertices", "texture coordinates", "normals"};
@@ -133,6 +135,10 @@ MeshExpectation checkObj(std::string& text, const std::string& path) {
   std::uint64_t faces = 0;
   Lines l(text);
   while (l.next()) {
+    if (l.start() - reported >= (std::size_t(1) << 20)) {
+      progress.advance(std::int64_t(l.start() - reported));
+      reported = l.start();
+    }
     const auto& t = l.tokens();
     if (t.empty()) continue;
     const std::string_view key = t[0].text;

@@ -7,6 +7,8 @@
 // say what OpenMesh must then deliver.
 #pragma once
 
+#include "proc/core/progress.hpp"
+
 #include <cstdint>
 #include <string>
 
@@ -24,7 +26,7 @@ struct MeshExpectation {
 /// relative) are in range, also for its `/vt/vn` parts; at least one face.
 /// `mtllib` and `usemtl` lines are turned into comments in `text` (same
 /// length): material files are never opened, OBJ materials are not read.
-MeshExpectation checkObj(std::string& text, const std::string& path);
+MeshExpectation checkObj(std::string& text, const std::string& path, ProgressSink* progress = nullptr);
 
 /// STL: binary when the size is 84 + 50 × the triangle count at byte 80
 /// (what OpenMesh decides too), its coordinates finite; otherwise ASCII,

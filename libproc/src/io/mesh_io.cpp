@@ -31,6 +31,7 @@
 #include "proc/core/error.hpp"
 #include "proc/core/input_file.hpp"
 #include "proc/core/memory.hpp"
+#include "proc/core/progress.hpp"
 #include "proc/core/stats.hpp"
 #include "proc/io/atomic_file.hpp"
 #include "proc/io/fd_stream.hpp"
@@ -425,7 +426,67 @@ using ReadMesh = OpenMesh::PolyMesh_ArrayKernelT<ReadTraits>;
 // readers are shared singletons: one read at a time, its messages captured.
 std::mutex g_openMeshRead;
 
-TriMesh readWithOpenMesh(const std::string& path, MeshFormat format) {
+// The file's bytes as a stream that OpenMesh reads in 1 MiB windows, each
+// window a progress step (OpenMesh itself has no progress hook, and parsing
+// a 200 MB OBJ takes seconds). Bytes read again after a seek back count
+// again: OpenMesh reads an OBJ twice (a count, then the data). Seeks are
+// absolute within the bytes.
+class ProgressStreamBuf : public std::streambuf {
+ public:
+  ProgressStreamBuf(const std::string& bytes, Progress* progress) : bytes_(bytes), progress_(progress) {
+    window(0);
+  }
+  ~ProgressStreamBuf() override {
+    // A reader that stops at its last element never asks past the end.
+    if (progress_ && std::size_t(gptr() - base()) > start_)
+      progress_->advance(std::int64_t(std::size_t(gptr() - base()) - start_));
+  }
+  ProgressStreamBuf(const ProgressStreamBuf&) = delete;
+  ProgressStreamBuf& operator=(const ProgressStreamBuf&) = delete;
+
+ protected:
+  int_type underflow() override {
+    const std::size_t at = std::size_t(gptr() - base());
+    if (at >= bytes_.size()) {
+      window(at);  // counts the last window's bytes
+      return traits_type::eof();
+    }
+    window(at);
+    return traits_type::to_int_type(*gptr());
+  }
+  pos_type seekoff(off_type off, std::ios_base::seekdir dir, std::ios_base::openmode which) override {
+    const off_type from = dir == std::ios_base::beg   ? 0
+                          : dir == std::ios_base::cur ? off_type(gptr() - base())
+                                                      : off_type(bytes_.size());
+    return seekpos(pos_type(from + off), which);
+  }
+  pos_type seekpos(pos_type pos, std::ios_base::openmode which) override {
+    if (!(which & std::ios_base::in) || off_type(pos) < 0 || std::size_t(off_type(pos)) > bytes_.size())
+      return pos_type(off_type(-1));
+    window(std::size_t(off_type(pos)));
+    return pos;
+  }
+  std::streamsize showmanyc() override {
+    return std::streamsize(bytes_.size() - std::size_t(gptr() - base()));
+  }
+
+ private:
+  static constexpr std::size_t kWindow = std::size_t(1) << 20;
+  char* base() const { return const_cast<char*>(bytes_.data()); }
+  void window(std::size_t at) {
+    // What the last window gave up to here counts as read.
+    if (progress_ && gptr() && std::size_t(gptr() - base()) > start_)
+      progress_->advance(std::int64_t(std::size_t(gptr() - base()) - start_));
+    const std::size_t end = std::min(bytes_.size(), (at / kWindow + 1) * kWindow);
+    setg(base(), base() + at, base() + end);
+    start_ = at;
+  }
+  const std::string& bytes_;
+  Progress* progress_;
+  std::size_t start_ = 0;  ///< where the current window's reading began
+};
+
+TriMesh readWithOpenMesh(const std::string& path, MeshFormat format, ProgressSink* sink) {
   quietOpenMesh();
   // The bytes come through InputFile and are checked before OpenMesh sees
   // them; OpenMesh reads a stream, so it opens no file of its own (an OBJ's
@@ -434,7 +495,7 @@ TriMesh readWithOpenMesh(const std::string& path, MeshFormat format) {
   detail::MeshExpectation expect;
   std::string ext;
   switch (format) {
-    case MeshFormat::kObj: expect = detail::checkObj(bytes, path), ext = "obj"; break;
+    case MeshFormat::kObj: expect = detail::checkObj(bytes, path, sink), ext = "obj"; break;
     case MeshFormat::kStl: expect = detail::checkStl(bytes, path), ext = "stl"; break;
     case MeshFormat::kOff: expect = detail::checkOff(bytes, path), ext = "off"; break;
     default: expect = detail::checkPly(bytes, path), ext = "ply"; break;
@@ -452,7 +513,9 @@ TriMesh readWithOpenMesh(const std::string& path, MeshFormat format) {
   bool ok = false;
   {
     const std::lock_guard<std::mutex> lock(g_openMeshRead);
-    std::istringstream in(std::move(bytes));
+    Progress progress(sink, "read mesh", std::int64_t(bytes.size()) * (format == MeshFormat::kObj ? 2 : 1));
+    ProgressStreamBuf buffer(bytes, &progress);
+    std::istream in(&buffer);
     // omerr's buffer swapped for ours while it reads. (Not disconnect and
     // connect: OpenMesh's disconnect drops a target without freeing it,
     // 16 bytes lost on every read; fuzz_mesh found it.)
@@ -591,11 +654,12 @@ void writeMesh(const std::string& path, const TriMesh& mesh, const Metadata& met
   if (result) *result = done;
 }
 
-TriMesh readMesh(const std::string& path, Metadata* metadata) {
+TriMesh readMesh(const std::string& path, Metadata* metadata, ProgressSink* progress) {
   const auto format = meshFormatFromPath(path);
   if (!format)
     throw Error(ErrorKind::kUsage, cat(path, ": unknown mesh format (use ", meshExtensions(), ")"));
-  TriMesh m = *format == MeshFormat::kGlb ? readGlb(path, metadata) : readWithOpenMesh(path, *format);
+  TriMesh m =
+      *format == MeshFormat::kGlb ? readGlb(path, metadata) : readWithOpenMesh(path, *format, progress);
   // What validateMesh checks as invariants is, for a file, bad input.
   if (m.indices.size() % 3 != 0) throwInput(path, ": ", m.indices.size(), " indices, not whole triangles");
   for (std::size_t i = 0; i < m.indices.size(); ++i)

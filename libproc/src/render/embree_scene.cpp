@@ -454,7 +454,27 @@ void Scene::Impl::rebase(const dvec3& o) {
   origin = o;
 }
 
-void Scene::commit(BuildQuality quality, Stats* stats) {
+namespace {
+// Embree's build progress (n in [0, 1] per scene, from its build threads)
+// as one "bvh" stage over the frames' scenes, in thousandths.
+struct BuildProgress {
+  Progress* progress;
+  std::atomic<std::int64_t> reached{0};
+  std::int64_t frame = 0, frames = 1;
+};
+bool onBuildProgress(void* ptr, double n) {
+  auto* b = static_cast<BuildProgress*>(ptr);
+  const std::int64_t target =
+      std::int64_t((double(b->frame) + std::clamp(n, 0.0, 1.0)) / double(b->frames) * 1000);
+  std::int64_t prev = b->reached.load();
+  while (target > prev && !b->reached.compare_exchange_weak(prev, target)) {
+  }
+  if (target > prev) b->progress->advance(target - prev);
+  return true;  // never cancel: a signal ends the process
+}
+}  // namespace
+
+void Scene::commit(BuildQuality quality, Stats* stats, ProgressSink* sink) {
   Impl& s = *impl_;
   if (s.committed) throwInternal("render::Scene committed twice");
   StageTimer timer(stats, "bvh");
@@ -469,7 +489,18 @@ void Scene::commit(BuildQuality quality, Stats* stats) {
     s.build(g, quality);
     counts[int(g.kind)] += g.primitives;
   }
-  for (detail::CoordFrame& f : s.frames) rtcCommitScene(f.scene);
+  {
+    Progress progress(sink, "bvh", 1000);
+    BuildProgress state;
+    state.progress = &progress;
+    state.frames = std::int64_t(s.frames.size());
+    for (detail::CoordFrame& f : s.frames) {
+      if (sink) rtcSetSceneProgressMonitorFunction(f.scene, onBuildProgress, &state);
+      rtcCommitScene(f.scene);
+      if (sink) rtcSetSceneProgressMonitorFunction(f.scene, nullptr, nullptr);
+      ++state.frame;
+    }
+  }
   checkDevice(s.device, "BVH build");
   // One frame (every ordinary scene): no instance level, rays are traced in
   // the frame's own coordinates. With the camera near the objects, as in any

@@ -128,7 +128,7 @@ void buildScene(const SceneDesc& s, render::Scene& out, Stats* stats, ProgressSi
     };
     try {
       switch (o.type) {
-        case ObjectType::kMesh: addMesh(io::readMesh(o.path)); break;
+        case ObjectType::kMesh: addMesh(io::readMesh(o.path, nullptr, progress)); break;
         case ObjectType::kHeightmap: {
           // Integer height maps written by `proc terrain` carry their world
           // range: io maps the stored 0 … 1 back onto it.

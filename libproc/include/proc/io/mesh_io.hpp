@@ -85,7 +85,9 @@ void writeMesh(const std::string& path, const mesh::TriMesh& mesh, const Metadat
 /// (a text file named .obj). Positions are relative to the origin (the
 /// centre of the bounds) for OpenMesh's formats. `metadata`, if given,
 /// receives a GLB's asset.generator and the string values of asset.extras
-/// (what writeMesh wrote there); the other formats carry none.
-mesh::TriMesh readMesh(const std::string& path, Metadata* metadata = nullptr);
+/// (what writeMesh wrote there); the other formats carry none. `progress`
+/// sees stage "read mesh" as OpenMesh consumes the bytes.
+mesh::TriMesh readMesh(const std::string& path, Metadata* metadata = nullptr,
+                       ProgressSink* progress = nullptr);
 
 }  // namespace proc::io

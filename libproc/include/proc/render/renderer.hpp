@@ -214,7 +214,8 @@ class Scene {
   Bounds bounds() const;
   /// Builds the BVH. Stats: time "bvh", counts "triangles", "grid_quads",
   /// "curve_segments", "spheres", "invalid_normals", "frames".
-  void commit(BuildQuality quality = BuildQuality::kMedium, Stats* stats = nullptr);
+  void commit(BuildQuality quality = BuildQuality::kMedium, Stats* stats = nullptr,
+              ProgressSink* progress = nullptr);
 
   /// One specular path for tests: from org along dir, refracting through
   /// transmissive surfaces (reflecting at total internal reflection) and

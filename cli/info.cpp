@@ -11,6 +11,8 @@
 #include <memory>
 #include <optional>
 #include <string>
+#include <string_view>
+#include <utility>
 #include <vector>
 
 #include "common.hpp"
@@ -40,7 +42,7 @@ struct InfoOptions {
 
 const char* const kFooter = R"(Kinds, by extension: images (.png .exr .tif .tiff .r16 .raw, and what
 OpenImageIO reads), meshes (.obj .ply .stl .off .glb), grammars (.lsys),
-scenes (.toml), IFS and flame files (.ifs). For each: size, channels or
+scenes (.toml), IFS and flame files (.ifs), SVG drawings. For each: size, channels or
 counts, bounds, and the metadata proc wrote (version, command line, seed,
 parameters). --json prints one object (docs/JSON.md) with "results.files".
 
@@ -290,7 +292,89 @@ Json ifsInfo(const std::string& path) {
   return j;
 }
 
-enum class Kind { kImage, kMesh, kGrammar, kScene, kIfs };
+// The value of attribute `name` in the tag text, or "".
+std::string attribute(std::string_view tag, std::string_view name) {
+  for (std::size_t at = tag.find(name); at != std::string_view::npos; at = tag.find(name, at + 1)) {
+    const bool start = at > 0 && std::isspace(static_cast<unsigned char>(tag[at - 1]));
+    if (!start || tag.substr(at + name.size(), 2) != "=\"") continue;
+    const std::size_t open = at + name.size() + 2, close = tag.find('"', open);
+    if (close == std::string_view::npos) return "";
+    return std::string(tag.substr(open, close - open));
+  }
+  return "";
+}
+
+std::string unescapeXml(std::string_view v) {
+  std::string out;
+  for (std::size_t i = 0; i < v.size(); ++i) {
+    if (v[i] != '&') {
+      out += v[i];
+      continue;
+    }
+    static const std::pair<std::string_view, char> kEntities[] = {
+        {"&amp;", '&'}, {"&lt;", '<'}, {"&gt;", '>'}, {"&quot;", '"'}, {"&apos;", '\''}};
+    bool done = false;
+    for (const auto& [entity, c] : kEntities)
+      if (v.substr(i, entity.size()) == entity) {
+        out += c, i += entity.size() - 1, done = true;
+        break;
+      }
+    if (!done) out += '&';
+  }
+  return out;
+}
+
+// An SVG drawing: its size and view box, the shapes, and the metadata proc
+// writes as attributes of <metadata><proc …/></metadata>. A linear scan, not
+// an XML parser: enough for what we and most tools write.
+Json svgInfo(const std::string& path) {
+  const std::string text = InputFile(path).readAll();
+  const std::size_t open = text.find("<svg");
+  if (open == std::string::npos) throwInput(path, ": no <svg> element: not an SVG drawing");
+  const std::size_t close = text.find('>', open);
+  if (close == std::string::npos) throwInput(path, ": the <svg> tag is not closed");
+  const std::string_view tag(text.data() + open, close - open);
+  Json j;
+  j["kind"] = "drawing";
+  j["format"] = "svg";
+  j["width"] = attribute(tag, "width");
+  j["height"] = attribute(tag, "height");
+  j["view_box"] = attribute(tag, "viewBox");
+  Json shapes = Json::object();
+  for (const char* shape : {"polyline", "polygon", "path", "line", "circle", "rect"}) {
+    std::int64_t n = 0;
+    const std::string needle = cat("<", shape);
+    for (std::size_t at = text.find(needle); at != std::string::npos; at = text.find(needle, at + 1)) {
+      const char next = at + needle.size() < text.size() ? text[at + needle.size()] : '>';
+      n += std::isspace(static_cast<unsigned char>(next)) || next == '/' || next == '>';
+    }
+    shapes[shape] = n;
+  }
+  j["shapes"] = shapes;
+  Json meta = Json::object();
+  const std::size_t m = text.find("<metadata><proc");
+  if (m != std::string::npos) {
+    const std::size_t end = text.find("/>", m);
+    const std::string_view proc(text.data() + m + 15,
+                                (end == std::string::npos ? text.size() : end) - m - 15);
+    for (std::size_t at = 0; at < proc.size();) {
+      while (at < proc.size() && std::isspace(static_cast<unsigned char>(proc[at]))) ++at;
+      const std::size_t eq = proc.find("=\"", at);
+      if (eq == std::string_view::npos) break;
+      const std::size_t q = proc.find('"', eq + 2);
+      if (q == std::string_view::npos) break;
+      // Our keys are written proc_NAME (':' is XML's namespace mark): shown as proc:NAME.
+      std::string key(proc.substr(at, eq - at));
+      if (key.starts_with("proc_")) key[4] = ':';
+      meta[key] = unescapeXml(proc.substr(eq + 2, q - eq - 2));
+      at = q + 1;
+    }
+  }
+  j["metadata"] = meta;
+  return j;
+}
+
+enum class Kind { kImage, kMesh, kGrammar, kScene, kIfs, kSvg };
 
 std::optional<Kind> kindOf(const std::string& path) {
   const std::string ext = lower(std::filesystem::path(path).extension().string());
@@ -299,6 +383,7 @@ std::optional<Kind> kindOf(const std::string& path) {
   if (ext == ".lsys") return Kind::kGrammar;
   if (ext == ".toml") return Kind::kScene;
   if (ext == ".ifs") return Kind::kIfs;
+  if (ext == ".svg") return Kind::kSvg;
   for (const char* e : {".jpg", ".jpeg", ".hdr", ".bmp", ".tga", ".tx", ".webp", ".gif", ".pnm", ".ppm"})
     if (ext == e) return Kind::kImage;
   return std::nullopt;
@@ -353,6 +438,12 @@ void printText(const Json& f) {
       if (o.contains("seed")) std::cout << " (seed " << o["seed"].get<std::string>() << ")";
       std::cout << "\n";
     }
+  } else if (kind == "drawing") {
+    std::cout << "SVG drawing, " << f["width"].get<std::string>() << " x " << f["height"].get<std::string>()
+              << " (view box " << f["view_box"].get<std::string>() << ")";
+    for (const auto& [shape, n] : f["shapes"].items())
+      if (n > 0) std::cout << ", " << n << " " << shape << (n == 1 ? "" : "s");
+    std::cout << "\n";
   } else {
     std::cout << (kind == "flame" ? "fractal flame, " : "IFS, ") << f["maps"].size() << " maps"
               << (f["contractive"].get<bool>() ? ", contractive" : ", NOT contractive (no attractor)")
@@ -382,9 +473,9 @@ int runInfo(InfoOptions& o) {
   for (const std::string& path : o.files) {
     const auto kind = kindOf(path);
     if (!kind)
-      throw Error(ErrorKind::kUsage,
-                  cat(path, ": unknown kind of file (images: ", io::imageExtensions(),
-                      "; meshes: ", io::meshExtensions(), "; grammars .lsys, scenes .toml, IFS .ifs)"));
+      throw Error(ErrorKind::kUsage, cat(path, ": unknown kind of file (images: ", io::imageExtensions(),
+                                         "; meshes: ", io::meshExtensions(),
+                                         "; grammars .lsys, scenes .toml, IFS .ifs, drawings .svg)"));
     Json f;
     switch (*kind) {
       case Kind::kImage: f = imageInfo(path); break;
@@ -392,6 +483,7 @@ int runInfo(InfoOptions& o) {
       case Kind::kGrammar: f = grammarInfo(path); break;
       case Kind::kScene: f = sceneInfo(path); break;
       case Kind::kIfs: f = ifsInfo(path); break;
+      case Kind::kSvg: f = svgInfo(path); break;
     }
     Json entry;
     entry["path"] = path;

@@ -136,6 +136,25 @@ TEST(InfoCli, GrammarsScenesAndIfsFiles) {
   EXPECT_NE(runProc("info " + (dir / "x.ifs")).out.find("NOT contractive"), std::string::npos);
 }
 
+// An SVG drawing: size, view box, shapes and the metadata written with it.
+TEST(InfoCli, DrawingsTellTheirShapesAndWhatMadeThem) {
+  TempDir dir;
+  ASSERT_EQ(runProc("fractal koch --level 3 -q --svg " + (dir / "k.svg")).exitCode, 0);
+  ASSERT_EQ(runProc("lsystem " + std::string(PROC_GRAMMARS) + "/abop-1.24a.lsys -q -n 2 --svg " +
+                    (dir / "p.svg") + " --attrib Artist=Ada")
+                .exitCode,
+            0);
+  const auto f = info((dir / "k.svg") + " " + (dir / "p.svg"));
+  EXPECT_EQ(f[0]["kind"], "drawing");
+  EXPECT_EQ(f[0]["shapes"]["polyline"], 1);  // the curve, one stroke
+  EXPECT_EQ(f[0]["metadata"]["proc:fractal"], "koch");
+  EXPECT_EQ(f[0]["metadata"]["proc:level"], "3");
+  EXPECT_EQ(f[1]["metadata"]["proc:command"], "lsystem");
+  EXPECT_EQ(f[1]["metadata"]["Artist"], "Ada");
+  EXPECT_NE(f[1]["metadata"]["proc:command_line"].get<std::string>().find("--svg"), std::string::npos);
+  EXPECT_GT(f[1]["shapes"]["polyline"].get<int>(), 1);
+}
+
 TEST(InfoCli, BadFilesAreOneLineErrors) {
   TempDir dir;
   { std::ofstream(dir / "bad.lsys") << "axiom: F\nF -> F[\n"; }

@@ -56,7 +56,8 @@ def commands(root):
         ("fractal", ["fractal", "dla", "--size", "32", "--points", "50", "-o", "{d}/dla.png"], None),
         # After the runs above: what they wrote, and the inputs they read.
         ("info", ["info", "{d}/h.png", "{d}/h.exr", "{d}/t.obj", "{d}/p.glb", "{d}/me.ply", "{d}/m.exr",
-                  f"{g}/abop-2.6a.lsys", f"{gallery}/plants.toml", f"{g}/ifs/fern.ifs", f"{g}/ifs/flame.ifs"],
+                  f"{g}/abop-2.6a.lsys", f"{gallery}/plants.toml", f"{g}/ifs/fern.ifs", f"{g}/ifs/flame.ifs",
+                  "{d}/k.svg", "{d}/p.svg"],
          None),
     ]
 

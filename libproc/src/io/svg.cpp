@@ -79,6 +79,7 @@ void writeSvg(const std::string& path, const std::vector<SvgPath>& paths, const 
   if (!metadata.empty()) {
     out += "<metadata><proc";
     for (const auto& [k, v] : metadata) {
+      if (k == "compression") continue;  // an image writer's setting, not metadata
       std::string key;
       for (char c : k) key += std::isalnum(static_cast<unsigned char>(c)) || c == '-' || c == '_' ? c : '_';
       out += " " + key + "=\"" + escape(v) + "\"";

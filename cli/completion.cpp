@@ -61,6 +61,7 @@ void collect(const CLI::App& app, const std::string& path, std::vector<Command>&
         c.positionalFiles = true;
       continue;
     }
+    if (o->get_group().empty()) continue;  // hidden (--watch-runs, for tests)
     Command::Opt opt;
     for (const std::string& l : o->get_lnames()) opt.names.push_back("--" + l);
     for (const std::string& s : o->get_snames()) opt.names.push_back("-" + s);

@@ -105,13 +105,14 @@ extern "C" __attribute__((visibility("default"))) const char* proc_oiio_write(
 
 extern "C" __attribute__((visibility("default"))) const char* proc_oiio_read(
     const char* path, void* ctx, float* (*allocate)(void*, std::int64_t, std::int64_t, int, int),
-    void (*meta)(void*, const char*, const char*)) {
+    void (*meta)(void*, const char*, const char*), bool (*progress)(void*, float), void* opaque) {
   auto in = OIIO::ImageInput::open(path);
   if (!in) return fail("cannot read image: " + OIIO::geterror());
   const OIIO::ImageSpec& spec = in->spec();
   float* pixels = allocate(ctx, spec.width, spec.height, spec.nchannels, storedTypeOf(spec.format));
   if (!pixels) return nullptr;  // the caller has its own error to report
-  if (!in->read_image(0, 0, 0, spec.nchannels, OIIO::TypeDesc::FLOAT, pixels))
+  if (!in->read_image(0, 0, 0, spec.nchannels, OIIO::TypeDesc::FLOAT, pixels, OIIO::AutoStride,
+                      OIIO::AutoStride, OIIO::AutoStride, progress, opaque))
     return fail("cannot read image: " + in->geterror());
   for (const auto& p : spec.extra_attribs) {
     const std::string name = p.name().string();

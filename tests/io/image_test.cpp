@@ -4,9 +4,12 @@
 
 #include <cmath>
 #include <fstream>
+#include <string_view>
+#include <vector>
 
 #include "../test_util.hpp"
 #include "proc/core/error.hpp"
+#include "proc/core/progress.hpp"
 #include "proc/core/rng.hpp"
 #include "proc/io/raw.hpp"
 
@@ -36,6 +39,34 @@ TEST(Image, Png16RoundTripIsExactAndLinear) {
     ASSERT_EQ(std::lround(back.pixels[i] * 65535.0f), long(i % 65536)) << i;
   EXPECT_EQ(back.get("proc:seed"), "18446744073709551615");
   EXPECT_EQ(back.get("proc:kind"), "height");
+}
+
+// Reading reports stage "read image" up to 1 (PNG rows; OpenImageIO's
+// callback for EXR and TIFF), fractions never going back; the pixels are
+// those read without a sink.
+TEST(Image, ReadingReportsProgress) {
+  struct Recorder : ProgressSink {
+    std::vector<double> fractions;
+    int finished = 0;
+    void update(std::string_view stage, double f) override {
+      EXPECT_EQ(stage, "read image");
+      fractions.push_back(f);
+    }
+    void finish(std::string_view) override { ++finished; }
+  };
+  test::TempDir dir;
+  const Image im = ramp16(512, 400);
+  for (const char* name : {"h.png", "h.exr", "h.tif"}) {
+    writeImage(dir / name, im);
+    Recorder r;
+    const Image a = readImage(dir / name, &r);
+    EXPECT_EQ(a.pixels, readImage(dir / name).pixels) << name;
+    ASSERT_FALSE(r.fractions.empty()) << name;
+    for (std::size_t i = 1; i < r.fractions.size(); ++i)
+      EXPECT_GE(r.fractions[i], r.fractions[i - 1]) << name;
+    EXPECT_NEAR(r.fractions.back(), 1.0, 1e-3) << name;
+    EXPECT_EQ(r.finished, 1) << name;
+  }
 }
 
 TEST(Image, ExrFloatRoundTripIsExact) {

@@ -71,8 +71,8 @@ double metadataNumber(const std::string& path, const char* key, const std::strin
 
 }  // namespace
 
-HeightMap readHeightMap(const std::string& path, std::optional<double> cellSpacing) {
-  Image img = readImage(path);
+HeightMap readHeightMap(const std::string& path, std::optional<double> cellSpacing, ProgressSink* progress) {
+  Image img = readImage(path, progress);
   HeightMap out;
   const std::string cell = img.get("proc:cell_size");
   if (!cell.empty()) out.cellSize = metadataNumber(path, "proc:cell_size", cell);

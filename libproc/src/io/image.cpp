@@ -347,7 +347,7 @@ void checkPngChunks(const std::string& path, const std::string& bytes) {
   }
 }
 
-Image readPng(const std::string& path) {
+Image readPng(const std::string& path, ProgressSink* sink) {
   const std::string bytes = readInputFile(path);
   PngSource source{bytes};
   PngRead r;
@@ -383,8 +383,10 @@ Image readPng(const std::string& path) {
   image.pixels.resize(rowValues * std::size_t(image.height));
   std::vector<std::uint8_t> row(png_get_rowbytes(r.png, r.info));
   const float inv = depth == 16 ? 1.0f / 65535.0f : 1.0f / 255.0f;
+  Progress progress(sink, "read image", image.height);
   for (std::int64_t y = 0; y < image.height; ++y) {
     png_read_row(r.png, row.data(), nullptr);
+    progress.advance();
     float* dst = image.pixels.data() + std::size_t(y) * rowValues;
     if (depth == 16) {
       const auto* src = reinterpret_cast<const std::uint16_t*>(row.data());
@@ -674,16 +676,19 @@ void checkExrHeader(const std::string& path, std::uint64_t fileSize) {
 
 }  // namespace
 
-Image readImage(const std::string& path) {
+Image readImage(const std::string& path, ProgressSink* sink) {
   const auto format = imageFormatFromPath(path);
   if (format == ImageFormat::kRaw16) return readRaw16(path);
-  if (format == ImageFormat::kPng) return readPng(path);
+  if (format == ImageFormat::kPng) return readPng(path, sink);
   // OpenImageIO opens by name: the name is checked first (a regular file).
   const std::uint64_t size = checkInputFile(path);
   if (format == ImageFormat::kExr) checkExrHeader(path, size);
   Image image;
   ReadContext ctx{&image, path, {}};
-  const char* err = plugin().read(path.c_str(), &ctx, allocatePixels, addMeta);
+  Progress progress(sink, "read image", 1000);
+  std::pair<Progress*, std::int64_t> state(&progress, 0);
+  const char* err =
+      plugin().read(path.c_str(), &ctx, allocatePixels, addMeta, sink ? reportProgress : nullptr, &state);
   if (!ctx.error.empty()) throw Error(ctx.kind, ctx.error);
   // The file was there and readable a moment ago: a failure is its content.
   if (err) throwInput(path, ": ", err);

@@ -22,9 +22,11 @@ typedef const char* (*ProcOiioWrite)(const char* path, const char* format, std::
 
 /// Reads an image: calls allocate(ctx, w, h, channels, storedType) for the
 /// float buffer (null return = refuse, e.g. past the memory limit), meta(ctx,
-/// key, value) for each string attribute. Returns null on success or a message.
+/// key, value) for each string attribute, progress(opaque, done) (if not
+/// null) as the pixels are read. Returns null on success or a message.
 typedef const char* (*ProcOiioRead)(const char* path, void* ctx,
                                     float* (*allocate)(void* ctx, std::int64_t w, std::int64_t h,
                                                        int channels, int storedType),
-                                    void (*meta)(void* ctx, const char* key, const char* value));
+                                    void (*meta)(void* ctx, const char* key, const char* value),
+                                    bool (*progress)(void* opaque, float done), void* opaque);
 }

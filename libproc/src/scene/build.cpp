@@ -132,7 +132,7 @@ void buildScene(const SceneDesc& s, render::Scene& out, Stats* stats, ProgressSi
         case ObjectType::kHeightmap: {
           // Integer height maps written by `proc terrain` carry their world
           // range: io maps the stored 0 … 1 back onto it.
-          Grid<float> g = io::readHeightMap(o.path, o.cell).heights;
+          Grid<float> g = io::readHeightMap(o.path, o.cell, progress).heights;
           addGrid(std::move(g), o.heightScale);
           break;
         }

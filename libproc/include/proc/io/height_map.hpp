@@ -62,6 +62,7 @@ struct HeightMap {
 /// file its values as stored. The grid's cell spacing is `cellSpacing` if
 /// given, else proc:cell_size, else 1. Throws what readImage throws, and
 /// Error(kInput) for a height range or cell size that is not a finite number.
-HeightMap readHeightMap(const std::string& path, std::optional<double> cellSpacing = std::nullopt);
+HeightMap readHeightMap(const std::string& path, std::optional<double> cellSpacing = std::nullopt,
+                        ProgressSink* progress = nullptr);
 
 }  // namespace proc::io

@@ -93,7 +93,9 @@ std::uint64_t imageWriteBytes(ImageFormat format, std::int64_t width, std::int64
 void writeImage(const std::string& path, const Image& image, PixelType type = PixelType::kAuto,
                 ProgressSink* progress = nullptr, OutputSet* outputs = nullptr);
 
-/// Reads any format OpenImageIO knows, plus RAW (with its sidecar).
-Image readImage(const std::string& path);
+/// Reads any format OpenImageIO knows, plus RAW (with its sidecar);
+/// `progress` sees stage "read image" as the rows are decoded (PNG, and what
+/// OpenImageIO reads).
+Image readImage(const std::string& path, ProgressSink* progress = nullptr);
 
 }  // namespace proc::io

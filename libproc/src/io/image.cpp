@@ -143,7 +143,8 @@ extern "C" const char* proc_oiio_write(const char*, const char*, std::int64_t, s
                                        bool (*)(void*, float), void*);
 extern "C" const char* proc_oiio_read(const char*, void*,
                                       float* (*)(void*, std::int64_t, std::int64_t, int, int),
-                                      void (*)(void*, const char*, const char*));
+                                      void (*)(void*, const char*, const char*), bool (*)(void*, float),
+                                      void*);
 namespace proc::io {
 namespace {
 #endif

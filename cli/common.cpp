@@ -24,6 +24,7 @@
 #include "proc/core/error.hpp"
 #include "proc/core/memory.hpp"
 #include "proc/core/simd.hpp"
+#include "proc/core/utf8.hpp"
 #include "proc/io/atomic_file.hpp"
 #include "proc/io/fd_stream.hpp"
 #include "proc/io/mesh_io.hpp"
@@ -72,6 +73,32 @@ std::string shellQuote(std::string_view a) {
     return std::isalnum(static_cast<unsigned char>(c)) || std::strchr("-_./=:,+@%^", c) != nullptr;
   });
   if (plain) return std::string(a);
+  // Control characters or bytes that are not UTF-8 (a file name may hold
+  // any): $'…' with escapes, so the line stays one line of valid text.
+  bool special = false;
+  for (std::size_t i = 0; i < a.size() && !special;) {
+    const std::size_t n = utf8Length(a, i);
+    special = n == 0 || static_cast<unsigned char>(a[i]) < 0x20 || a[i] == 0x7f;
+    i += std::max<std::size_t>(n, 1);
+  }
+  if (special) {
+    std::string q = "$'";
+    for (std::size_t i = 0; i < a.size();) {
+      const std::size_t n = utf8Length(a, i);
+      const auto c = static_cast<unsigned char>(a[i]);
+      if (n == 0 || c < 0x20 || c == 0x7f) {
+        char hex[8];
+        std::snprintf(hex, sizeof hex, "\\x%02x", c);
+        q += c == '\n' ? "\\n" : c == '\t' ? "\\t" : hex;
+        ++i;
+      } else {
+        if (c == '\'' || c == '\\') q += '\\';
+        q.append(a.substr(i, n));
+        i += n;
+      }
+    }
+    return q + "'";
+  }
   std::string q = "'";
   for (char c : a) q += c == '\'' ? std::string("'\\''") : std::string(1, c);
   return q + "'";
@@ -91,16 +118,20 @@ std::pair<std::string, std::string> parseAttrib(const std::string& text) {
   if (!nameOk)
     throw Error(ErrorKind::kUsage,
                 cat("--attrib ", text, ": NAME must be 1 … 79 letters, digits, '_', ':', '.' or '-'"));
-  if (name.starts_with("proc:") || name.starts_with("oiio:") || name == "compression" ||
-      name == "ImageDescription" || name == "DateTime")
+  std::string folded = name;  // OpenImageIO looks names up without case
+  for (char& c : folded) c = char(std::tolower(static_cast<unsigned char>(c)));
+  if (folded.starts_with("proc:") || folded.starts_with("proc_") || folded.starts_with("oiio:") ||
+      folded == "compression" || folded == "imagedescription" || folded == "datetime")
     throw Error(ErrorKind::kUsage, cat("--attrib ", name,
-                                       ": a reserved name (proc:*, oiio:*, compression, "
+                                       ": a reserved name (proc:*, proc_*, oiio:*, compression, "
                                        "ImageDescription and DateTime are set by proc; see --compression)"));
   if (value.size() > 65536)
     throw Error(ErrorKind::kUsage, cat("--attrib ", name, ": the value is over 64 KiB"));
   for (char c : value)
     if (static_cast<unsigned char>(c) < 0x20 || c == 0x7f)
       throw Error(ErrorKind::kUsage, cat("--attrib ", name, ": the value has a control character"));
+  if (validUtf8(value) != value)
+    throw Error(ErrorKind::kUsage, cat("--attrib ", name, ": the value is not UTF-8"));
   return {std::move(name), std::move(value)};
 }
 
@@ -465,7 +496,8 @@ void Report::finish(double seconds) {
     if (!warnings_.empty()) j["warnings"] = warnings_;
     j["stats"] = nlohmann::ordered_json::parse(stats_.toJson());
     j["seconds"] = seconds;
-    const std::string text = j.dump(2) + "\n";
+    // Paths and metadata read from files need not be UTF-8: such bytes become U+FFFD.
+    const std::string text = j.dump(2, ' ', false, nlohmann::ordered_json::error_handler_t::replace) + "\n";
     if (options_.jsonFile.empty()) {
       std::cout << text;
       checkStdout();

@@ -102,15 +102,15 @@ std::string bash(const std::vector<Command>& cmds) {
       "# Load it with: source <(proc completion bash)\n"
       "_proc() {\n"
       "  local cur=\"${COMP_WORDS[COMP_CWORD]}\" prev=\"${COMP_WORDS[COMP_CWORD-1]}\"\n"
-      "  local path=\"\" i w\n"
+      "  local cmdpath=\"\" i w\n"
       "  for ((i = 1; i < COMP_CWORD; i++)); do\n"
       "    w=\"${COMP_WORDS[i]}\"\n"
-      "    case \"$path/$w\" in\n";
+      "    case \"$cmdpath/$w\" in\n";
   for (const Command& c : cmds)
     for (const std::string& sub : c.subcommands)
       s += cat("      ", quoteSh(cat(c.path, "/", sub)),
-               ") path=", quoteSh(c.path.empty() ? sub : cat(c.path, " ", sub)), " ;;\n");
-  s += "    esac\n  done\n  case \"$path/$prev\" in\n";
+               ") cmdpath=", quoteSh(c.path.empty() ? sub : cat(c.path, " ", sub)), " ;;\n");
+  s += "    esac\n  done\n  case \"$cmdpath/$prev\" in\n";
   for (const Command& c : cmds)
     for (const auto& o : c.options) {
       if (!o.takesValue) continue;
@@ -124,7 +124,7 @@ std::string bash(const std::vector<Command>& cmds) {
         s += cat("    ", pattern,
                  ") COMPREPLY=($(compgen -f -- \"$cur\")); compopt -o filenames 2>/dev/null; return ;;\n");
     }
-  s += "  esac\n  local opts=\"\" words=\"\" files=0\n  case \"$path\" in\n";
+  s += "  esac\n  local opts=\"\" words=\"\" files=0\n  case \"$cmdpath\" in\n";
   for (const Command& c : cmds) {
     std::vector<std::string> names;
     for (const auto& o : c.options)
@@ -140,7 +140,7 @@ std::string bash(const std::vector<Command>& cmds) {
        "  else\n"
        "    COMPREPLY=($(compgen -W \"$words\" -- \"$cur\"))\n"
        "    if ((files)); then\n"
-       "      COMPREPLY+=($(compgen -f -- \"$cur\"))\n"
+       "      mapfile -t -O \"${#COMPREPLY[@]}\" COMPREPLY < <(compgen -f -- \"$cur\")\n"
        "      compopt -o filenames 2>/dev/null\n"
        "    fi\n"
        "  fi\n"

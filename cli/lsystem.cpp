@@ -118,6 +118,9 @@ int runDerive(LsystemOptions& o) {
   meta.emplace_back("proc:seed", std::to_string(seed));
   lsystem::PlantMeshOptions stepParts = parts;
   stepParts.sides = o.sides.value_or(lsystem::TurtleSettings::from(g).sides);
+  if (!o.traceImages.empty() && iterations > 255)
+    throw Error(ErrorKind::kUsage, cat("--trace-images: ", iterations, " steps would be ", iterations + 1,
+                                       " pictures; at most 256 (lower -n)"));
   d.traceSteps = o.traceImages.empty() ? o.trace : std::max(o.trace, iterations);
   int traceImages = 0;
   if (d.traceSteps > 0 || !o.traceImages.empty())

@@ -1,18 +1,24 @@
 // proc render: renders a scene file; proc preview: renders any mesh, height
 // map or grammar with an automatic camera and a sun.
+#include <unistd.h>
+
 #include <algorithm>
+#include <cerrno>
 #include <cmath>
 #include <cstdio>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <iostream>
 #include <sstream>
 #include <string_view>
+#include <unordered_set>
 
 #include "common.hpp"
 #include "picture.hpp"
 #include "proc/core/error.hpp"
 #include "proc/core/format.hpp"
+#include "proc/core/input_file.hpp"
 #include "proc/core/parallel.hpp"
 #include "proc/io/fd_stream.hpp"
 #include "proc/io/image.hpp"
@@ -94,17 +100,45 @@ std::string sceneHash(const std::string& resolved, const std::vector<std::string
   Fnv1a f;
   f.add(resolved);
   std::vector<char> buffer(1 << 16);
+  const std::string_view nul("\0", 1);
   for (const std::string& path : files) {
-    f.add(cat("\0", std::filesystem::path(path).filename().string(), "\0"));
-    std::ifstream in(path, std::ios::binary);
-    while (in) {
-      in.read(buffer.data(), std::streamsize(buffer.size()));
-      f.add(std::string_view(buffer.data(), std::size_t(in.gcount())));
+    f.add(nul), f.add(std::filesystem::path(path).filename().string()), f.add(nul);
+    // The files the build read, through the same checks (a regular file).
+    const InputFile in(path);
+    for (std::uint64_t left = in.size(); left > 0;) {
+      const ssize_t got =
+          ::read(in.fd(), buffer.data(), std::size_t(std::min<std::uint64_t>(left, buffer.size())));
+      if (got < 0 && errno == EINTR) continue;
+      if (got <= 0) throwIo(path, ": cannot read: ", got < 0 ? std::strerror(errno) : "the file shrank");
+      f.add(std::string_view(buffer.data(), std::size_t(got)));
+      left -= std::uint64_t(got);
     }
   }
   char hex[17];
   std::snprintf(hex, sizeof hex, "%016llx", static_cast<unsigned long long>(f.h));
   return hex;
+}
+
+// The files rendering reads: those of the rendered objects and of the
+// materials they use, and the environment image (each once; the scene file
+// itself aside). What is defined but not rendered is not read.
+std::vector<std::string> renderedInputs(const scene::SceneDesc& desc) {
+  const std::unordered_set<std::string> rendered(desc.rendered.begin(), desc.rendered.end());
+  std::unordered_set<std::string> seen, materials;
+  std::vector<std::string> out;
+  auto add = [&](const std::string& p) {
+    if (!p.empty() && p != desc.path && seen.insert(p).second) out.push_back(p);
+  };
+  for (const auto& o : desc.objects) {
+    if (!rendered.empty() && !rendered.count(o.name)) continue;
+    add(o.path);
+    if (io::imageFormatFromPath(o.path) == io::ImageFormat::kRaw16) add(o.path + ".json");
+    materials.insert(o.material);
+  }
+  for (const auto& m : desc.materials)
+    if (materials.count(m.name)) add(m.texture.path), add(m.bump.path);
+  add(desc.environmentImage.path);
+  return out;
 }
 
 // Every file the scene reads: the scene itself, meshes, height maps,
@@ -201,13 +235,9 @@ int run(scene::SceneDesc desc, RenderOptions& o, const std::string& command) {
     const std::string resolved = scene::saveScene(desc, &b);
     if (!o.saveScene.empty())
       io::writeAll(report.outputs()->add(o.saveScene).fd(), resolved.data(), resolved.size(), o.saveScene);
-    std::vector<std::string> read;  // what the scene reads, the scene file itself aside
-    for (const std::string& in : sceneInputs(desc))
-      if (!in.empty() && in != desc.path && std::find(read.begin(), read.end(), in) == read.end())
-        read.push_back(in);
     meta = baseMetadata(command);
     meta.emplace_back("proc:input", o.input);
-    meta.emplace_back("proc:scene_hash", sceneHash(resolved, read));
+    meta.emplace_back("proc:scene_hash", sceneHash(resolved, renderedInputs(desc)));
     std::string seeds;
     for (const auto& obj : desc.objects)
       if (obj.seedSet || obj.seed != 0) seeds += cat(seeds.empty() ? "" : ",", obj.name, "=", obj.seed);
@@ -302,7 +332,9 @@ Verb registerRender(CLI::App& app) {
             // The scene and every file it names; while it does not parse, the scene alone.
             auto inputs = [o] {
               try {
-                return sceneInputs(scene::loadScene(o->input));
+                std::vector<std::string> files = renderedInputs(scene::loadScene(o->input));
+                files.insert(files.begin(), o->input);
+                return files;
               } catch (const Error&) {
                 return std::vector<std::string>{o->input};
               }

@@ -55,8 +55,14 @@ extern "C" __attribute__((visibility("default"))) const char* proc_oiio_write(
     // TIFF drops custom attributes: keep them as ImageDescription lines.
     std::string description;
     for (int i = 0; i < count; ++i)
-      if (std::string_view(keys[i]) != "compression")
-        description += std::string(keys[i]) + "=" + values[i] + "\n";
+      if (std::string_view(keys[i]) != "compression") {
+        // One line per key: a newline in a value (a file name may hold
+        // one) would forge a key of its own.
+        std::string value = values[i];
+        for (char& c : value)
+          if (c == '\n' || c == '\r') c = ' ';
+        description += std::string(keys[i]) + "=" + value + "\n";
+      }
     if (!description.empty()) spec.attribute("ImageDescription", description);
   } else {
     for (int i = 0; i < count; ++i)

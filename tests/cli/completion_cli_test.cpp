@@ -74,6 +74,14 @@ TEST(CompletionCli, BashCompletesVerbsOptionsAndValues) {
   { std::ofstream(dir / "grass.lsys") << "axiom: F\n"; }
   EXPECT_EQ(completeBash(dir, "proc lsystem gra"), "grass.lsys");
   EXPECT_EQ(completeBash(dir, "proc terrain --mesh gra"), "grass.lsys");
+  // A name with a space is one completion.
+  { std::ofstream(dir / "my scene.toml") << "\n"; }
+  {
+    std::ofstream(dir / "t.sh")
+        << "source " << (dir / "c.bash")
+        << "\nCOMP_WORDS=(proc render my)\nCOMP_CWORD=2\n_proc\nprintf '[%s]' \"${COMPREPLY[@]}\"\n";
+  }
+  EXPECT_EQ(shell(dir, "cd " + dir.path().string() + " && bash " + (dir / "t.sh")), "[my scene.toml]");
 }
 
 // Every option `--help` lists, for every verb, is offered: the script is

@@ -4,10 +4,16 @@
 // rendered pictures the scene's hash).
 #include <gtest/gtest.h>
 
+#include <sys/stat.h>
+
 #include <cmath>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
 
 #include <tiny_gltf.h>
 
@@ -113,6 +119,62 @@ TEST(OutputOptionsCli, AttribsAndTheCommandLineReachEveryFormat) {
     EXPECT_NE(r.err.find("--attrib"), std::string::npos) << r.err;
   }
   EXPECT_FALSE(std::filesystem::exists(dir / "x.png"));
+}
+
+// The command line is recorded so that a shell runs it again as it was,
+// even with a newline or non-UTF-8 bytes in a file name; metadata stays
+// valid UTF-8 (a GLB's JSON, an SVG's XML) whatever the names hold.
+TEST(OutputOptionsCli, OddFileNamesStayOneRunnableLine) {
+  TempDir dir;
+  const std::string odd = dir / "a\nb \xE9'.lsys";  // newline, space, Latin-1 é, quote
+  { std::ofstream(odd) << "axiom: F\nF -> F[+F]F\niterations: 2\n"; }
+  const std::string glb = dir / "p.glb", svg = dir / "p.svg";
+  ASSERT_EQ(std::system(("'" + std::string(PROC_CLI_PATH) + "' lsystem \"$(printf '" + dir.path().string() +
+                         "/a\\nb \\351'\\''.lsys')\" -q --mesh " + glb + " --svg " + svg + " --attrib 9x=1")
+                            .c_str()),
+            0);
+  const RunResult info = runProc("info " + glb + " " + svg + " --json");
+  ASSERT_EQ(info.exitCode, 0) << info.err;
+  const auto files = nlohmann::json::parse(info.out)["results"]["files"];
+  const std::string line = files[0]["metadata"]["proc:command_line"];
+  EXPECT_EQ(line.find('\n'), std::string::npos) << line;
+  EXPECT_NE(line.find("$'"), std::string::npos) << line;
+  EXPECT_EQ(files[1]["metadata"]["_9x"], "1");  // an XML name cannot start with a digit
+  // bash reads the recorded words back as the original arguments.
+  const std::string words = dir / "words.txt";
+  { std::ofstream(dir / "line.sh") << "printf '%s\\0' " << line.substr(5) << " > " << words << "\n"; }
+  ASSERT_EQ(std::system(("bash " + (dir / "line.sh")).c_str()), 0);
+  std::ifstream in(words, std::ios::binary);
+  std::vector<std::string> args;
+  for (std::string a; std::getline(in, a, '\0');) args.push_back(a);
+  ASSERT_GE(args.size(), 2u) << line;
+  EXPECT_EQ(args[0], "lsystem");
+  EXPECT_EQ(args[1], odd);
+  // A non-UTF-8 --attrib value, and reserved names in any case, are refused.
+  const RunResult bad =
+      runProc("terrain --size 33 -q --height " + (dir / "h.png") + " --attrib \"$(printf 'n=\\351')\"");
+  EXPECT_EQ(bad.exitCode, 2);
+  EXPECT_NE(bad.err.find("not UTF-8"), std::string::npos) << bad.err;
+  EXPECT_EQ(
+      runProc("terrain --size 33 -q --height " + (dir / "h.exr") + " --attrib Compression=dwaa").exitCode, 2);
+  EXPECT_EQ(runProc("terrain --size 33 -q --height " + (dir / "h.exr") + " --attrib proc_seed=1").exitCode,
+            2);
+}
+
+// A scene object that is defined but not rendered is not read: a FIFO there
+// does not hang the render (nor its hash).
+TEST(OutputOptionsCli, UnrenderedObjectsAreNotRead) {
+  TempDir dir;
+  ASSERT_EQ(mkfifo((dir / "z.obj").c_str(), 0600), 0);
+  { std::ofstream(dir / "m.obj") << "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n"; }
+  {
+    std::ofstream(dir / "s.toml")
+        << "objects = [\"a\"]\n[render]\nsize = [16, 12]\n[object.a]\ntype = \"mesh\"\n"
+           "file = \"m.obj\"\n[object.b]\ntype = \"mesh\"\nfile = \"z.obj\"\n";
+  }
+  const RunResult r = runProc("render " + (dir / "s.toml") + " -q -o " + (dir / "r.png"));
+  EXPECT_EQ(r.exitCode, 0) << r.err;
+  EXPECT_EQ(io::readImage(dir / "r.png").get("proc:scene_hash").size(), 16u);
 }
 
 // A rendered picture names its scene by a hash of the resolved scene and the

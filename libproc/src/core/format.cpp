@@ -1,5 +1,6 @@
 #include "proc/core/format.hpp"
 #include "proc/core/color.hpp"
+#include "proc/core/utf8.hpp"
 
 #include <algorithm>
 #include <array>
@@ -75,6 +76,42 @@ std::string didYouMean(std::string_view key, const std::vector<std::string_view>
     if (dist < bestDistance) bestDistance = dist, best = k;
   }
   return best.empty() ? "" : cat(" (did you mean '", best, "'?)");
+}
+
+std::size_t utf8Length(std::string_view t, std::size_t at) {
+  const auto b = [&](std::size_t i) {
+    return at + i < t.size() ? static_cast<unsigned char>(t[at + i]) : 0u;
+  };
+  const unsigned c = b(0);
+  if (at >= t.size()) return 0;
+  if (c < 0x80) return 1;
+  const auto cont = [&](std::size_t i) { return (b(i) & 0xC0u) == 0x80u; };
+  if (c >= 0xC2 && c <= 0xDF) return cont(1) ? 2 : 0;
+  if (c >= 0xE0 && c <= 0xEF) {
+    const unsigned lo = c == 0xE0 ? 0xA0 : 0x80, hi = c == 0xED ? 0x9F : 0xBF;  // no overlong, no surrogates
+    return b(1) >= lo && b(1) <= hi && cont(2) ? 3 : 0;
+  }
+  if (c >= 0xF0 && c <= 0xF4) {
+    const unsigned lo = c == 0xF0 ? 0x90 : 0x80, hi = c == 0xF4 ? 0x8F : 0xBF;  // ≤ U+10FFFF
+    return b(1) >= lo && b(1) <= hi && cont(2) && cont(3) ? 4 : 0;
+  }
+  return 0;
+}
+
+std::string validUtf8(std::string_view text) {
+  std::string out;
+  out.reserve(text.size());
+  for (std::size_t i = 0; i < text.size();) {
+    const std::size_t n = utf8Length(text, i);
+    if (n == 0) {
+      out += "\xEF\xBF\xBD";
+      ++i;
+    } else {
+      out.append(text.substr(i, n));
+      i += n;
+    }
+  }
+  return out;
 }
 
 }  // namespace proc

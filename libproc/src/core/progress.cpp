@@ -20,8 +20,15 @@ void Progress::advance(std::int64_t units) {
   std::int64_t seen = reported_.load(std::memory_order_relaxed);
   if (permille <= seen) return;
   if (!reported_.compare_exchange_strong(seen, permille)) return;
-  std::unique_lock lock(mutex_, std::try_to_lock);
-  if (lock.owns_lock()) sink_->update(stage_, static_cast<double>(permille) / 1000.0);
+  // A busy sink skips intermediate steps, never the last. Under the lock the
+  // furthest step reached so far is sent, which only grows: a thread that
+  // lost the race with a later step cannot report an earlier one after it.
+  std::unique_lock lock(mutex_, std::defer_lock);
+  if (permille == 1000)
+    lock.lock();
+  else if (!lock.try_lock())
+    return;
+  sink_->update(stage_, static_cast<double>(reported_.load()) / 1000.0);
 }
 
 }  // namespace proc

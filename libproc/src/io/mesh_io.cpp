@@ -29,10 +29,12 @@
 #include "mesh_check.hpp"
 #include "mesh_write.hpp"
 #include "proc/core/error.hpp"
+#include "proc/core/format.hpp"
 #include "proc/core/input_file.hpp"
 #include "proc/core/memory.hpp"
 #include "proc/core/progress.hpp"
 #include "proc/core/stats.hpp"
+#include "proc/core/utf8.hpp"
 #include "proc/io/atomic_file.hpp"
 #include "proc/io/fd_stream.hpp"
 #include "proc/io/output_set.hpp"
@@ -97,10 +99,10 @@ void writeGlb(const std::string& path, const TriMesh& m, const Metadata& metadat
   checkGlbSize(m.vertexCount(), m.triangleCount(), !m.normals.empty(), !m.uvs.empty(), !m.colors.empty());
   tinygltf::Model model;
   model.asset.version = "2.0";
-  model.asset.generator = cat("libproc ", kVersion);
+  model.asset.generator = cat("libproc ", kVersion);  // (compression is an image setting, not metadata)
   tinygltf::Value::Object extras;
   for (const auto& [k, v] : metadata)
-    if (k != "compression") extras[k] = tinygltf::Value(v);  // an image's, not metadata
+    if (k != "compression") extras[validUtf8(k)] = tinygltf::Value(validUtf8(v));  // JSON needs UTF-8
   if (!extras.empty()) model.asset.extras = tinygltf::Value(extras);
 
   std::vector<unsigned char> bin;

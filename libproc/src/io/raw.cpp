@@ -7,8 +7,10 @@
 #include <nlohmann/json.hpp>
 
 #include "proc/core/error.hpp"
+#include "proc/core/format.hpp"
 #include "proc/core/input_file.hpp"
 #include "proc/core/memory.hpp"
+#include "proc/core/utf8.hpp"
 #include "proc/io/fd_stream.hpp"
 #include "proc/io/output_set.hpp"
 
@@ -46,7 +48,7 @@ void writeRaw16(const std::string& path, const Image& image, const RawOptions& o
   side["flip_vertical"] = options.flipVertical;
   side["metadata"] = nlohmann::ordered_json::object();
   for (const auto& [k, v] : image.metadata)
-    if (k != "compression") side["metadata"][k] = v;
+    if (k != "compression") side["metadata"][validUtf8(k)] = validUtf8(v);  // JSON needs UTF-8
   // Both in one set: a reader never finds data without its description.
   OutputSet local;
   OutputSet& set = outputSetOr(outputs, local);

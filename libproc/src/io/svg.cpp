@@ -4,10 +4,14 @@
 #include <cctype>
 #include <cmath>
 #include <cstdio>
+#include <set>
+#include <string>
 
 #include <glm/common.hpp>
 
 #include "proc/core/error.hpp"
+#include "proc/core/format.hpp"
+#include "proc/core/utf8.hpp"
 #include "proc/io/atomic_file.hpp"
 #include "proc/io/fd_stream.hpp"
 #include "proc/io/output_set.hpp"
@@ -78,11 +82,17 @@ void writeSvg(const std::string& path, const std::vector<SvgPath>& paths, const 
          num(h * scale) + "\" viewBox=\"0 0 " + num(w) + " " + num(h) + "\">\n";
   if (!metadata.empty()) {
     out += "<metadata><proc";
+    std::set<std::string> written;
     for (const auto& [k, v] : metadata) {
       if (k == "compression") continue;  // an image writer's setting, not metadata
+      // An XML name: letters, digits, - and _ (':' would be a namespace),
+      // not starting with a digit or '-'; the first of two keys that map
+      // to the same name is kept (an attribute may appear once).
       std::string key;
       for (char c : k) key += std::isalnum(static_cast<unsigned char>(c)) || c == '-' || c == '_' ? c : '_';
-      out += " " + key + "=\"" + escape(v) + "\"";
+      if (key.empty() || std::isdigit(static_cast<unsigned char>(key[0])) || key[0] == '-') key = "_" + key;
+      if (!written.insert(key).second) continue;
+      out += " " + key + "=\"" + escape(validUtf8(v)) + "\"";
     }
     out += "/></metadata>\n";
   }

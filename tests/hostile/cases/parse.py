@@ -51,4 +51,10 @@ CASES = [
     Case("hundred_thousand_flame_vars", ["fractal", "flame", "--file", "f.ifs", "-o", "f.png", "--size", "64",
                                          "--quiet"], exit=0,
          files={"f.ifs": lambda: flame_vars(10**5)}, expect_files=["f.png"], timeout=10),
+    # proc info's SVG scan (a linear scan, not an XML parser).
+    Case("info_svg_empty", ["info", "d.svg"], files={"d.svg": ""}, message=r"d\.svg: no <svg> element"),
+    Case("info_svg_unclosed", ["info", "d.svg"], files={"d.svg": "<svg width=\"1\""},
+         message=r"d\.svg: the <svg> tag is not closed"),
+    Case("info_svg_million_shapes", ["info", "d.svg"], exit=0, timeout=20,
+         files={"d.svg": "<svg width=\"1\">" + "<line/>" * 1000000 + "<metadata><proc a=\"" + "x" * 100000}),
 ]

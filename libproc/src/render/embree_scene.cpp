@@ -45,6 +45,25 @@ void grow(Bounds& b, const dvec3& p) {
 
 dvec3 apply(const dmat4& m, const dvec3& p) { return dvec3(m * glm::dvec4(p, 1.0)); }
 
+// The box around `b`'s eight corners moved by `m`.
+Bounds placedBounds(const Bounds& b, const dmat4& m) {
+  Bounds out;
+  if (b.empty) return out;
+  for (int c = 0; c < 8; ++c)
+    grow(out,
+         apply(m, dvec3((c & 1) ? b.hi.x : b.lo.x, (c & 2) ? b.hi.y : b.lo.y, (c & 4) ? b.hi.z : b.lo.z)));
+  return out;
+}
+
+// Past this no float frame can hold an object's position relative to a
+// camera (instance translations are float).
+void checkReach(const Bounds& b) {
+  constexpr double kFar = 1e30;
+  if (!b.empty && (glm::any(glm::greaterThan(glm::abs(b.lo), dvec3(kFar))) ||
+                   glm::any(glm::greaterThan(glm::abs(b.hi), dvec3(kFar)))))
+    throwInput("object coordinates beyond ±1e30 cannot be rendered (single-precision ray tracing)");
+}
+
 double radiusScale(const dmat4& m) { return std::cbrt(std::abs(glm::determinant(glm::dmat3(m)))); }
 
 void checkTransform(const dmat4& m) {
@@ -86,18 +105,20 @@ int Scene::Impl::add(Geom&& g) {
   if (committed) throwInternal("render::Scene: add after commit");
   if (g.materials.empty()) g.materials.push_back(Material{});
   for (const Material& m : g.materials) validate(m);
-  if (!g.bounds.empty) {
-    // Past this no float frame can hold the object's position relative to
-    // a camera (instance translations are float).
-    constexpr double kFar = 1e30;
-    if (glm::any(glm::greaterThan(glm::abs(g.bounds.lo), dvec3(kFar))) ||
-        glm::any(glm::greaterThan(glm::abs(g.bounds.hi), dvec3(kFar))))
-      throwInput("object coordinates beyond ±1e30 cannot be rendered (single-precision ray tracing)");
-    grow(bounds, g.bounds.lo);
-    grow(bounds, g.bounds.hi);
-  }
+  checkReach(g.bounds);
   geoms.push_back(std::move(g));
   return static_cast<int>(geoms.size() - 1);
+}
+
+Bounds Scene::Impl::worldBounds() const {
+  Bounds b;
+  for (const Geom& g : geoms)
+    if (!g.prototype && !g.bounds.empty) grow(b, g.bounds.lo), grow(b, g.bounds.hi);
+  for (const detail::Instance& i : instances) {
+    const Bounds ib = placedBounds(geoms[i.geom].bounds, i.transform);
+    if (!ib.empty) grow(b, ib.lo), grow(b, ib.hi);
+  }
+  return b;
 }
 
 Scene::Scene() : impl_(std::make_unique<Impl>()) {}
@@ -109,8 +130,31 @@ void Scene::setObjectName(int id, std::string name) {
   impl_->geoms[std::size_t(id)].name = std::move(name);
 }
 const std::vector<std::string>& Scene::warnings() const { return impl_->warnings; }
-int Scene::frameCount() const { return static_cast<int>(impl_->frames.size()); }
-Bounds Scene::bounds() const { return impl_->bounds; }
+int Scene::frameCount() const { return static_cast<int>(impl_->worldFrames); }
+Bounds Scene::bounds() const { return impl_->worldBounds(); }
+
+void Scene::setPrototype(int id) {
+  if (impl_->committed) throwInternal("render::Scene::setPrototype after commit");
+  if (id < 0 || id >= objectCount()) throwInternal("render::Scene::setPrototype: no object ", id);
+  impl_->geoms[std::size_t(id)].prototype = true;
+}
+
+std::int64_t Scene::addInstance(int prototype, const dmat4& transform, vec3 tint) {
+  Impl& s = *impl_;
+  if (s.committed) throwInternal("render::Scene::addInstance after commit");
+  if (prototype < 0 || prototype >= objectCount() || !s.geoms[std::size_t(prototype)].prototype)
+    throwInternal("render::Scene::addInstance: object ", prototype, " is not a prototype");
+  checkTransform(transform);
+  if (!finite3(tint) || tint.x < 0 || tint.y < 0 || tint.z < 0)
+    throwInput("instance tint must be finite and not negative");
+  checkReach(placedBounds(s.geoms[std::size_t(prototype)].bounds, transform));
+  // Embree numbers geometries with unsigned ints; the frames come first.
+  if (s.instances.size() >= (std::size_t(1) << 30)) throwLimit("more than 2^30 instances");
+  s.instances.push_back({std::uint32_t(prototype), transform, tint});
+  return std::int64_t(s.instances.size() - 1);
+}
+
+std::int64_t Scene::instanceCount() const { return std::int64_t(impl_->instances.size()); }
 
 int Scene::addMesh(mesh::TriMesh m, const dmat4& transform, std::vector<Material> materials) {
   checkTransform(transform);
@@ -389,11 +433,11 @@ void Scene::Impl::build(Geom& g, BuildQuality quality) {
 void Scene::Impl::assignFrames() {
   constexpr double kReach = 2048.0;
   constexpr std::size_t kMaxFrames = 1024;
-  std::vector<std::uint32_t> order(geoms.size());
+  std::vector<std::uint32_t> order;
   std::vector<double> half(geoms.size());
   std::vector<dvec3> mid(geoms.size());
   for (std::size_t i = 0; i < geoms.size(); ++i) {
-    order[i] = std::uint32_t(i);
+    if (!geoms[i].prototype) order.push_back(std::uint32_t(i));
     const Bounds& b = geoms[i].bounds;
     mid[i] = b.empty ? dvec3(0.0) : 0.5 * (b.lo + b.hi);
     const dvec3 e = b.empty ? dvec3(0.0) : 0.5 * (b.hi - b.lo);
@@ -430,6 +474,16 @@ void Scene::Impl::assignFrames() {
     }
     geoms[i].frame = int(best);
   }
+  // A prototype is placed by its instances: a frame of its own, about its
+  // own centre.
+  worldFrames = frames.size();
+  for (std::size_t i = 0; i < geoms.size(); ++i) {
+    if (!geoms[i].prototype) continue;
+    detail::CoordFrame f;
+    f.centre = mid[i];
+    frames.push_back(f);
+    geoms[i].frame = int(frames.size() - 1);
+  }
   if (lostCount > 0) {
     std::string names;
     for (const std::string& n : lost) names += (names.empty() ? "" : ", ") + n;
@@ -441,7 +495,7 @@ void Scene::Impl::assignFrames() {
 
 void Scene::Impl::rebase(const dvec3& o) {
   if (!instanced) return;  // one frame: rays stay in its coordinates
-  for (std::size_t k = 0; k < frames.size(); ++k) {
+  for (std::size_t k = 0; k < worldFrames; ++k) {
     const dvec3 t = frames[k].centre - o;
     // 3×4 column-major: identity, then the translation.
     const float xfm[12] = {1, 0, 0, 0, 1, 0, 0, 0, 1, float(t.x), float(t.y), float(t.z)};
@@ -449,6 +503,24 @@ void Scene::Impl::rebase(const dvec3& o) {
     rtcSetGeometryTransform(inst, 0, RTC_FORMAT_FLOAT3X4_COLUMN_MAJOR, xfm);
     rtcCommitGeometry(inst);
   }
+  // An instance: world = M (c + q) for frame coordinates q about the
+  // prototype's centre c, so its linear part with M c − o as translation,
+  // that sum in double.
+  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, instances.size(), 1024),
+                    [&](const tbb::blocked_range<std::size_t>& r) {
+                      for (std::size_t k = r.begin(); k < r.end(); ++k) {
+                        const detail::Instance& in = instances[k];
+                        const dmat4& M = in.transform;
+                        const dvec3 t = apply(M, frames[std::size_t(geoms[in.geom].frame)].centre) - o;
+                        float xfm[12];
+                        for (int c = 0; c < 3; ++c)
+                          for (int r3 = 0; r3 < 3; ++r3) xfm[3 * c + r3] = float(M[c][r3]);
+                        xfm[9] = float(t.x), xfm[10] = float(t.y), xfm[11] = float(t.z);
+                        RTCGeometry inst = rtcGetGeometry(scene, unsigned(worldFrames + k));
+                        rtcSetGeometryTransform(inst, 0, RTC_FORMAT_FLOAT3X4_COLUMN_MAJOR, xfm);
+                        rtcCommitGeometry(inst);
+                      }
+                    });
   rtcCommitScene(scene);
   checkDevice(device, "placing the instances");
   origin = o;
@@ -506,7 +578,7 @@ void Scene::commit(BuildQuality quality, Stats* stats, ProgressSink* sink) {
   // the frame's own coordinates. With the camera near the objects, as in any
   // view that shows them, that is as precise as placing them relative to
   // it, and a level of traversal (12–14% of render time) cheaper.
-  s.instanced = s.frames.size() != 1;
+  s.instanced = s.worldFrames != 1 || !s.instances.empty();
   if (!s.instanced) {
     s.scene = s.frames[0].scene;
     rtcRetainScene(s.scene);
@@ -514,14 +586,17 @@ void Scene::commit(BuildQuality quality, Stats* stats, ProgressSink* sink) {
   } else {
     s.scene = rtcNewScene(s.device);
     rtcSetSceneFlags(s.scene, RTC_SCENE_FLAG_ROBUST | RTC_SCENE_FLAG_DYNAMIC);
-    for (std::size_t k = 0; k < s.frames.size(); ++k) {
+    for (std::size_t k = 0; k < s.worldFrames + s.instances.size(); ++k) {
       RTCGeometry inst = rtcNewGeometry(s.device, RTC_GEOMETRY_TYPE_INSTANCE);
-      rtcSetGeometryInstancedScene(inst, s.frames[k].scene);
+      const std::size_t frame =
+          k < s.worldFrames ? k : std::size_t(s.geoms[s.instances[k - s.worldFrames].geom].frame);
+      rtcSetGeometryInstancedScene(inst, s.frames[frame].scene);
       rtcAttachGeometryByID(s.scene, inst, unsigned(k));
       rtcReleaseGeometry(inst);
     }
     checkDevice(s.device, "BVH build");
-    s.rebase(s.bounds.empty ? dvec3(0.0) : 0.5 * (s.bounds.lo + s.bounds.hi));
+    const Bounds b = s.worldBounds();
+    s.rebase(b.empty ? dvec3(0.0) : 0.5 * (b.lo + b.hi));
   }
   s.committed = true;
   if (stats) {
@@ -530,7 +605,11 @@ void Scene::commit(BuildQuality quality, Stats* stats, ProgressSink* sink) {
     stats->setCount("curve_segments", counts[2]);
     stats->setCount("spheres", counts[3]);
     stats->setCount("invalid_normals", s.invalidNormals);
-    stats->setCount("frames", std::int64_t(s.frames.size()));
+    stats->setCount("frames", std::int64_t(s.worldFrames));
+    stats->setCount("instances", std::int64_t(s.instances.size()));
+    std::int64_t placed = 0;
+    for (const detail::Instance& i : s.instances) placed += s.geoms[i.geom].primitives;
+    stats->setCount("instanced_primitives", placed);
   }
 }
 

@@ -42,8 +42,9 @@ struct Geom {
   mesh::CurveSet curves;
   std::vector<glm::dvec4> spheres;
   std::vector<Material> materials;
-  std::string name;  // for warnings; empty: "object N"
-  int frame = 0;     // index into Scene::Impl::frames
+  std::string name;        // for warnings; empty: "object N"
+  int frame = 0;           // index into Scene::Impl::frames
+  bool prototype = false;  // rendered only where instances place it (its own frame)
   // Built float data, relative to the frame's centre.
   std::vector<vec3> pos;           // mesh and grid vertices (+ padding)
   std::vector<vec3> nrm;           // vertex normals; (0,0,0) = invalid
@@ -57,6 +58,14 @@ struct Geom {
   std::vector<SubGrid> subgrids;
   std::uint32_t gridWidth = 0, gridHeight = 0;
   std::int64_t primitives = 0;
+};
+
+// A prototype placed again: world = transform × (the prototype's frame
+// coordinates + its frame's centre).
+struct Instance {
+  std::uint32_t geom = 0;  // the prototype, an index into geoms
+  dmat4 transform{1.0};
+  vec3 tint{1.0f};
 };
 
 // A group of objects sharing float coordinates around `centre`.
@@ -73,8 +82,9 @@ struct Scene::Impl {
   RTCDevice device = nullptr;
   RTCScene scene = nullptr;  // top level: one instance per frame
   std::vector<detail::Geom> geoms;
-  std::vector<detail::CoordFrame> frames;
-  Bounds bounds;
+  std::vector<detail::CoordFrame> frames;  // the world's frames, then one per prototype
+  std::size_t worldFrames = 0;             // top-level IDs 0 … worldFrames − 1; instances follow
+  std::vector<detail::Instance> instances;
   bool committed = false;
   std::int64_t invalidNormals = 0;
   std::vector<std::string> warnings;
@@ -89,12 +99,21 @@ struct Scene::Impl {
   int add(detail::Geom&& g);
   void build(detail::Geom& g, BuildQuality quality);
   void assignFrames();
+  Bounds worldBounds() const;
   /// Places the instances relative to `o` (in double) and commits the top
   /// level; the caller holds originLock.
   void rebase(const dvec3& o);
   /// The index into geoms of an Embree hit (instance ID, geometry ID).
   std::uint32_t geomOf(unsigned instID, unsigned geomID) const {
-    return frames[instanced ? instID : 0].geoms[geomID];
+    if (!instanced) return frames[0].geoms[geomID];
+    if (instID < worldFrames) return frames[instID].geoms[geomID];
+    return instances[instID - worldFrames].geom;
+  }
+  /// The instance of a hit, or nullptr for an object where it was added.
+  const detail::Instance* instanceOf(unsigned instID) const {
+    return instanced && instID >= worldFrames && instID != RTC_INVALID_GEOMETRY_ID
+               ? &instances[instID - worldFrames]
+               : nullptr;
   }
 };
 

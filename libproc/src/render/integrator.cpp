@@ -131,14 +131,13 @@ Sample shadeHit(const Ctx& ctx, unsigned instID, unsigned geomID, unsigned primI
                          : environment(ctx, dir);
     return {env, std::numeric_limits<float>::infinity(), vec3(0.0f), -1.0f};
   }
-  const std::uint32_t object = ctx.s->geomOf(instID, geomID);
-  Surface s = surfaceAt(ctx, object, primID, u, v, Ng, org, dir, t);
+  Surface s = surfaceAt(ctx, instID, geomID, primID, u, v, Ng, org, dir, t);
   vec3 c = shade(ctx, s, dir, ctx.ortho && depth == 0 ? -dir : viewDir(ctx, s.p), depth, weight, diff, k);
   if (!finite3(c)) {
     ++k.nan;
     c = vec3(0.0f);
   }
-  return {c, t, s.ns, float(object)};
+  return {c, t, s.ns, hitId(ctx, instID, geomID)};
 }
 
 vec3 traceRay(const Ctx& ctx, const vec3& org, const vec3& dir, int depth, float weight, Counters& k) {
@@ -203,8 +202,8 @@ std::vector<Scene::PathVertex> Scene::followPath(const dvec3& org, const dvec3& 
     RTCRayHit rh = rayHit(o, d);
     rtcIntersect1(s.scene, &ic, &rh);
     if (rh.hit.geomID == RTC_INVALID_GEOMETRY_ID) break;
-    const Surface surf = surfaceAt(ctx, s.geomOf(rh.hit.instID[0], rh.hit.geomID), rh.hit.primID, rh.hit.u,
-                                   rh.hit.v, vec3(rh.hit.Ng_x, rh.hit.Ng_y, rh.hit.Ng_z), o, d, rh.ray.tfar);
+    const Surface surf = surfaceAt(ctx, rh.hit.instID[0], rh.hit.geomID, rh.hit.primID, rh.hit.u, rh.hit.v,
+                                   vec3(rh.hit.Ng_x, rh.hit.Ng_y, rh.hit.Ng_z), o, d, rh.ray.tfar);
     const Material& m = *surf.mat;
     const vec3 n = glm::dot(d, surf.ns) < 0 ? surf.ns : -surf.ns;
     const vec3 ngFacing = glm::dot(d, surf.ng) < 0 ? surf.ng : -surf.ng;

@@ -92,9 +92,28 @@ struct Surface {
   bool hasTri = false;
   bool front = true;  // the ray arrived on the side the geometric normal points to
   Tri tri;
-  vec4 sphere{0.0f};       // spheres: centre, radius
-  vec3 errMag{0.0f};       // per axis, the magnitudes p was computed from (see offsetRay)
-  dvec3 frameOffset{0.0};  // the geometry's frame relative to the rays' origin (frame = ray − this)
+  vec4 sphere{0.0f};    // spheres: centre, radius
+  vec3 errMag{0.0f};    // per axis, the magnitudes p was computed from (see offsetRay)
+  dmat4 toObject{1.0};  // ray coordinates → the object's own space (texture projections)
+};
+
+// Where a hit's geometry sits relative to the rays' origin: its frame's
+// offset, or for an instance its transform (linear part and offset).
+struct Placement {
+  bool affine = false;
+  glm::mat3 linear{1.0f}, normal{1.0f};
+  vec3 offset{0.0f};
+  vec3 tint{1.0f};
+  float radiusScale = 1.0f;
+  dmat4 rayToFrame{1.0};  // ray coordinates → the geometry's frame coordinates
+  vec3 point(const vec3& q) const { return affine ? linear * q + offset : q + offset; }
+  // A normal (zero stays zero: an invalid vertex normal).
+  vec3 normalDir(const vec3& n) const {
+    if (!affine || n == vec3(0.0f)) return n;
+    const vec3 m = normal * n;
+    const float len = glm::length(m);
+    return len > 0 && std::isfinite(len) ? m / len : vec3(0.0f);
+  }
 };
 
 struct CameraRT {
@@ -186,8 +205,12 @@ std::vector<LightRT> lightsRT(const std::vector<Light>& lights, const Settings& 
 // Textures and bump mapping at a surface point: the tint multiplier and the
 // bumped shading normal. diff: the primary ray's neighbours for the footprint.
 void applyTextures(const Ctx& ctx, Surface& s, const Differential* diff);
-// Builds the surface at a hit. org/dir/t: the ray; u, v, Ng: Embree's hit.
-Surface surfaceAt(const Ctx& ctx, unsigned geomID, unsigned primID, float u, float v, const vec3& embreeNg,
-                  const vec3& org, const vec3& dir, float t);
+// Builds the surface at a hit. instID, geomID: Embree's (the frame or
+// instance, the object in it); org/dir/t: the ray; u, v, Ng: Embree's hit.
+Surface surfaceAt(const Ctx& ctx, unsigned instID, unsigned geomID, unsigned primID, float u, float v,
+                  const vec3& embreeNg, const vec3& org, const vec3& dir, float t);
+// The object id of a hit for the id AOV: the object, or for an instance
+// objectCount() + its number.
+float hitId(const Ctx& ctx, unsigned instID, unsigned geomID);
 
 }  // namespace proc::render::detail

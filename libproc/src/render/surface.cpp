@@ -7,6 +7,8 @@
 
 #include <glm/common.hpp>
 #include <glm/geometric.hpp>
+#include <glm/gtc/matrix_transform.hpp>
+#include <glm/matrix.hpp>
 
 #include "render_context.hpp"
 
@@ -57,10 +59,9 @@ dvec2 mapUv(const Surface& s, const vec3& q) {
     uv = (1 - b1 - b2) * vertexUv(g, s.tri.id[0]) + b1 * vertexUv(g, s.tri.id[1]) +
          b2 * vertexUv(g, s.tri.id[2]);
   } else {
-    const dvec3 o = dvec3(g.toObject * glm::dvec4(dvec3(q) - s.frameOffset, 1.0));
-    const dvec3 c = g.kind == Kind::kSpheres
-                        ? dvec3(g.toObject * glm::dvec4(dvec3(vec3(s.sphere)) - s.frameOffset, 1.0))
-                        : dvec3(0.0);
+    const dvec3 o = dvec3(s.toObject * glm::dvec4(dvec3(q), 1.0));
+    const dvec3 c =
+        g.kind == Kind::kSpheres ? dvec3(s.toObject * glm::dvec4(dvec3(vec3(s.sphere)), 1.0)) : dvec3(0.0);
     const dvec3 r = o - c;
     switch (mapping) {
       case Mapping::kPlanar: uv = {o.x, -o.z}; break;
@@ -124,7 +125,7 @@ void applyTextures(const Ctx& ctx, Surface& s, const Differential* diff) {
   if (!ctx.settings->textures || (!m.texture && !m.bump)) return;
   TexCoord tc;
   tc.uv = mapUv(s, s.p);
-  tc.p = dvec3(s.geom->toObject * glm::dvec4(dvec3(s.p) - s.frameOffset, 1.0));
+  tc.p = dvec3(s.toObject * glm::dvec4(dvec3(s.p), 1.0));
   const bool periodic = m.mapping == Mapping::kSpherical || m.mapping == Mapping::kCylindrical ||
                         (m.mapping == Mapping::kUv && s.geom->kind == Kind::kSpheres);
   if (diff) {
@@ -178,13 +179,46 @@ void applyTextures(const Ctx& ctx, Surface& s, const Differential* diff) {
 }
 
 // Builds the surface at a hit. org/dir/t: the ray; u, v, Ng: Embree's hit.
-Surface surfaceAt(const Ctx& ctx, unsigned geomID, unsigned primID, float u, float v, const vec3& embreeNg,
-                  const vec3& org, const vec3& dir, float t) {
-  const Geom& g = ctx.s->geoms[geomID];
+namespace {
+
+Placement placementOf(const Ctx& ctx, const Geom& g, const Instance* in) {
+  Placement pl;
+  if (!in) {
+    pl.offset = ctx.frameOffset[std::size_t(g.frame)];
+    pl.rayToFrame = glm::translate(dmat4(1.0), -ctx.frameOffsetD[std::size_t(g.frame)]);
+    return pl;
+  }
+  // world = M (c + q): ray coordinates = L q + (M c − origin).
+  const dmat4& M = in->transform;
+  const glm::dmat3 L(M);
+  const dvec3 t = dvec3(M * glm::dvec4(ctx.s->frames[std::size_t(g.frame)].centre, 1.0)) - ctx.s->origin;
+  const glm::dmat3 Li = glm::inverse(L);
+  pl.affine = true;
+  pl.linear = glm::mat3(L);
+  pl.normal = glm::mat3(glm::transpose(Li));
+  pl.offset = vec3(t);
+  pl.tint = in->tint;
+  pl.radiusScale = float(std::cbrt(std::abs(glm::determinant(L))));
+  pl.rayToFrame = dmat4(Li);
+  pl.rayToFrame[3] = glm::dvec4(-(Li * t), 1.0);
+  return pl;
+}
+
+}  // namespace
+
+float hitId(const Ctx& ctx, unsigned instID, unsigned geomID) {
+  if (const Instance* in = ctx.s->instanceOf(instID))
+    return float(double(ctx.s->geoms.size()) + double(in - ctx.s->instances.data()));
+  return float(ctx.s->geomOf(instID, geomID));
+}
+
+Surface surfaceAt(const Ctx& ctx, unsigned instID, unsigned geomID, unsigned primID, float u, float v,
+                  const vec3& embreeNg, const vec3& org, const vec3& dir, float t) {
+  const Geom& g = ctx.s->geoms[ctx.s->geomOf(instID, geomID)];
+  const Placement pl = placementOf(ctx, g, ctx.s->instanceOf(instID));
   Surface s;
   s.geom = &g;
-  s.frameOffset = ctx.frameOffsetD[std::size_t(g.frame)];
-  const vec3 offset = ctx.frameOffset[std::size_t(g.frame)];
+  s.toObject = g.toObject * pl.rayToFrame;
   s.mat = &materialOf(g, primID);
   s.mode =
       ctx.settings->forceShading ? ctx.settings->shading : s.mat->shading.value_or(ctx.settings->shading);
@@ -217,10 +251,10 @@ Surface surfaceAt(const Ctx& ctx, unsigned geomID, unsigned primID, float u, flo
     vec3 nsum(0.0f);
     bool allValid = true;
     for (int i = 0; i < 3; ++i) {
-      s.tri.v[i] = g.pos[vi[i]] + offset;
-      s.tri.n[i] = g.nrm[vi[i]];
+      s.tri.v[i] = pl.point(g.pos[vi[i]]);
+      s.tri.n[i] = pl.normalDir(g.nrm[vi[i]]);
       if (s.tri.n[i] == vec3(0.0f)) allValid = false;
-      s.tri.c[i] = (g.col.empty() || !s.mat->vertexColors) ? vec3(1.0f) : g.col[vi[i]];
+      s.tri.c[i] = ((g.col.empty() || !s.mat->vertexColors) ? vec3(1.0f) : g.col[vi[i]]) * pl.tint;
       nsum += s.tri.b[i] * s.tri.n[i];
     }
     s.p = s.tri.b[0] * s.tri.v[0] + s.tri.b[1] * s.tri.v[1] + s.tri.b[2] * s.tri.v[2];
@@ -244,20 +278,36 @@ Surface surfaceAt(const Ctx& ctx, unsigned geomID, unsigned primID, float u, flo
     }
     s.tint = s.tri.b[0] * s.tri.c[0] + s.tri.b[1] * s.tri.c[1] + s.tri.b[2] * s.tri.c[2];
   } else if (g.kind == Kind::kSpheres) {
-    const vec4 c = g.pts[primID] + vec4(offset, 0.0f);
-    s.sphere = c;
-    const vec3 q = org + t * dir - vec3(c);
-    const float ql = glm::length(q);
-    s.ng = ql > 0 ? q / ql : -dir;
-    s.p = vec3(c) + c.w * s.ng;
-    s.errMag = glm::abs(vec3(c)) + c.w;
+    const vec4 c = g.pts[primID];
+    if (!pl.affine) {
+      s.sphere = c + vec4(pl.offset, 0.0f);
+      const vec3 q = org + t * dir - vec3(s.sphere);
+      const float ql = glm::length(q);
+      s.ng = ql > 0 ? q / ql : -dir;
+      s.p = vec3(s.sphere) + s.sphere.w * s.ng;
+    } else {
+      // The normal of the sphere in its own frame, carried out (an ellipsoid
+      // under a non-uniform scale).
+      const vec3 hit = vec3(pl.rayToFrame * glm::dvec4(dvec3(org + t * dir), 1.0));
+      const vec3 q = hit - vec3(c);
+      const float ql = glm::length(q);
+      const vec3 nl = ql > 0 ? q / ql : vec3(0, 1, 0);
+      s.sphere = vec4(pl.point(vec3(c)), c.w * pl.radiusScale);
+      s.p = pl.point(vec3(c) + c.w * nl);
+      s.ng = pl.normalDir(nl);
+      if (s.ng == vec3(0.0f)) s.ng = -dir;
+    }
+    s.errMag = glm::abs(vec3(s.sphere)) + s.sphere.w;
     s.ns = s.ng;
+    s.tint *= pl.tint;
   } else {
-    const float nl = glm::length(embreeNg);
-    s.ng = nl > 0 && std::isfinite(nl) ? embreeNg / nl : -dir;
+    const vec3 ngw = pl.affine ? pl.normal * embreeNg : embreeNg;  // Embree's Ng is the instance's own
+    const float nl = glm::length(ngw);
+    s.ng = nl > 0 && std::isfinite(nl) ? ngw / nl : -dir;
     s.p = org + t * dir;
     s.errMag = glm::abs(org) + glm::abs(t * dir);
     s.ns = s.ng;
+    s.tint *= pl.tint;
   }
   s.front = glm::dot(s.ng, dir) <= 0;
   // Two-sided lighting: a face seen from behind is lit as its other side.

@@ -202,18 +202,31 @@ class Scene {
   int addSpheres(std::vector<glm::dvec4> spheres, const dmat4& transform, Material material);
 
   int objectCount() const;
+  /// Makes object `id` a prototype: not rendered where it was added, only
+  /// where addInstance places it. Before commit().
+  void setPrototype(int id);
+  /// Places prototype `id` once more: world = transform × the object as it
+  /// was added (its own transform first), its materials' ambient and diffuse
+  /// multiplied by `tint`. Every instance shares the prototype's geometry and
+  /// BVH (Embree instances in the top level: a two-level BVH), so 10^5
+  /// instances of a plant cost one plant plus a transform each. Returns the
+  /// instance's number k; its AOV id is objectCount() + k.
+  std::int64_t addInstance(int prototype, const dmat4& transform, vec3 tint = vec3(1.0f));
+  std::int64_t instanceCount() const;
   /// A name for object `id` in warnings (default "object ID").
   void setObjectName(int id, std::string name);
   /// What commit() found it could not represent exactly (objects too many
   /// and too scattered for single-precision frames), one line each.
   const std::vector<std::string>& warnings() const;
-  /// How many coordinate frames commit() made (objects far apart relative to
-  /// their size get their own; see embree_scene.hpp).
+  /// How many coordinate frames commit() made for the objects rendered where
+  /// they were added (objects far apart relative to their size get their
+  /// own; see embree_scene.hpp). Prototypes have their own besides.
   int frameCount() const;
   /// World bounds of everything added.
   Bounds bounds() const;
   /// Builds the BVH. Stats: time "bvh", counts "triangles", "grid_quads",
-  /// "curve_segments", "spheres", "invalid_normals", "frames".
+  /// "curve_segments", "spheres" (prototypes once), "invalid_normals",
+  /// "frames", "instances", "instanced_primitives" (what the instances show).
   void commit(BuildQuality quality = BuildQuality::kMedium, Stats* stats = nullptr,
               ProgressSink* progress = nullptr);
 

@@ -36,7 +36,7 @@ TEST(Scene, ErrorsNameFileLineColumnAndWhatWasExpected) {
   // Objects.
   EXPECT_EQ(errorOf("[object.a]\ntype = \"sphear\"\n"),
             "s.toml:2:8: unknown object type 'sphear' (did you mean 'sphere'?) (mesh, heightmap, terrain, "
-            "lsystem, sphere, plane)");
+            "lsystem, sphere, plane, fractal, instance, scatter)");
   EXPECT_EQ(errorOf("[object.a]\ntype = \"sphere\"\nsides = 8\n"),
             "s.toml:3:1: unknown key 'sides' in [object.a] (type sphere)");
   EXPECT_EQ(errorOf("[object.a]\ntype = \"mesh\"\n"), "s.toml:1:1: [object.a] (type mesh) needs a 'file'");

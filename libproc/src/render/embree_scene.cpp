@@ -130,6 +130,7 @@ void Scene::setObjectName(int id, std::string name) {
   impl_->geoms[std::size_t(id)].name = std::move(name);
 }
 const std::vector<std::string>& Scene::warnings() const { return impl_->warnings; }
+void Scene::addWarning(std::string line) { impl_->warnings.push_back(std::move(line)); }
 int Scene::frameCount() const { return static_cast<int>(impl_->worldFrames); }
 Bounds Scene::bounds() const { return impl_->worldBounds(); }
 

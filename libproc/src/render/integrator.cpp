@@ -10,6 +10,7 @@
 #include <atomic>
 #include <cmath>
 #include <limits>
+#include <numeric>
 
 #include <glm/common.hpp>
 #include <glm/geometric.hpp>
@@ -172,6 +173,9 @@ Ctx makeContext(const Scene::Impl& s, const Camera& camera, const std::vector<Li
   const double aspect = double(st.width) / double(st.height);
   cam.halfH = camera.orthographic ? float(camera.height / 2) : float(std::tan(glm::radians(camera.fov) / 2));
   cam.halfW = float(cam.halfH * aspect);
+  cam.lensRadius = float(camera.aperture / 2);
+  cam.focus =
+      float(camera.focusDistance > 0 ? camera.focusDistance : glm::length(camera.lookAt - camera.position));
   ctx.ortho = camera.orthographic;
   ctx.camPos = cam.origin;
   ctx.orthoDir = -cam.w;
@@ -310,6 +314,21 @@ Frame Scene::render(const Camera& camera, const std::vector<Light>& lights, cons
         if (st.aovId) f.id[pi] = r.id;
       }
     };
+    // The lens point of a sample: its own n × n strata, visited in an order
+    // shuffled per pixel (a stratified lens, decorrelated from the pixel's).
+    auto lensPos = [&](int px, int py, int sample) {
+      if (cam.lensRadius <= 0.0f) return vec2(0.0f);
+      const int N = n * n;
+      const std::uint64_t key = rng::hash(0x1E45ull, px, py, 0);
+      // An affine permutation of 0 … N−1: i ↦ (a·i + c) mod N with a odd and
+      // coprime to N (N is a square: retry a until gcd = 1).
+      std::uint64_t a = (key >> 32) % std::uint64_t(N) | 1u;
+      while (std::gcd(a, std::uint64_t(N)) != 1) a += 2;
+      const int cell = int((a * std::uint64_t(sample) + (key & 0xFFFFFFFFu)) % std::uint64_t(N));
+      const std::uint64_t h = rng::hash(0x1E45ull, px, py, std::uint64_t(sample) + 1);
+      const float jx = float(h >> 40) * 0x1p-24f, jy = float((h >> 16) & 0xFFFFFFu) * 0x1p-24f;
+      return concentricDisk((float(cell % n) + jx) / float(n), (float(cell / n) + jy) / float(n));
+    };
     auto samplePos = [&](int px, int py, int sample, float& sx, float& sy) {
       if (n == 1) {
         sx = float(px) + 0.5f, sy = float(py) + 0.5f;
@@ -339,6 +358,7 @@ Frame Scene::render(const Camera& camera, const std::vector<Light>& lights, cons
               if (valid[i]) samplePos(px, py, sample, sx, sy);
               sxs[i] = sx, sys[i] = sy;
               primaryRay(cam, sx, sy, W, H, orgs[i], dirs[i]);
+              if (valid[i]) throughLens(cam, lensPos(bx + (i & 3), by + (i >> 2), sample), orgs[i], dirs[i]);
               rh.ray.org_x[i] = orgs[i].x, rh.ray.org_y[i] = orgs[i].y, rh.ray.org_z[i] = orgs[i].z;
               rh.ray.dir_x[i] = dirs[i].x, rh.ray.dir_y[i] = dirs[i].y, rh.ray.dir_z[i] = dirs[i].z;
               rh.ray.tnear[i] = 0.0f;
@@ -369,6 +389,7 @@ Frame Scene::render(const Camera& camera, const std::vector<Light>& lights, cons
               samplePos(px, py, sample, sx, sy);
               vec3 org, dir;
               primaryRay(cam, sx, sy, W, H, org, dir);
+              throughLens(cam, lensPos(px, py, sample), org, dir);
               RTCRayHit rh = rayHit(org, dir);
               ++k.primary;
               rtcIntersect1(s.scene, &ic, &rh);

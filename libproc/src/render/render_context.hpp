@@ -120,7 +120,29 @@ struct CameraRT {
   vec3 origin, u, v, w;
   float halfW, halfH;
   bool ortho;
+  float lensRadius = 0.0f;  // thin lens (0: pinhole)
+  float focus = 1.0f;       // distance of the plane in focus along −w
 };
+
+// Shirley & Chiu's concentric map of [0, 1)² onto the unit disk (strata stay
+// compact: the lens samples keep the stratification of the pixel's).
+inline vec2 concentricDisk(float a, float b) {
+  const float x = 2.0f * a - 1.0f, y = 2.0f * b - 1.0f;
+  if (x == 0.0f && y == 0.0f) return vec2(0.0f);
+  constexpr float kQuarterPi = 0.78539816339744830962f;
+  if (std::abs(x) > std::abs(y)) return x * vec2(std::cos(kQuarterPi * y / x), std::sin(kQuarterPi * y / x));
+  return y * vec2(std::sin(kQuarterPi * x / y), std::cos(kQuarterPi * x / y));
+}
+
+// The thin lens: the pinhole ray from org along dir moved to lens point
+// `lens` (unit disk), aimed at the point it meets on the plane in focus.
+inline void throughLens(const CameraRT& cam, vec2 lens, vec3& org, vec3& dir) {
+  if (cam.lensRadius <= 0.0f) return;
+  const float along = glm::dot(dir, -cam.w);
+  const vec3 focal = org + dir * (cam.focus / along);
+  org += cam.lensRadius * (lens.x * cam.u + lens.y * cam.v);
+  dir = glm::normalize(focal - org);
+}
 
 inline void primaryRay(const CameraRT& cam, float px, float py, int W, int H, vec3& org, vec3& dir) {
   const float x = (2.0f * px / float(W) - 1.0f) * cam.halfW;

@@ -136,6 +136,10 @@ void validate(const Camera& c) {
     throwInput("camera fov ", c.fov, " must be in (0, 180) degrees");
   if (c.orthographic && !(c.height > 0 && std::isfinite(c.height)))
     throwInput("orthographic camera height ", c.height, " must be positive");
+  if (!(c.aperture >= 0) || !std::isfinite(c.aperture))
+    throwInput("camera aperture ", c.aperture, " must be finite and ≥ 0");
+  if (!(c.focusDistance >= 0) || !std::isfinite(c.focusDistance))
+    throwInput("camera focus_distance ", c.focusDistance, " must be finite and ≥ 0 (0: look_at's)");
 }
 
 dmat4 makeTransform(const dvec3& t, const dvec3& r, const dvec3& s) {

@@ -5,20 +5,27 @@
 #include "proc/scene/scene.hpp"
 
 #include <algorithm>
+#include <map>
+#include <memory>
 #include <string_view>
 #include <unordered_map>
+#include <unordered_set>
 
 #include <glm/geometric.hpp>
 
 #include "proc/core/color.hpp"
 #include "proc/core/error.hpp"
 #include "proc/core/format.hpp"
+#include "proc/core/rng.hpp"
+#include "proc/fractal/geometric.hpp"
 #include "proc/io/height_map.hpp"
 #include "proc/io/mesh_io.hpp"
 #include "proc/lsystem/derivation.hpp"
 #include "proc/lsystem/grammar.hpp"
 #include "proc/lsystem/plant.hpp"
 #include "proc/mesh/heightfield_mesh.hpp"
+#include "proc/mesh/polygon.hpp"
+#include "proc/scene/scatter.hpp"
 #include "proc/terrain/diamond_square.hpp"
 #include "texture_cache.hpp"
 
@@ -62,6 +69,16 @@ mesh::TriMesh planeMesh(dvec2 size) {
   return m;
 }
 
+mesh::TriMesh fractalMesh(const ObjectDesc& o, Stats* stats) {
+  if (o.kind == "menger") return fractal::mengerSponge(o.level, stats);
+  if (o.kind == "sierpinski-tetrahedron") return fractal::sierpinskiTetrahedron(o.level, stats);
+  // The snowflake (unit side) extruded into a prism; its outline repeats
+  // its first point.
+  std::vector<dvec2> outline = fractal::kochSnowflake(o.level);
+  if (outline.size() > 1 && outline.front() == outline.back()) outline.pop_back();
+  return mesh::extrudePolygon(outline, o.height);
+}
+
 }  // namespace
 
 std::vector<render::Material> meshMaterials(const mesh::TriMesh& m) {
@@ -82,7 +99,7 @@ render::Settings resolveSettings(const SceneDesc& s) {
 void buildScene(const SceneDesc& s, render::Scene& out, Stats* stats, ProgressSink* progress) {
   StageTimer timer(stats, "generate");
   TextureCache textures;
-  // Textures are made only for the materials of rendered objects, and only
+  // Textures are made only for the materials of built objects, and only
   // when the render uses textures at all.
   // Names looked up by hash: a scene of 10^5 objects builds in linear time.
   std::unordered_map<std::string_view, const MaterialDesc*> materials;
@@ -101,92 +118,24 @@ void buildScene(const SceneDesc& s, render::Scene& out, Stats* stats, ProgressSi
     }
     return r;
   };
+  // What each built object is for: rendered where it stands, placed by
+  // instances (with how many L-system variants), a scatter surface.
+  const std::vector<std::string> used = usedObjects(s);
+  const std::unordered_set<std::string_view> rendered(s.rendered.begin(), s.rendered.end());
+  std::unordered_map<std::string_view, int> variantsOf;  // sources → variants
+  std::unordered_set<std::string_view> surfaces;
   for (const std::string& name : s.rendered) {
     const ObjectDesc& o = *objects.at(name);
-    const int firstId = out.objectCount();
-    const render::dmat4 T = render::makeTransform(o.translate, o.rotate, o.scale);
-    const std::optional<render::Material> mat = materialOf(o);
-    auto addMesh = [&](mesh::TriMesh m) {
-      std::vector<render::Material> mats;
-      if (mat) {
-        mats = {*mat};
-        m.materialIds.clear();
-      } else {
-        mats = meshMaterials(m);
-      }
-      out.addMesh(std::move(m), T, std::move(mats));
-    };
-    auto addGrid = [&](Grid<float> g, double heightScale) {
-      if (o.as == "mesh") {
-        mesh::HeightfieldMeshOptions mo;
-        mo.heightScale = heightScale;
-        mo.uvs = false;
-        addMesh(mesh::heightfieldToMesh(g, mo, stats));
-      } else {
-        out.addHeightfield(std::move(g), heightScale, T, mat.value_or(render::Material{}));
-      }
-    };
+    for (const std::string& src : o.sources) variantsOf[src] = std::max(variantsOf[src], o.variants);
+    if (!o.on.empty()) surfaces.insert(o.on);
+  }
+  std::unordered_map<std::string, ScatterSurface> surfaceOf;
+  std::map<std::pair<std::string, int>, std::vector<int>> prototypes;  // (source, variant) → object ids
+  std::vector<std::string> warnings;
+
+  auto wrap = [&](const ObjectDesc& o, auto&& fn) {
     try {
-      switch (o.type) {
-        case ObjectType::kMesh: addMesh(io::readMesh(o.path, nullptr, progress)); break;
-        case ObjectType::kHeightmap: {
-          // Integer height maps written by `proc terrain` carry their world
-          // range: io maps the stored 0 … 1 back onto it.
-          Grid<float> g = io::readHeightMap(o.path, o.cell, progress).heights;
-          addGrid(std::move(g), o.heightScale);
-          break;
-        }
-        case ObjectType::kTerrain: {
-          terrain::TerrainParams p;
-          p.method = *terrain::parseMethod(o.method);
-          p.hurst = o.hurst;
-          p.amplitude = o.amplitude;
-          p.seed = o.seed;
-          p.cellSpacing = o.cell;
-          p.latticeLog2 = terrain::coveringLatticeLog2(o.size, false);
-          terrain::Window w{0, 0, o.size, o.size};
-          addGrid(terrain::generate(p, w, stats, progress), 1.0);
-          break;
-        }
-        case ObjectType::kLsystem: {
-          const lsystem::Grammar g = lsystem::loadGrammar(o.path);
-          lsystem::DeriveOptions d;
-          d.iterations = o.iterations;
-          if (o.seedSet) d.seed = o.seed;
-          const lsystem::Derivation der = lsystem::derive(g, d, stats, progress);
-          const lsystem::TurtleSettings settings = lsystem::TurtleSettings::from(g);
-          std::vector<std::string> warnings;
-          lsystem::TurtleResult turtle = lsystem::drawDerivation(
-              g, der.string, settings, d.seed.value_or(g.seed), d.maxModules, &warnings, stats);
-          if (o.as == "curves") {
-            std::vector<render::Material> mats;
-            if (mat) {
-              mats = {*mat};
-              turtle.skeleton.materialIds.clear();
-            } else {
-              std::uint32_t top = 0;
-              for (std::uint32_t id : turtle.skeleton.materialIds) top = std::max(top, id);
-              for (std::uint32_t i = 0; i <= top; ++i) {
-                render::Material m;
-                const vec3 c = lsystem::paletteColor(settings, int(i));
-                m.diffuse = m.ambient = vec3(srgbToLinear(c.x), srgbToLinear(c.y), srgbToLinear(c.z));
-                mats.push_back(m);
-              }
-            }
-            out.addCurves(std::move(turtle.skeleton), T, std::move(mats));
-          } else {
-            lsystem::PlantMeshOptions po;
-            po.sides = o.sides;
-            lsystem::PlantMesh plant = lsystem::plantMesh(turtle, settings, po, stats);
-            addMesh(std::move(plant.mesh));
-          }
-          break;
-        }
-        case ObjectType::kSphere:
-          out.addSpheres({glm::dvec4(o.center, o.radius)}, T, mat.value_or(render::Material{}));
-          break;
-        case ObjectType::kPlane: addMesh(planeMesh(o.extent)); break;
-      }
+      fn();
     } catch (const Error& e) {
       // An error at a place in the object's own file keeps that place, the
       // one to fix; the object is named after it.
@@ -197,9 +146,202 @@ void buildScene(const SceneDesc& s, render::Scene& out, Stats* stats, ProgressSi
                         : cat(e.message(), " (object '", o.name, "' at ", o.where, ")"));
       throw Error(e.kind(), cat(o.where, ": object '", o.name, "': ", e.what()));
     }
-    for (int id = firstId; id < out.objectCount(); ++id) out.setObjectName(id, cat("'", o.name, "'"));
+  };
+
+  // Generates `o` (an L-system with `seed` if given) into `out`; builds its
+  // scatter surface first when `surface` is set. Returns the ids it added.
+  auto generate = [&](const ObjectDesc& o, std::optional<std::uint64_t> seed, bool add,
+                      ScatterSurface* surface) {
+    const int firstId = out.objectCount();
+    const render::dmat4 T = render::makeTransform(o.translate, o.rotate, o.scale);
+    const std::optional<render::Material> mat = materialOf(o);
+    auto addMesh = [&](mesh::TriMesh m) {
+      if (surface) *surface = ScatterSurface::fromMesh(m, T);
+      if (!add) return;
+      std::vector<render::Material> mats;
+      if (mat) {
+        mats = {*mat};
+        m.materialIds.clear();
+      } else {
+        mats = meshMaterials(m);
+      }
+      out.addMesh(std::move(m), T, std::move(mats));
+    };
+    auto addGrid = [&](Grid<float> g, double heightScale) {
+      if (surface) *surface = ScatterSurface::fromGrid(g, heightScale, T);
+      if (!add) return;
+      if (o.as == "mesh") {
+        mesh::HeightfieldMeshOptions mo;
+        mo.heightScale = heightScale;
+        mo.uvs = false;
+        addMesh(mesh::heightfieldToMesh(g, mo, stats));
+      } else {
+        out.addHeightfield(std::move(g), heightScale, T, mat.value_or(render::Material{}));
+      }
+    };
+    switch (o.type) {
+      case ObjectType::kMesh: addMesh(io::readMesh(o.path, nullptr, progress)); break;
+      case ObjectType::kHeightmap: {
+        // Integer height maps written by `proc terrain` carry their world
+        // range: io maps the stored 0 … 1 back onto it.
+        Grid<float> g = io::readHeightMap(o.path, o.cell, progress).heights;
+        addGrid(std::move(g), o.heightScale);
+        break;
+      }
+      case ObjectType::kTerrain: {
+        terrain::TerrainParams p;
+        p.method = *terrain::parseMethod(o.method);
+        p.hurst = o.hurst;
+        p.amplitude = o.amplitude;
+        p.seed = o.seed;
+        p.cellSpacing = o.cell;
+        p.latticeLog2 = terrain::coveringLatticeLog2(o.size, false);
+        terrain::Window w{0, 0, o.size, o.size};
+        addGrid(terrain::generate(p, w, stats, progress), 1.0);
+        break;
+      }
+      case ObjectType::kLsystem: {
+        const lsystem::Grammar g = lsystem::loadGrammar(o.path);
+        lsystem::DeriveOptions d;
+        d.iterations = o.iterations;
+        if (o.seedSet) d.seed = o.seed;
+        if (seed) d.seed = *seed;
+        const lsystem::Derivation der = lsystem::derive(g, d, stats, progress);
+        const lsystem::TurtleSettings settings = lsystem::TurtleSettings::from(g);
+        std::vector<std::string> turtleWarnings;
+        lsystem::TurtleResult turtle = lsystem::drawDerivation(
+            g, der.string, settings, d.seed.value_or(g.seed), d.maxModules, &turtleWarnings, stats);
+        if (o.as == "curves") {
+          if (!add) break;
+          std::vector<render::Material> mats;
+          if (mat) {
+            mats = {*mat};
+            turtle.skeleton.materialIds.clear();
+          } else {
+            std::uint32_t top = 0;
+            for (std::uint32_t id : turtle.skeleton.materialIds) top = std::max(top, id);
+            for (std::uint32_t i = 0; i <= top; ++i) {
+              render::Material m;
+              const vec3 c = lsystem::paletteColor(settings, int(i));
+              m.diffuse = m.ambient = vec3(srgbToLinear(c.x), srgbToLinear(c.y), srgbToLinear(c.z));
+              mats.push_back(m);
+            }
+          }
+          out.addCurves(std::move(turtle.skeleton), T, std::move(mats));
+        } else {
+          lsystem::PlantMeshOptions po;
+          po.sides = o.sides;
+          lsystem::PlantMesh plant = lsystem::plantMesh(turtle, settings, po, stats);
+          addMesh(std::move(plant.mesh));
+        }
+        break;
+      }
+      case ObjectType::kSphere:
+        if (add) out.addSpheres({glm::dvec4(o.center, o.radius)}, T, mat.value_or(render::Material{}));
+        break;
+      case ObjectType::kPlane: addMesh(planeMesh(o.extent)); break;
+      case ObjectType::kFractal: addMesh(fractalMesh(o, stats)); break;
+      case ObjectType::kInstance:
+      case ObjectType::kScatter: break;
+    }
+    std::vector<int> ids;
+    for (int id = firstId; id < out.objectCount(); ++id) {
+      out.setObjectName(id, cat("'", o.name, "'"));
+      ids.push_back(id);
+    }
+    return ids;
+  };
+
+  // Sources, surfaces and objects rendered where they stand, each once.
+  for (const std::string& name : used) {
+    const ObjectDesc& o = *objects.at(name);
+    if (o.type == ObjectType::kInstance || o.type == ObjectType::kScatter) continue;
+    const bool direct = rendered.count(name) > 0;
+    const auto v = variantsOf.find(name);
+    const int variants = v == variantsOf.end() ? 0 : v->second;
+    ScatterSurface* surface = surfaces.count(name) ? &surfaceOf[name] : nullptr;
+    wrap(o, [&] {
+      if (variants == 0) {
+        generate(o, std::nullopt, direct, surface);
+      } else {
+        // Placed: prototypes (variant 0 as written, others reseeded), and
+        // rendered where it stands by an instance of variant 0.
+        for (int k = 0; k < variants; ++k) {
+          std::optional<std::uint64_t> seed;
+          if (k > 0) seed = rng::hash(o.seedSet ? o.seed : 0x7EEDull, k, 0, 0x5CA7ull);
+          const std::vector<int> ids = generate(o, seed, true, k == 0 ? surface : nullptr);
+          for (int id : ids) out.setPrototype(id);
+          if (k == 0 && direct)
+            for (int id : ids) out.addInstance(id, render::dmat4(1.0));
+          prototypes[{name, k}] = ids;
+        }
+      }
+    });
     if (stats) stats->addCount(cat("objects.", objectTypeName(o.type)), 1);
   }
+
+  // Instances and scatters.
+  std::int64_t placed = 0;
+  for (const std::string& name : s.rendered) {
+    const ObjectDesc& o = *objects.at(name);
+    if (o.type != ObjectType::kInstance && o.type != ObjectType::kScatter) continue;
+    wrap(o, [&] {
+      if (o.type == ObjectType::kInstance) {
+        const render::dmat4 T = render::makeTransform(o.translate, o.rotate, o.scale);
+        for (int id : prototypes.at({o.sources[0], 0})) out.addInstance(id, T, o.tint);
+        ++placed;
+        return;
+      }
+      ScatterRules r;
+      r.seed = o.seed;
+      r.density = o.density;
+      r.count = o.count;
+      r.minDistance = o.minDistance;
+      r.slopeMax = o.slopeMax;
+      r.heightRange = o.heightRange;
+      r.scaleRange = o.scaleRange;
+      r.alignNormal = o.align == "normal";
+      r.choices = int(o.sources.size()) * o.variants;
+      const ScatterSurface& surface = surfaceOf.at(o.on);
+      std::shared_ptr<const render::Texture> map;
+      if (!o.densityMap.empty()) {
+        map = textures.get(o.densityMap, o.seed, true);
+        const dvec2 lo = surface.lo(), ext = glm::max(surface.hi() - surface.lo(), dvec2(1e-300));
+        const bool image = !o.densityMap.path.empty();
+        const double scale = o.densityScale;
+        r.densityMap = [map, lo, ext, image, scale](dvec2 xz) {
+          render::TexCoord t;
+          if (image) {
+            t.uv = dvec2((xz.x - lo.x) / ext.x, 1.0 - (xz.y - lo.y) / ext.y);
+          } else {
+            t.uv = xz * scale;
+            t.p = dvec3(xz.x, 0.0, xz.y) * scale;
+          }
+          return double(map->eval(t, render::Filter::kBilinear).x);
+        };
+      }
+      std::vector<std::string> w;
+      const std::vector<Placement> where = scatter(surface, r, stats, &w);
+      for (const std::string& line : w) warnings.push_back(cat(o.where, ": object '", o.name, "': ", line));
+      for (const Placement& p : where) {
+        const int source = int(p.choice) / o.variants, variant = int(p.choice) % o.variants;
+        for (int id : prototypes.at({o.sources[std::size_t(source)], variant}))
+          out.addInstance(id, p.transform);
+      }
+      placed += std::int64_t(where.size());
+    });
+    if (stats) stats->addCount(cat("objects.", objectTypeName(o.type)), 1);
+  }
+  if (stats) {
+    stats->addCount("placed_instances", placed);
+    stats->setCount("skipped.objects", std::int64_t(s.objects.size() - used.size()));
+    std::unordered_set<std::string_view> usedMaterials;
+    for (const std::string& name : used) usedMaterials.insert(objects.at(name)->material);
+    std::int64_t skipped = 0;
+    for (const MaterialDesc& m : s.materials) skipped += usedMaterials.count(m.name) ? 0 : 1;
+    stats->setCount("skipped.materials", skipped);
+  }
+  for (const std::string& w : warnings) out.addWarning(w);
 }
 
 }  // namespace proc::scene

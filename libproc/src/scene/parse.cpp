@@ -8,6 +8,7 @@
 #include <limits>
 #include <map>
 #include <sstream>
+#include <unordered_map>
 #include <unordered_set>
 
 #include <toml++/toml.h>
@@ -20,6 +21,7 @@
 #include "proc/io/mesh_io.hpp"
 #include "proc/noise/texture.hpp"
 #include "proc/render/texture.hpp"
+#include "proc/scene/scatter.hpp"
 #include "proc/terrain/diamond_square.hpp"
 #include "toml_ascii.hpp"
 
@@ -34,7 +36,12 @@ constexpr auto kObjectTypeNames = enumNames<ObjectType>({{ObjectType::kMesh, "me
                                                          {ObjectType::kTerrain, "terrain"},
                                                          {ObjectType::kLsystem, "lsystem"},
                                                          {ObjectType::kSphere, "sphere"},
-                                                         {ObjectType::kPlane, "plane"}});
+                                                         {ObjectType::kPlane, "plane"},
+                                                         {ObjectType::kFractal, "fractal"},
+                                                         {ObjectType::kInstance, "instance"},
+                                                         {ObjectType::kScatter, "scatter"}});
+constexpr std::string_view kTypeList =
+    "mesh, heightmap, terrain, lsystem, sphere, plane, fractal, instance, scatter";
 }  // namespace
 
 std::string_view objectTypeName(ObjectType t) { return kObjectTypeNames.name(t); }
@@ -49,14 +56,27 @@ class Parser {
 
   std::string where(const toml::source_region& s) const {
     int column = int(s.begin.column);
-    if (columns_) {
-      const auto it = columns_->find(int(s.begin.line));
-      if (it != columns_->end() && column >= 1 && std::size_t(column) <= it->second.size())
+    const std::string& file = s.path && !s.path->empty() ? *s.path : path_;
+    const auto f = columns_.find(file);
+    if (f != columns_.end()) {
+      const auto it = f->second.find(int(s.begin.line));
+      if (it != f->second.end() && column >= 1 && std::size_t(column) <= it->second.size())
         column = it->second[std::size_t(column) - 1];
     }
-    return cat(path_, ":", s.begin.line, ":", column);
+    return cat(file, ":", s.begin.line, ":", column);
   }
-  void setColumns(const std::map<int, std::vector<int>>* columns) { columns_ = columns; }
+  /// Columns of a file's lines as written (the text was made ASCII for toml++).
+  void setColumns(const std::string& file, std::map<int, std::vector<int>> columns) {
+    columns_[file] = std::move(columns);
+  }
+  /// `name` relative to the folder of the file the node was read from.
+  std::string resolve(const toml::node& n, const std::string& name) const {
+    const std::string& file = n.source().path && !n.source().path->empty() ? *n.source().path : path_;
+    const std::string dir = std::filesystem::path(file).parent_path().string();
+    return (std::filesystem::path(name).is_absolute() || dir.empty())
+               ? name
+               : (std::filesystem::path(dir) / name).lexically_normal().string();
+  }
   template <class... A>
   [[noreturn]] void fail(const toml::source_region& s, const A&... a) const {
     throwInput(where(s), ": ", a...);
@@ -151,7 +171,7 @@ class Parser {
 
  private:
   std::string path_;
-  const std::map<int, std::vector<int>>* columns_ = nullptr;
+  std::map<std::string, std::map<int, std::vector<int>>> columns_;
 };
 
 void parseRender(const Parser& P, const toml::table& t, SceneDesc& s) {
@@ -220,9 +240,8 @@ TextureDesc parseTexture(const Parser& P, const toml::node& n, std::string_view 
     P.fail(n.source(), "'", key, "' = \"", d.spec,
            "\" is neither a procedural texture (marble, wood, clouds, granite, checker)",
            didYouMean(d.spec, kPresets), " nor an image (", io::imageExtensions(), ")");
-  d.path = (std::filesystem::path(d.spec).is_absolute() || s.dir.empty())
-               ? d.spec
-               : (std::filesystem::path(s.dir) / d.spec).lexically_normal().string();
+  d.path = P.resolve(n, d.spec);
+  (void)s;
   return d;
 }
 
@@ -265,7 +284,8 @@ void parseEnvironment(const Parser& P, const toml::table& t, SceneDesc& s) {
 }
 
 void parseCamera(const Parser& P, const toml::table& t, SceneDesc& s) {
-  P.keys(t, {"auto", "type", "position", "look_at", "up", "fov", "height"}, "[camera]");
+  P.keys(t, {"auto", "type", "position", "look_at", "up", "fov", "height", "aperture", "focus_distance"},
+         "[camera]");
   render::Camera& c = s.camera;
   if (auto n = t.get("type")) {
     const std::string v = P.string(*n, "type");
@@ -279,6 +299,11 @@ void parseCamera(const Parser& P, const toml::table& t, SceneDesc& s) {
   if (auto n = t.get("up")) c.up = P.vector<3>(*n, "up", -big, big);
   if (auto n = t.get("fov")) c.fov = P.number(*n, "fov", 1e-6, 179.999);
   if (auto n = t.get("height")) c.height = P.number(*n, "height", 1e-300, big);
+  if (auto n = t.get("aperture")) c.aperture = P.number(*n, "aperture", 0, 1e30);
+  if (auto n = t.get("focus_distance")) {
+    c.focusDistance = P.number(*n, "focus_distance", 1e-30, 1e30);
+    if (!t.get("aperture")) P.fail(n->source(), "'focus_distance' needs an 'aperture' (0 = pinhole)");
+  }
   s.cameraAuto = !t.get("position") && !t.get("look_at");
   if (auto n = t.get("auto")) s.cameraAuto = P.boolean(*n, "auto");
   if (!s.cameraAuto) P.rethrowAt(t.source(), [&] { render::validate(c); });
@@ -386,20 +411,93 @@ void parseMaterial(const Parser& P, const std::string& name, const toml::table& 
   s.materials.push_back(std::move(md));
 }
 
+const std::vector<std::string_view> kFractalKinds = {"menger", "sierpinski-tetrahedron", "snowflake"};
+
+void parseFractal(const Parser& P, const toml::table& t, const std::string& section, ObjectDesc& o) {
+  const toml::node* kn = t.get("kind");
+  if (!kn)
+    P.fail(t.source(), section, " (type fractal) needs a 'kind' (menger, sierpinski-tetrahedron, snowflake)");
+  o.kind = P.string(*kn, "kind");
+  if (std::find(kFractalKinds.begin(), kFractalKinds.end(), o.kind) == kFractalKinds.end())
+    P.fail(kn->source(), "unknown fractal kind '", o.kind, "'", didYouMean(o.kind, kFractalKinds),
+           " (menger, sierpinski-tetrahedron, snowflake)");
+  // Faces grow as 20^L (Menger), 4^L (tetrahedron), 4^L (the snowflake's
+  // outline, triangulated by ear clipping in quadratic time).
+  const int maxLevel = o.kind == "menger" ? 6 : o.kind == "snowflake" ? 6 : 10;
+  if (auto n = t.get("level")) o.level = int(P.integer(*n, "level", 0, maxLevel));
+  if (auto n = t.get("height")) {
+    if (o.kind != "snowflake") P.fail(n->source(), "'height' is for kind = \"snowflake\" (its extrusion)");
+    o.height = P.number(*n, "height", 1e-30, 1e30);
+  }
+}
+
+void parsePlacing(const Parser& P, const toml::table& t, const std::string& section, ObjectDesc& o,
+                  const SceneDesc& s) {
+  const bool scatter = o.type == ObjectType::kScatter;
+  const toml::node* sn = t.get("source");
+  if (!sn) P.fail(t.source(), section, " needs a 'source' (the object it places)");
+  if (auto a = sn->as_array(); a && scatter) {
+    if (a->empty()) P.fail(sn->source(), "'source' lists no objects");
+    for (auto& e : *a) o.sources.push_back(P.string(e, "source"));
+  } else {
+    o.sources.push_back(P.string(*sn, scatter ? "source (a name or an array of names)" : "source"));
+  }
+  o.fileWhere = P.where(sn->source());
+  if (!scatter) {
+    if (auto n = t.get("tint")) o.tint = P.color(*n, "tint");
+    return;
+  }
+  const toml::node* on = t.get("on");
+  if (!on) P.fail(t.source(), section, " needs 'on' (the surface object to scatter on)");
+  o.on = P.string(*on, "on");
+  const toml::node* cn = t.get("count");
+  const toml::node* dn = t.get("density");
+  if (cn && dn) P.fail(dn->source(), "give 'count' or 'density', not both");
+  if (!cn && !dn) P.fail(t.source(), section, " needs a 'count' or a 'density' (per square unit)");
+  if (cn) o.count = P.integer(*cn, "count", 1, std::int64_t(1) << 30);
+  if (dn) o.density = P.number(*dn, "density", 1e-300, 1e300);
+  if (auto n = t.get("seed")) o.seed = P.seed(*n, "seed");
+  if (auto n = t.get("min_distance")) o.minDistance = P.number(*n, "min_distance", 0, 1e30);
+  if (dn && o.density > maxScatterDensity(o.minDistance))
+    P.fail(dn->source(), "'density' = ", shortest(o.density), " is more than min_distance ",
+           shortest(o.minDistance), " allows (at most ", shortest(maxScatterDensity(o.minDistance)),
+           " per square unit)");
+  if (auto n = t.get("slope_max")) o.slopeMax = P.number(*n, "slope_max", 0, 90);
+  if (auto n = t.get("height_range")) {
+    o.heightRange = P.vector<2>(*n, "height_range", -1e300, 1e300);
+    if (o.heightRange.x > o.heightRange.y)
+      P.fail(n->source(), "'height_range' must be [lo, hi] with lo ≤ hi");
+  }
+  if (auto n = t.get("scale_range")) {
+    o.scaleRange = P.vector<2>(*n, "scale_range", 1e-30, 1e30);
+    if (o.scaleRange.x > o.scaleRange.y) P.fail(n->source(), "'scale_range' must be [lo, hi] with lo ≤ hi");
+  }
+  if (auto n = t.get("align")) {
+    o.align = P.string(*n, "align");
+    if (o.align != "up" && o.align != "normal")
+      P.fail(n->source(), "'align' must be \"up\" or \"normal\"", didYouMean(o.align, {"up", "normal"}));
+  }
+  if (auto n = t.get("variants")) o.variants = int(P.integer(*n, "variants", 1, 256));
+  if (auto n = t.get("density_map")) o.densityMap = parseTexture(P, *n, "density_map", s);
+  if (auto n = t.get("density_scale")) {
+    if (!t.get("density_map")) P.fail(n->source(), "'density_scale' needs a 'density_map'");
+    o.densityScale = P.number(*n, "density_scale", 1e-30, 1e30);
+  }
+}
+
 void parseObject(const Parser& P, const std::string& name, const toml::table& t, SceneDesc& s) {
   ObjectDesc o;
   o.name = name;
   o.where = P.where(t.source());
   const std::string section = cat("[object.", name, "]");
   const toml::node* tn = t.get("type");
-  if (!tn) P.fail(t.source(), section, " needs a 'type' (mesh, heightmap, terrain, lsystem, sphere, plane)");
+  if (!tn) P.fail(t.source(), section, " needs a 'type' (", kTypeList, ")");
   const std::string type = P.string(*tn, "type");
   auto ty = parseObjectType(type);
   if (!ty) {
-    const std::vector<std::string_view> names = {"mesh",    "heightmap", "terrain",
-                                                 "lsystem", "sphere",    "plane"};
-    P.fail(tn->source(), "unknown object type '", type, "'", didYouMean(type, names),
-           " (mesh, heightmap, terrain, lsystem, sphere, plane)");
+    std::vector<std::string_view> names;
+    for (int i = 0; i <= int(ObjectType::kScatter); ++i) names.push_back(objectTypeName(ObjectType(i)));
+    P.fail(tn->source(), "unknown object type '", type, "'", didYouMean(type, names), " (", kTypeList, ")");
   }
   o.type = *ty;
   std::vector<std::string_view> allowed = {"type", "material", "translate", "rotate", "scale"};
@@ -414,6 +512,14 @@ void parseObject(const Parser& P, const std::string& name, const toml::table& t,
       break;
     case ObjectType::kSphere: allowed.insert(allowed.end(), {"center", "radius"}); break;
     case ObjectType::kPlane: allowed.insert(allowed.end(), {"size"}); break;
+    case ObjectType::kFractal: allowed.insert(allowed.end(), {"kind", "level", "height"}); break;
+    case ObjectType::kInstance: allowed.insert(allowed.end(), {"source", "tint"}); break;
+    case ObjectType::kScatter:
+      // Placements come from the surface: no transform of its own.
+      allowed = {"type",  "source",       "on",          "count",        "density",
+                 "seed",  "min_distance", "slope_max",   "height_range", "scale_range",
+                 "align", "variants",     "density_map", "density_scale"};
+      break;
   }
   P.keys(t, allowed, cat(section, " (type ", type, ")"));
   const double big = 1e300;
@@ -435,9 +541,7 @@ void parseObject(const Parser& P, const std::string& name, const toml::table& t,
     o.file = P.string(*fn, "file");
     if (o.file.empty()) P.fail(fn->source(), "'file' is empty");
     o.fileWhere = P.where(fn->source());
-    o.path = (std::filesystem::path(o.file).is_absolute() || s.dir.empty())
-                 ? o.file
-                 : (std::filesystem::path(s.dir) / o.file).lexically_normal().string();
+    o.path = P.resolve(*fn, o.file);
     if (o.type == ObjectType::kMesh && !io::meshFormatFromPath(o.file))
       P.fail(fn->source(), "'", o.file, "' is not a mesh file (", io::meshExtensions(), ")");
     if (o.type == ObjectType::kHeightmap && !io::imageFormatFromPath(o.file))
@@ -482,7 +586,87 @@ void parseObject(const Parser& P, const std::string& name, const toml::table& t,
   if (o.type == ObjectType::kPlane) {
     if (auto n = t.get("size")) o.extent = P.vector<2>(*n, "size", 1e-30, 1e30);
   }
+  if (o.type == ObjectType::kFractal) parseFractal(P, t, section, o);
+  if (o.type == ObjectType::kInstance || o.type == ObjectType::kScatter) parsePlacing(P, t, section, o, s);
   s.objects.push_back(std::move(o));
+}
+
+}  // namespace
+
+namespace {
+
+constexpr int kMaxIncludeDepth = 16;
+
+// Merges `src` over `dst`: objects and materials by name (a later
+// definition replaces an earlier one whole), [render], [camera] and
+// [environment] key by key, lights appended, anything else replaced. Nodes
+// are moved, so they keep where they were read (messages point into the
+// included file).
+void mergeOver(toml::table& dst, toml::table&& src) {
+  for (auto&& [k, v] : src) {
+    const std::string_view name = k.str();
+    toml::node* d = dst.get(name);
+    const bool byName = name == "object" || name == "material";
+    const bool byKey = name == "render" || name == "camera" || name == "environment";
+    if (d && (byName || byKey) && d->is_table() && v.is_table()) {
+      for (auto&& [k2, v2] : *v.as_table()) d->as_table()->insert_or_assign(toml::key(k2), std::move(v2));
+    } else if (d && name == "light" && d->is_array() && v.is_array()) {
+      for (auto& e : *v.as_array()) d->as_array()->push_back(std::move(e));
+    } else {
+      dst.insert_or_assign(toml::key(k), std::move(v));
+    }
+  }
+}
+
+// The file's table with its includes merged under it. `chain`: the files
+// being read, outermost first (a cycle names them).
+toml::table readMerged(Parser& P, std::string_view text, const std::string& path,
+                       std::vector<std::string>& chain, std::vector<std::string>& included) {
+  const AsciiText ascii = toAscii(text, path);
+  P.setColumns(path, ascii.columns);
+  toml::table root;
+  try {
+    root = toml::parse(ascii.text, path);
+  } catch (const toml::parse_error& e) {
+    throwInput(P.where(e.source()), ": ", e.description());
+  }
+  const toml::node* inc = root.get("include");
+  if (!inc) return root;
+  const toml::array* list = inc->as_array();
+  if (!list) P.fail(inc->source(), "'include' must be an array of file names: include = [\"other.toml\"]");
+  toml::table merged;
+  for (const toml::node& e : *list) {
+    const std::string name = P.string(e, "include");
+    if (name.empty()) P.fail(e.source(), "'include' names an empty file name");
+    const std::string file = P.resolve(e, name);
+    std::error_code ec;
+    const std::string canon = std::filesystem::weakly_canonical(file, ec).string();
+    std::vector<std::string> canonChain;
+    for (const std::string& c : chain)
+      canonChain.push_back(std::filesystem::weakly_canonical(c, ec).string());
+    if (std::find(canonChain.begin(), canonChain.end(), canon) != canonChain.end()) {
+      std::string cycle;
+      for (const std::string& c : chain) cycle += c + " → ";
+      P.fail(e.source(), "include cycle: ", cycle, file);
+    }
+    if (int(chain.size()) >= kMaxIncludeDepth)
+      P.fail(e.source(), "includes nest deeper than ", kMaxIncludeDepth, " files");
+    std::string inner;
+    P.rethrowAt(e.source(), [&] {
+      const std::string problem = inputProblem(file);
+      if (!problem.empty())
+        throwInput("included file '", name, "': ", problem,
+                   file != name ? cat(" (looked for ", file, ")") : "");
+    });
+    inner = readInputFile(file);
+    included.push_back(file);
+    chain.push_back(file);
+    mergeOver(merged, readMerged(P, inner, file, chain, included));
+    chain.pop_back();
+  }
+  root.erase("include");
+  mergeOver(merged, std::move(root));
+  return merged;
 }
 
 }  // namespace
@@ -492,15 +676,10 @@ SceneDesc parseScene(std::string_view text, const std::string& path) {
   s.path = path;
   s.dir = std::filesystem::path(path).parent_path().string();
   Parser P(path);
-  const AsciiText ascii = toAscii(text, path);
-  P.setColumns(&ascii.columns);
-  toml::table root;
-  try {
-    root = toml::parse(ascii.text, path);
-  } catch (const toml::parse_error& e) {
-    throwInput(P.where(e.source()), ": ", e.description());
-  }
-  P.keys(root, {"render", "camera", "light", "material", "object", "objects", "environment"}, "the scene");
+  std::vector<std::string> chain = {path};
+  toml::table root = readMerged(P, text, path, chain, s.included);
+  P.keys(root, {"render", "camera", "light", "material", "object", "objects", "environment", "include"},
+         "the scene");
   if (auto n = root.get("render")) parseRender(P, P.table(*n, "render"), s);
   if (auto n = root.get("camera")) parseCamera(P, P.table(*n, "camera"), s);
   if (auto n = root.get("environment")) parseEnvironment(P, P.table(*n, "environment"), s);
@@ -530,6 +709,42 @@ SceneDesc parseScene(std::string_view text, const std::string& path) {
                  o.material, "] defines", didYouMean(o.material, names));
     }
   }
+  // Instances and scatters name their sources and surfaces.
+  std::unordered_map<std::string_view, const ObjectDesc*> byName;
+  for (const ObjectDesc& o : s.objects) byName.emplace(o.name, &o);
+  std::unordered_set<std::string_view> sources;
+  auto placing = [](ObjectType t) { return t == ObjectType::kInstance || t == ObjectType::kScatter; };
+  auto refer = [&](const ObjectDesc& o, const std::string& name, const char* what) -> const ObjectDesc& {
+    const auto it = byName.find(name);
+    if (it == byName.end()) {
+      std::vector<std::string_view> names;
+      for (const ObjectDesc& x : s.objects) names.push_back(x.name);
+      throwInput(o.fileWhere, ": object '", o.name, "' ", what, " '", name, "', which no [object.", name,
+                 "] defines", didYouMean(name, names));
+    }
+    if (it->second == &o) throwInput(o.fileWhere, ": object '", o.name, "' ", what, " itself");
+    if (placing(it->second->type))
+      throwInput(o.fileWhere, ": object '", o.name, "' ", what, " '", name, "', a ",
+                 objectTypeName(it->second->type), ": place the object it places instead");
+    return *it->second;
+  };
+  for (const ObjectDesc& o : s.objects) {
+    if (!placing(o.type)) continue;
+    for (const std::string& src : o.sources) {
+      const ObjectDesc& so = refer(o, src, "places");
+      sources.insert(so.name);
+      if (o.variants > 1 && so.type != ObjectType::kLsystem)
+        throwInput(o.fileWhere, ": 'variants' = ", o.variants, " needs L-system sources ('", src, "' is a ",
+                   objectTypeName(so.type), ", the same every time)");
+    }
+    if (o.type == ObjectType::kScatter) {
+      const ObjectDesc& surf = refer(o, o.on, "scatters on");
+      if (surf.type == ObjectType::kSphere || (surf.type == ObjectType::kLsystem && surf.as == "curves"))
+        throwInput(o.where, ": object '", o.name, "' scatters on '", o.on, "', a ",
+                   surf.type == ObjectType::kSphere ? "sphere" : "curve set",
+                   ": scatter surfaces are height fields and meshes, seen from above");
+    }
+  }
   if (auto n = root.get("objects")) {
     auto a = n->as_array();
     if (!a) P.fail(n->source(), "'objects' must be an array of object names");
@@ -546,14 +761,35 @@ SceneDesc parseScene(std::string_view text, const std::string& path) {
       s.rendered.push_back(name);
     }
   } else {
-    for (const ObjectDesc& o : s.objects) s.rendered.push_back(o.name);
+    // A source is not rendered by itself unless listed.
+    for (const ObjectDesc& o : s.objects)
+      if (!sources.count(o.name)) s.rendered.push_back(o.name);
   }
   return s;
 }
 
+std::vector<std::string> usedObjects(const SceneDesc& s) {
+  std::unordered_map<std::string_view, const ObjectDesc*> byName;
+  for (const ObjectDesc& o : s.objects) byName.emplace(o.name, &o);
+  std::vector<std::string> out;
+  std::unordered_set<std::string_view> seen;
+  auto use = [&](const std::string& name) {
+    if (seen.insert(name).second) out.push_back(name);
+  };
+  for (const std::string& name : s.rendered) {
+    use(name);
+    const auto it = byName.find(name);
+    if (it == byName.end()) continue;
+    for (const std::string& src : it->second->sources) use(src);
+    if (!it->second->on.empty()) use(it->second->on);
+  }
+  return out;
+}
+
 SceneDesc loadScene(const std::string& path) {
   SceneDesc s = parseScene(readInputFile(path), path);
-  const std::unordered_set<std::string_view> rendered(s.rendered.begin(), s.rendered.end());
+  const std::vector<std::string> used = usedObjects(s);
+  const std::unordered_set<std::string_view> rendered(used.begin(), used.end());
   // Every file the scene names is an input like the scene itself (a regular
   // file, proc::InputFile): refused here, at its key, before anything is built.
   auto refuse = [](const std::string& where, const std::string& name, const std::string& resolved) {
@@ -579,6 +815,8 @@ SceneDesc loadScene(const std::string& path) {
     check(m.texture);
     check(m.bump);
   }
+  for (const ObjectDesc& o : s.objects)
+    if (rendered.count(o.name)) check(o.densityMap);
   if (s.settings.environment.type == render::Environment::Type::kImage) check(s.environmentImage);
   return s;
 }

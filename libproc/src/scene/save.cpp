@@ -2,6 +2,8 @@
 // shortest round-trip form, so a saved scene reloads to the same render.
 #include "proc/scene/scene.hpp"
 
+#include <filesystem>
+
 #include <sstream>
 
 #include "proc/core/error.hpp"
@@ -40,6 +42,29 @@ const char* b(bool v) { return v ? "true" : "false"; }
 
 }  // namespace
 
+// A file name as the saved scene must write it: as written when it was
+// resolved against the scene's own folder, else (read from an included
+// file in another folder) the resolved path, absolute.
+std::string fileName(const SceneDesc& s, const std::string& written, const std::string& resolved) {
+  const std::string here = (std::filesystem::path(written).is_absolute() || s.dir.empty())
+                               ? written
+                               : (std::filesystem::path(s.dir) / written).lexically_normal().string();
+  if (here == resolved) return written;
+  std::error_code ec;
+  const std::filesystem::path abs = std::filesystem::absolute(resolved, ec);
+  return ec ? resolved : abs.lexically_normal().string();
+}
+
+std::string textureName(const SceneDesc& s, const TextureDesc& t) {
+  return t.path.empty() ? t.spec : fileName(s, t.spec, t.path);
+}
+
+std::string nameList(const std::vector<std::string>& names) {
+  std::string out = "[";
+  for (std::size_t i = 0; i < names.size(); ++i) out += (i ? ", " : "") + str(names[i]);
+  return out + "]";
+}
+
 std::string saveScene(const SceneDesc& s, const render::Bounds* bounds) {
   std::ostringstream o;
   o << "# Resolved scene: every value explicit (written by proc render --save-scene).\n";
@@ -62,7 +87,7 @@ std::string saveScene(const SceneDesc& s, const render::Bounds* bounds) {
              : e.type == T::kSky      ? "sky"
                                       : "image")
       << "\n";
-    if (e.type == T::kImage) o << "file = " << str(s.environmentImage.spec) << "\n";
+    if (e.type == T::kImage) o << "file = " << str(textureName(s, s.environmentImage)) << "\n";
     o << "zenith = " << arr(e.zenith) << "\nhorizon = " << arr(e.horizon) << "\nground = " << arr(e.ground)
       << "\nsun_direction = " << arr(e.sunDirection) << "\nsun_color = " << arr(e.sunColor)
       << "\nsun_angle = " << num(e.sunAngle) << "\nintensity = " << num(e.intensity)
@@ -77,7 +102,9 @@ std::string saveScene(const SceneDesc& s, const render::Bounds* bounds) {
   }
   o << "auto = " << b(autoCam) << "\ntype = " << str(c.orthographic ? "orthographic" : "perspective")
     << "\nposition = " << arr(c.position) << "\nlook_at = " << arr(c.lookAt) << "\nup = " << arr(c.up)
-    << "\nfov = " << num(c.fov) << "\nheight = " << num(c.height) << "\n";
+    << "\nfov = " << num(c.fov) << "\nheight = " << num(c.height) << "\naperture = " << num(c.aperture)
+    << "\n";
+  if (c.aperture > 0 && c.focusDistance > 0) o << "focus_distance = " << num(c.focusDistance) << "\n";
   for (const render::Light& l : resolveLights(s)) {
     o << "\n[[light]]\ntype = " << str(render::lightTypeName(l.type)) << "\n";
     if (l.type == render::LightType::kDirectional || l.type == render::LightType::kSpot)
@@ -104,8 +131,8 @@ std::string saveScene(const SceneDesc& s, const render::Bounds* bounds) {
       << "\nshading = " << str(m.shading ? render::shadingName(*m.shading) : "default")
       << "\nvertex_colors = " << b(m.vertexColors) << "\nreflective = " << arr(m.reflective)
       << "\ntransmissive = " << arr(m.transmissive) << "\nior = " << num(m.ior) << "\n";
-    if (!md.texture.empty()) o << "texture = " << str(md.texture.spec) << "\n";
-    if (!md.bump.empty()) o << "bump = " << str(md.bump.spec) << "\n";
+    if (!md.texture.empty()) o << "texture = " << str(textureName(s, md.texture)) << "\n";
+    if (!md.bump.empty()) o << "bump = " << str(textureName(s, md.bump)) << "\n";
     o << "texture_filter = " << str(render::filterName(m.filter)) << "\ntexture_scale = [" << num(m.uvScale.x)
       << ", " << num(m.uvScale.y) << "]\ntexture_seed = " << seedValue(md.textureSeed)
       << "\nmapping = " << str(render::mappingName(m.mapping)) << "\nbump_scale = " << num(m.bumpScale)
@@ -114,13 +141,15 @@ std::string saveScene(const SceneDesc& s, const render::Bounds* bounds) {
   for (const ObjectDesc& ob : s.objects) {
     o << "\n[object." << key(ob.name) << "]\ntype = " << str(objectTypeName(ob.type)) << "\n";
     if (!ob.material.empty()) o << "material = " << str(ob.material) << "\n";
-    o << "translate = " << arr(ob.translate) << "\nrotate = " << arr(ob.rotate)
-      << "\nscale = " << arr(ob.scale) << "\n";
+    if (ob.type != ObjectType::kScatter)
+      o << "translate = " << arr(ob.translate) << "\nrotate = " << arr(ob.rotate)
+        << "\nscale = " << arr(ob.scale) << "\n";
+    const std::string file = ob.file.empty() ? "" : str(fileName(s, ob.file, ob.path));
     switch (ob.type) {
-      case ObjectType::kMesh: o << "file = " << str(ob.file) << "\n"; break;
+      case ObjectType::kMesh: o << "file = " << file << "\n"; break;
       case ObjectType::kHeightmap:
-        o << "file = " << str(ob.file) << "\nheight_scale = " << num(ob.heightScale)
-          << "\ncell = " << num(ob.cell) << "\nas = " << str(ob.as) << "\n";
+        o << "file = " << file << "\nheight_scale = " << num(ob.heightScale) << "\ncell = " << num(ob.cell)
+          << "\nas = " << str(ob.as) << "\n";
         break;
       case ObjectType::kTerrain:
         o << "size = " << ob.size << "\nmethod = " << str(ob.method) << "\nhurst = " << num(ob.hurst)
@@ -128,7 +157,7 @@ std::string saveScene(const SceneDesc& s, const render::Bounds* bounds) {
           << "\nseed = " << seedValue(ob.seed) << "\nas = " << str(ob.as) << "\n";
         break;
       case ObjectType::kLsystem:
-        o << "file = " << str(ob.file) << "\n";
+        o << "file = " << file << "\n";
         if (ob.iterations) o << "iterations = " << *ob.iterations << "\n";
         if (ob.seedSet) o << "seed = " << seedValue(ob.seed) << "\n";
         o << "sides = " << ob.sides << "\nas = " << str(ob.as) << "\n";
@@ -138,6 +167,27 @@ std::string saveScene(const SceneDesc& s, const render::Bounds* bounds) {
         break;
       case ObjectType::kPlane:
         o << "size = [" << num(ob.extent.x) << ", " << num(ob.extent.y) << "]\n";
+        break;
+      case ObjectType::kFractal:
+        o << "kind = " << str(ob.kind) << "\nlevel = " << ob.level << "\n";
+        if (ob.kind == "snowflake") o << "height = " << num(ob.height) << "\n";
+        break;
+      case ObjectType::kInstance:
+        o << "source = " << str(ob.sources.at(0)) << "\ntint = " << arr(ob.tint) << "\n";
+        break;
+      case ObjectType::kScatter:
+        o << "source = " << nameList(ob.sources) << "\non = " << str(ob.on) << "\n";
+        if (ob.count > 0)
+          o << "count = " << ob.count << "\n";
+        else
+          o << "density = " << num(ob.density) << "\n";
+        o << "seed = " << seedValue(ob.seed) << "\nmin_distance = " << num(ob.minDistance)
+          << "\nslope_max = " << num(ob.slopeMax) << "\nheight_range = [" << num(ob.heightRange.x) << ", "
+          << num(ob.heightRange.y) << "]\nscale_range = [" << num(ob.scaleRange.x) << ", "
+          << num(ob.scaleRange.y) << "]\nalign = " << str(ob.align) << "\nvariants = " << ob.variants << "\n";
+        if (!ob.densityMap.empty())
+          o << "density_map = " << str(textureName(s, ob.densityMap))
+            << "\ndensity_scale = " << num(ob.densityScale) << "\n";
         break;
     }
   }

@@ -132,6 +132,10 @@ struct Camera {
   dvec3 up{0.0, 1.0, 0.0};
   double fov = 40.0;    ///< vertical field of view in degrees (perspective)
   double height = 2.0;  ///< height of the view in world units (orthographic)
+  /// Thin lens: the lens diameter (world units; 0 = pinhole) and the
+  /// distance along the view direction that is in focus (0: look_at's).
+  double aperture = 0.0;
+  double focusDistance = 0.0;
 };
 
 struct Settings {
@@ -218,6 +222,8 @@ class Scene {
   /// What commit() found it could not represent exactly (objects too many
   /// and too scattered for single-precision frames), one line each.
   const std::vector<std::string>& warnings() const;
+  /// Adds a line to warnings() (the scene builder's own findings).
+  void addWarning(std::string line);
   /// How many coordinate frames commit() made for the objects rendered where
   /// they were added (objects far apart relative to their size get their
   /// own; see embree_scene.hpp). Prototypes have their own besides.

@@ -36,7 +36,17 @@ struct MaterialDesc {
   std::uint64_t textureSeed = 0;
 };
 
-enum class ObjectType { kMesh, kHeightmap, kTerrain, kLsystem, kSphere, kPlane };
+enum class ObjectType {
+  kMesh,
+  kHeightmap,
+  kTerrain,
+  kLsystem,
+  kSphere,
+  kPlane,
+  kFractal,
+  kInstance,
+  kScatter
+};
 std::string_view objectTypeName(ObjectType t);
 
 struct ObjectDesc {
@@ -67,6 +77,25 @@ struct ObjectDesc {
   double radius = 1.0;
   // plane
   dvec2 extent{10.0, 10.0};
+  // fractal: "menger" | "sierpinski-tetrahedron" | "snowflake" (extruded by `height`)
+  std::string kind;
+  int level = 3;
+  double height = 0.1;
+  // instance, scatter: the objects placed (a scatter picks one per placement)
+  std::vector<std::string> sources;
+  vec3 tint{1.0f};  ///< instance: multiplies the source's ambient and diffuse
+  // scatter
+  std::string on;  ///< the surface object
+  std::int64_t count = 0;
+  double density = 0.0;
+  double minDistance = 0.0;
+  double slopeMax = 90.0;
+  dvec2 heightRange{-1e300, 1e300};
+  dvec2 scaleRange{1.0, 1.0};
+  std::string align = "up";
+  int variants = 1;  ///< distinct seeds per L-system source
+  TextureDesc densityMap;
+  double densityScale = 1.0;  ///< procedural density maps: frequency per world unit
 };
 
 struct SceneDesc {
@@ -81,12 +110,19 @@ struct SceneDesc {
   TextureDesc environmentImage;  ///< [environment] type = "image"
   std::vector<MaterialDesc> materials;
   std::vector<ObjectDesc> objects;    ///< every [object.NAME], in name order
-  std::vector<std::string> rendered;  ///< names to render (`objects = [...]`; default: all)
+  std::vector<std::string> rendered;  ///< names to render (`objects = [...]`; default: all but sources)
+  std::vector<std::string> included;  ///< every file `include` read, in order
 };
 
 /// Parses and validates. `path` names the text in messages and anchors
 /// relative file names. Throws Error(kInput) "path:line:col: message".
+/// Files named by a top-level `include` are read (relative to the file
+/// that names them) and merged first, in order; the including file's own
+/// definitions override theirs (see docs/FORMATS.md).
 SceneDesc parseScene(std::string_view text, const std::string& path);
+/// The objects a render builds: the rendered ones, then the sources and
+/// surfaces of instances and scatters among them (each once).
+std::vector<std::string> usedObjects(const SceneDesc& scene);
 /// Reads the file and parses it; also checks that every referenced file exists.
 SceneDesc loadScene(const std::string& path);
 
@@ -109,8 +145,11 @@ struct Overrides {
 };
 void applyOverrides(SceneDesc& scene, const Overrides& o);
 
-/// Generates the rendered objects into `out` and commits it. Stats: time
-/// "generate" (with the generators' own stages), counts per object type.
+/// Generates the rendered objects into `out` (sources of instances and
+/// scatters once each, as prototypes). Stats: time "generate" (with the
+/// generators' own stages), counts per object type "objects.TYPE",
+/// "instances", the scatter's, and what was defined but not needed:
+/// "skipped.objects", "skipped.materials".
 void buildScene(const SceneDesc& scene, render::Scene& out, Stats* stats = nullptr,
                 ProgressSink* progress = nullptr);
 

@@ -337,6 +337,15 @@ TEST(Compose, LsystemVariantsAreDistinctPrototypes) {
   // angles), so the reseeded two thirds of the forest look different.
   const render::Frame one = renderText(text(1)), three = renderText(text(3));
   EXPECT_GT(differing(one, three, 0.02f), 0.005);
+  // A variant no placement chose is never built.
+  std::string few = text(200);
+  few.replace(few.find("count = 30"), 10, "count = 2");
+  render::Scene r2;
+  Stats s2;
+  buildScene(parseScene(few, "s.toml"), r2, &s2);
+  EXPECT_EQ(r2.instanceCount(), 2);
+  EXPECT_LE(r2.objectCount(), 3);
+  EXPECT_EQ(s2.count("skipped.variants"), 200 - (r2.objectCount() - 1));
 }
 
 // --- include ------------------------------------------------------------------

@@ -315,7 +315,10 @@ void Scene::Impl::build(Geom& g, BuildQuality quality) {
           g.col[i] = vec3(srgbToLinear(m.colors[i].x / 255.0f), srgbToLinear(m.colors[i].y / 255.0f),
                           srgbToLinear(m.colors[i].z / 255.0f));
       }
-      g.uv = std::move(m.uvs);
+      // UVs only where a texture or bump map will read them.
+      if (std::any_of(g.materials.begin(), g.materials.end(),
+                      [](const Material& mt) { return mt.texture || mt.bump; }))
+        g.uv = std::move(m.uvs);
       g.idx = std::move(m.indices);
       g.primitives = std::int64_t(g.idx.size() / 3);
       g.idx.insert(g.idx.end(), {0u, 0u, 0u});
@@ -552,9 +555,12 @@ void Scene::commit(BuildQuality quality, Stats* stats, ProgressSink* sink) {
   if (s.committed) throwInternal("render::Scene committed twice");
   StageTimer timer(stats, "bvh");
   s.assignFrames();
-  for (detail::CoordFrame& f : s.frames) {
+  for (std::size_t k = 0; k < s.frames.size(); ++k) {
+    detail::CoordFrame& f = s.frames[k];
     f.scene = rtcNewScene(s.device);
-    rtcSetSceneFlags(f.scene, RTC_SCENE_FLAG_ROBUST);
+    // A prototype's BVH is shared by all its instances: compact.
+    rtcSetSceneFlags(f.scene, k < s.worldFrames ? RTC_SCENE_FLAG_ROBUST
+                                                : RTC_SCENE_FLAG_ROBUST | RTC_SCENE_FLAG_COMPACT);
     rtcSetSceneBuildQuality(f.scene, toEmbree(quality));
   }
   std::int64_t counts[4] = {0, 0, 0, 0};
@@ -586,7 +592,8 @@ void Scene::commit(BuildQuality quality, Stats* stats, ProgressSink* sink) {
     s.origin = s.frames[0].centre;
   } else {
     s.scene = rtcNewScene(s.device);
-    rtcSetSceneFlags(s.scene, RTC_SCENE_FLAG_ROBUST | RTC_SCENE_FLAG_DYNAMIC);
+    rtcSetSceneFlags(s.scene, RTC_SCENE_FLAG_ROBUST);
+    rtcSetSceneBuildQuality(s.scene, toEmbree(quality));
     for (std::size_t k = 0; k < s.worldFrames + s.instances.size(); ++k) {
       RTCGeometry inst = rtcNewGeometry(s.device, RTC_GEOMETRY_TYPE_INSTANCE);
       const std::size_t frame =

@@ -252,46 +252,43 @@ void buildScene(const SceneDesc& s, render::Scene& out, Stats* stats, ProgressSi
     return ids;
   };
 
-  // Sources, surfaces and objects rendered where they stand, each once.
+  // Surfaces and objects rendered where they stand, each once (a source
+  // that is also a surface: its first variant, as a prototype).
+  std::unordered_set<std::string_view> instanced;  // sources of `instance` objects
+  for (const std::string& name : s.rendered)
+    if (const ObjectDesc& o = *objects.at(name); o.type == ObjectType::kInstance) instanced.insert(o.sources[0]);
+  auto makePrototype = [&](const ObjectDesc& o, int k, ScatterSurface* surface) {
+    if (prototypes.count({o.name, k})) return;
+    std::optional<std::uint64_t> seed;
+    if (k > 0) seed = rng::hash(o.seedSet ? o.seed : 0x7EEDull, k, 0, 0x5CA7ull);
+    const std::vector<int> ids = generate(o, seed, true, surface);
+    for (int id : ids) out.setPrototype(id);
+    // Rendered where it stands too: an instance of variant 0 there.
+    if (k == 0 && rendered.count(o.name))
+      for (int id : ids) out.addInstance(id, render::dmat4(1.0));
+    prototypes[{o.name, k}] = ids;
+  };
   for (const std::string& name : used) {
     const ObjectDesc& o = *objects.at(name);
     if (o.type == ObjectType::kInstance || o.type == ObjectType::kScatter) continue;
-    const bool direct = rendered.count(name) > 0;
-    const auto v = variantsOf.find(name);
-    const int variants = v == variantsOf.end() ? 0 : v->second;
+    const bool source = variantsOf.count(name) > 0;
     ScatterSurface* surface = surfaces.count(name) ? &surfaceOf[name] : nullptr;
     wrap(o, [&] {
-      if (variants == 0) {
-        generate(o, std::nullopt, direct, surface);
-      } else {
-        // Placed: prototypes (variant 0 as written, others reseeded), and
-        // rendered where it stands by an instance of variant 0.
-        for (int k = 0; k < variants; ++k) {
-          std::optional<std::uint64_t> seed;
-          if (k > 0) seed = rng::hash(o.seedSet ? o.seed : 0x7EEDull, k, 0, 0x5CA7ull);
-          const std::vector<int> ids = generate(o, seed, true, k == 0 ? surface : nullptr);
-          for (int id : ids) out.setPrototype(id);
-          if (k == 0 && direct)
-            for (int id : ids) out.addInstance(id, render::dmat4(1.0));
-          prototypes[{name, k}] = ids;
-        }
-      }
+      if (!source)
+        generate(o, std::nullopt, rendered.count(name) > 0, surface);
+      else if (surface || rendered.count(name) || instanced.count(name))
+        makePrototype(o, 0, surface);
     });
     if (stats) stats->addCount(cat("objects.", objectTypeName(o.type)), 1);
   }
 
-  // Instances and scatters.
-  std::int64_t placed = 0;
+  // Where the scatters place, before any of their sources is built: a
+  // variant no placement chose is never made.
+  std::map<std::string_view, std::vector<Placement>> placements;
   for (const std::string& name : s.rendered) {
     const ObjectDesc& o = *objects.at(name);
-    if (o.type != ObjectType::kInstance && o.type != ObjectType::kScatter) continue;
+    if (o.type != ObjectType::kScatter) continue;
     wrap(o, [&] {
-      if (o.type == ObjectType::kInstance) {
-        const render::dmat4 T = render::makeTransform(o.translate, o.rotate, o.scale);
-        for (int id : prototypes.at({o.sources[0], 0})) out.addInstance(id, T, o.tint);
-        ++placed;
-        return;
-      }
       ScatterRules r;
       r.seed = o.seed;
       r.density = o.density;
@@ -321,17 +318,57 @@ void buildScene(const SceneDesc& s, render::Scene& out, Stats* stats, ProgressSi
         };
       }
       std::vector<std::string> w;
-      const std::vector<Placement> where = scatter(surface, r, stats, &w);
+      placements[o.name] = scatter(surface, r, stats, &w);
       for (const std::string& line : w) warnings.push_back(cat(o.where, ": object '", o.name, "': ", line));
-      for (const Placement& p : where) {
-        const int source = int(p.choice) / o.variants, variant = int(p.choice) % o.variants;
-        for (int id : prototypes.at({o.sources[std::size_t(source)], variant}))
-          out.addInstance(id, p.transform);
-      }
-      placed += std::int64_t(where.size());
     });
+  }
+  std::int64_t skippedVariants = 0;
+  for (const auto& [name, variants] : variantsOf) {
+    const ObjectDesc& o = *objects.at(std::string(name));
+    std::vector<bool> chosen(std::size_t(variants), false);
+    if (instanced.count(name)) chosen[0] = true;
+    for (const std::string& sname : s.rendered) {
+      const ObjectDesc& sc = *objects.at(sname);
+      if (sc.type != ObjectType::kScatter) continue;
+      for (const Placement& p : placements[sc.name]) {
+        const std::size_t src = p.choice / std::uint32_t(sc.variants);
+        if (sc.sources[src] == name) chosen[p.choice % std::uint32_t(sc.variants)] = true;
+      }
+    }
+    wrap(o, [&] {
+      for (int k = 0; k < variants; ++k) {
+        if (chosen[std::size_t(k)])
+          makePrototype(o, k, nullptr);
+        else if (!prototypes.count({o.name, k}))
+          ++skippedVariants;
+      }
+    });
+  }
+
+  // Instances and scatters.
+  std::int64_t placed = 0;
+  for (const std::string& name : s.rendered) {
+    const ObjectDesc& o = *objects.at(name);
+    if (o.type == ObjectType::kInstance) {
+      const render::dmat4 T = render::makeTransform(o.translate, o.rotate, o.scale);
+      wrap(o, [&] {
+        for (int id : prototypes.at({o.sources[0], 0})) out.addInstance(id, T, o.tint);
+      });
+      ++placed;
+    } else if (o.type == ObjectType::kScatter) {
+      wrap(o, [&] {
+        for (const Placement& p : placements[o.name]) {
+          const int source = int(p.choice) / o.variants, variant = int(p.choice) % o.variants;
+          for (int id : prototypes.at({o.sources[std::size_t(source)], variant})) out.addInstance(id, p.transform);
+        }
+      });
+      placed += std::int64_t(placements[o.name].size());
+    } else {
+      continue;
+    }
     if (stats) stats->addCount(cat("objects.", objectTypeName(o.type)), 1);
   }
+  if (stats) stats->setCount("skipped.variants", skippedVariants);
   if (stats) {
     stats->addCount("placed_instances", placed);
     stats->setCount("skipped.objects", std::int64_t(s.objects.size() - used.size()));

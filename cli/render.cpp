@@ -123,20 +123,26 @@ std::string sceneHash(const std::string& resolved, const std::vector<std::string
 // materials they use, and the environment image (each once; the scene file
 // itself aside). What is defined but not rendered is not read.
 std::vector<std::string> renderedInputs(const scene::SceneDesc& desc) {
-  const std::unordered_set<std::string> rendered(desc.rendered.begin(), desc.rendered.end());
+  const std::vector<std::string> used = scene::usedObjects(desc);
+  const std::unordered_set<std::string> rendered(used.begin(), used.end());
   std::unordered_set<std::string> seen, materials;
   std::vector<std::string> out;
   auto add = [&](const std::string& p) {
     if (!p.empty() && p != desc.path && seen.insert(p).second) out.push_back(p);
   };
+  for (const std::string& p : desc.included) add(p);
   for (const auto& o : desc.objects) {
-    if (!rendered.empty() && !rendered.count(o.name)) continue;
+    if (!rendered.count(o.name)) continue;
     add(o.path);
     if (io::imageFormatFromPath(o.path) == io::ImageFormat::kRaw16) add(o.path + ".json");
+    add(o.densityMap.path);
     materials.insert(o.material);
   }
-  for (const auto& m : desc.materials)
-    if (materials.count(m.name)) add(m.texture.path), add(m.bump.path);
+  for (const auto& m : desc.materials) {
+    if (!materials.count(m.name)) continue;
+    add(m.texture.path), add(m.bump.path);
+    for (const auto& l : m.layers) add(l.texture.path);
+  }
   add(desc.environmentImage.path);
   return out;
 }
@@ -145,10 +151,12 @@ std::vector<std::string> renderedInputs(const scene::SceneDesc& desc) {
 // grammars, textures, the environment image.
 std::vector<std::string> sceneInputs(const scene::SceneDesc& desc) {
   std::vector<std::string> in = {desc.path, desc.environmentImage.path};
-  for (const auto& obj : desc.objects) in.push_back(obj.path);
+  in.insert(in.end(), desc.included.begin(), desc.included.end());
+  for (const auto& obj : desc.objects) in.push_back(obj.path), in.push_back(obj.densityMap.path);
   for (const auto& m : desc.materials) {
     in.push_back(m.texture.path);
     in.push_back(m.bump.path);
+    for (const auto& l : m.layers) in.push_back(l.texture.path);
   }
   for (const auto& obj : desc.objects)
     if (io::imageFormatFromPath(obj.path) == io::ImageFormat::kRaw16) in.push_back(obj.path + ".json");

@@ -516,3 +516,50 @@ material = "glow"
 
 }  // namespace
 }  // namespace proc::scene
+
+namespace proc::scene {
+namespace {
+
+TEST(Compose, LayersAndBlendParseSaveAndReload) {
+  const std::string text = R"([material.glass]
+ambient = [0.5, 0.5, 0.5]
+alpha = 0.4
+blend = ["src_alpha", "one_minus_src_alpha"]
+layers = [{ texture = "checker", mode = "decal", scale = 4 }, { texture = "marble", mode = "blend", color = [1, 0, 0] }]
+[object.s]
+type = "sphere"
+material = "glass"
+)";
+  const SceneDesc s = parseScene(text, "s.toml");
+  ASSERT_EQ(s.materials.size(), 1u);
+  const MaterialDesc& m = s.materials[0];
+  ASSERT_EQ(m.layers.size(), 2u);
+  EXPECT_EQ(m.layers[0].mode, render::Combine::kDecal);
+  EXPECT_EQ(m.layers[0].scale, vec2(4.0f));
+  EXPECT_EQ(m.layers[1].mode, render::Combine::kBlend);
+  EXPECT_EQ(m.layers[1].color, vec3(1, 0, 0));
+  EXPECT_FLOAT_EQ(m.material.alpha, 0.4f);
+  EXPECT_TRUE(m.material.blend);
+  EXPECT_EQ(m.material.blendDst, render::BlendFactor::kOneMinusSrcAlpha);
+  const std::string saved = saveScene(s);
+  const SceneDesc again = parseScene(saved, "s.toml");
+  EXPECT_EQ(saveScene(again), saved);
+  ASSERT_EQ(again.materials[0].layers.size(), 2u);
+  EXPECT_EQ(again.materials[0].layers[1].color, vec3(1, 0, 0));
+  // Built: the layers' textures are bound.
+  render::Scene r;
+  buildScene(s, r);
+  EXPECT_EQ(r.objectCount(), 1);
+  EXPECT_EQ(errorOf("[material.m]\nlayers = [{ texture = \"checker\", mode = \"decall\" }]\n"),
+            "s.toml:2:41: 'mode' must be replace, modulate, decal, blend or add (did you mean 'decal'?)");
+  EXPECT_EQ(
+      errorOf("[material.m]\nblend = [\"src_alpha\", \"one_minus_src_alfa\"]\n"),
+      "s.toml:2:23: unknown blend factor 'one_minus_src_alfa' (did you mean 'one_minus_src_alpha'?) (zero, "
+      "one, src_color, one_minus_src_color, dst_color, one_minus_dst_color, src_alpha, one_minus_src_alpha, "
+      "dst_alpha, one_minus_dst_alpha)");
+  EXPECT_EQ(errorOf("[material.m]\ntransmissive = 0.5\nblend = [\"one\", \"one\"]\n"),
+            "s.toml:3:9: a material blends (glBlendFunc) or refracts (transmissive), not both");
+}
+
+}  // namespace
+}  // namespace proc::scene

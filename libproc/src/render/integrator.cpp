@@ -88,6 +88,33 @@ vec3 shade(const Ctx& ctx, Surface& s, const vec3& dir, const vec3& v, int depth
       from = terminatorOrigin(s.tri, s.p);
     c = light(ctx, s.p, s.ns, v, m, s.tint, from, s.ng, s.errMag, k);
   }
+  // Texture units on the lit colour, in order (glTexEnv).
+  float alpha = m.alpha;
+  if (s.hasTc && !m.layers.empty()) {
+    vec4 f(c, alpha);
+    for (const TextureLayer& l : m.layers) {
+      TexCoord t = s.tc;
+      t.uv *= dvec2(l.scale);
+      t.dx *= l.scale;
+      t.dy *= l.scale;
+      f = combine(l.mode, f, l.texture->evalRgba(t, m.filter), l.texture->hasAlpha(), l.color);
+    }
+    c = vec3(f);
+    alpha = f.a;
+  }
+  // glBlendFunc with what is behind: the ray continued through the surface.
+  if (m.blend) {
+    vec3 behind;
+    if (depth >= ctx.settings->maxDepth) {
+      ++k.depthLimited;
+      behind = environment(ctx, dir);
+    } else {
+      const vec3 away = glm::dot(dir, s.ng) > 0 ? s.ng : -s.ng;
+      ++k.blend;
+      behind = traceRay(ctx, offsetRay(s.p, away, s.errMag), dir, depth + 1, weight, k);
+    }
+    c = blend(m.blendSrc, m.blendDst, vec4(c, alpha), behind);
+  }
   const bool specular = m.reflective != vec3(0.0f) || m.transmissive != vec3(0.0f);
   if (!specular) return c;
   if (depth >= ctx.settings->maxDepth) {
@@ -268,7 +295,8 @@ Frame Scene::render(const Camera& camera, const std::vector<Light>& lights, cons
 
   constexpr int kTile = 16;
   const int tilesX = (W + kTile - 1) / kTile, tilesY = (H + kTile - 1) / kTile;
-  std::atomic<std::int64_t> primary{0}, shadow{0}, nans{0}, reflection{0}, refraction{0}, depthLimited{0};
+  std::atomic<std::int64_t> primary{0}, shadow{0}, nans{0}, reflection{0}, refraction{0}, blended{0},
+      depthLimited{0};
   Progress prog(progress, "render", std::int64_t(tilesX) * tilesY);
   Timer timer;
   const float inv = 1.0f / float(st.spp);
@@ -417,6 +445,7 @@ Frame Scene::render(const Camera& camera, const std::vector<Light>& lights, cons
     nans += k.nan;
     reflection += k.reflection;
     refraction += k.refraction;
+    blended += k.blend;
     depthLimited += k.depthLimited;
     prog.advance();
 #ifdef PROC_HAVE_MXCSR
@@ -435,9 +464,11 @@ Frame Scene::render(const Camera& camera, const std::vector<Light>& lights, cons
     stats->setCount("rays.shadow", shadow.load());
     stats->setCount("rays.reflection", reflection.load());
     stats->setCount("rays.refraction", refraction.load());
+    stats->setCount("rays.blend", blended.load());
     stats->setCount("depth_limited", depthLimited.load());
     stats->setCount("nan_samples", nans.load());
-    const double rays = double(primary.load() + shadow.load() + reflection.load() + refraction.load());
+    const double rays =
+        double(primary.load() + shadow.load() + reflection.load() + refraction.load() + blended.load());
     stats->setMetric("mrays_per_s", rays / std::max(seconds, 1e-9) / 1e6, "Mrays/s");
     if (st.spp > 1) {
       double acc = 0;

@@ -67,7 +67,7 @@ struct LightRT {
 };
 
 struct Counters {
-  std::int64_t primary = 0, shadow = 0, nan = 0, reflection = 0, refraction = 0, depthLimited = 0;
+  std::int64_t primary = 0, shadow = 0, nan = 0, reflection = 0, refraction = 0, blend = 0, depthLimited = 0;
 };
 
 struct Tri {
@@ -95,6 +95,8 @@ struct Surface {
   vec4 sphere{0.0f};    // spheres: centre, radius
   vec3 errMag{0.0f};    // per axis, the magnitudes p was computed from (see offsetRay)
   dmat4 toObject{1.0};  // ray coordinates → the object's own space (texture projections)
+  TexCoord tc;          // the material's coordinates here (with footprint), when it has textures
+  bool hasTc = false;
 };
 
 // Where a hit's geometry sits relative to the rays' origin: its frame's

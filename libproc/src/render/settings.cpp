@@ -30,6 +30,22 @@ constexpr auto kMappingNames = enumNames<Mapping>({{Mapping::kUv, "uv"},
                                                    {Mapping::kCylindrical, "cylindrical"}});
 constexpr auto kBuildQualityNames = enumNames<BuildQuality>(
     {{BuildQuality::kLow, "low"}, {BuildQuality::kMedium, "medium"}, {BuildQuality::kHigh, "high"}});
+constexpr auto kCombineNames = enumNames<Combine>({{Combine::kReplace, "replace"},
+                                                   {Combine::kModulate, "modulate"},
+                                                   {Combine::kDecal, "decal"},
+                                                   {Combine::kBlend, "blend"},
+                                                   {Combine::kAdd, "add"}});
+constexpr auto kBlendFactorNames =
+    enumNames<BlendFactor>({{BlendFactor::kZero, "zero"},
+                            {BlendFactor::kOne, "one"},
+                            {BlendFactor::kSrcColor, "src_color"},
+                            {BlendFactor::kOneMinusSrcColor, "one_minus_src_color"},
+                            {BlendFactor::kDstColor, "dst_color"},
+                            {BlendFactor::kOneMinusDstColor, "one_minus_dst_color"},
+                            {BlendFactor::kSrcAlpha, "src_alpha"},
+                            {BlendFactor::kOneMinusSrcAlpha, "one_minus_src_alpha"},
+                            {BlendFactor::kDstAlpha, "dst_alpha"},
+                            {BlendFactor::kOneMinusDstAlpha, "one_minus_dst_alpha"}});
 
 }  // namespace
 
@@ -45,6 +61,44 @@ std::optional<BuildQuality> parseBuildQuality(std::string_view name) {
   return kBuildQualityNames.parse(name);
 }
 std::string_view buildQualityName(BuildQuality value) { return kBuildQualityNames.name(value); }
+std::optional<Combine> parseCombine(std::string_view name) { return kCombineNames.parse(name); }
+std::string_view combineName(Combine value) { return kCombineNames.name(value); }
+std::optional<BlendFactor> parseBlendFactor(std::string_view name) { return kBlendFactorNames.parse(name); }
+std::string_view blendFactorName(BlendFactor value) { return kBlendFactorNames.name(value); }
+
+vec4 combine(Combine mode, const vec4& f, const vec4& t, bool textureHasAlpha, const vec3& cc) {
+  const vec3 cf(f), ct(t);
+  switch (mode) {
+    case Combine::kReplace: return vec4(ct, textureHasAlpha ? t.a : f.a);
+    case Combine::kModulate: return vec4(cf * ct, f.a * t.a);
+    case Combine::kDecal: return vec4(cf * (1.0f - t.a) + ct * t.a, f.a);
+    case Combine::kBlend: return vec4(cf * (vec3(1.0f) - ct) + cc * ct, f.a * t.a);
+    case Combine::kAdd: return vec4(cf + ct, f.a * t.a);
+  }
+  return f;
+}
+
+namespace {
+vec3 factor(BlendFactor b, const vec4& src, const vec3& dst) {
+  switch (b) {
+    case BlendFactor::kZero: return vec3(0.0f);
+    case BlendFactor::kOne: return vec3(1.0f);
+    case BlendFactor::kSrcColor: return vec3(src);
+    case BlendFactor::kOneMinusSrcColor: return vec3(1.0f) - vec3(src);
+    case BlendFactor::kDstColor: return dst;
+    case BlendFactor::kOneMinusDstColor: return vec3(1.0f) - dst;
+    case BlendFactor::kSrcAlpha: return vec3(src.a);
+    case BlendFactor::kOneMinusSrcAlpha: return vec3(1.0f - src.a);
+    case BlendFactor::kDstAlpha: return vec3(1.0f);
+    case BlendFactor::kOneMinusDstAlpha: return vec3(0.0f);
+  }
+  return vec3(0.0f);
+}
+}  // namespace
+
+vec3 blend(BlendFactor s, BlendFactor d, const vec4& src, const vec3& dst) {
+  return vec3(src) * factor(s, src, dst) + dst * factor(d, src, dst);
+}
 
 namespace {
 
@@ -123,6 +177,15 @@ void validate(const Material& m) {
   if (!(m.ior >= 1 && m.ior <= 10)) throwInput("ior ", m.ior, " must be in 1 … 10");
   if (!(std::isfinite(m.bumpScale))) throwInput("bump scale must be finite");
   if (!(std::isfinite(m.uvScale.x) && std::isfinite(m.uvScale.y))) throwInput("texture scale must be finite");
+  for (const TextureLayer& l : m.layers) {
+    if (!l.texture) throwInput("a texture layer needs a texture");
+    checkColor(l.color, "texture layer colour");
+    if (!(std::isfinite(l.scale.x) && std::isfinite(l.scale.y)))
+      throwInput("texture layer scale must be finite");
+  }
+  if (!(m.alpha >= 0 && m.alpha <= 1)) throwInput("material alpha ", m.alpha, " must be in 0 … 1");
+  if (m.blend && m.transmissive != vec3(0.0f))
+    throwInput("a material blends (glBlendFunc) or refracts (transmissive), not both");
 }
 
 void validate(const Camera& c) {

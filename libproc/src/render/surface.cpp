@@ -122,7 +122,7 @@ bool tangentsFrom(const vec3& e1, const vec3& e2, const dvec2& d1, const dvec2& 
 // bumped shading normal. diff: the primary ray's neighbours for the footprint.
 void applyTextures(const Ctx& ctx, Surface& s, const Differential* diff) {
   const Material& m = *s.mat;
-  if (!ctx.settings->textures || (!m.texture && !m.bump)) return;
+  if (!ctx.settings->textures || (!m.texture && !m.bump && m.layers.empty())) return;
   TexCoord tc;
   tc.uv = mapUv(s, s.p);
   tc.p = dvec3(s.toObject * glm::dvec4(dvec3(s.p), 1.0));
@@ -149,6 +149,8 @@ void applyTextures(const Ctx& ctx, Surface& s, const Differential* diff) {
     derivative(1, 0, tc.dx);
     derivative(0, 1, tc.dy);
   }
+  s.tc = tc;
+  s.hasTc = true;
   if (m.texture) {
     s.texTint = m.texture->eval(tc, m.filter);
     s.tint *= s.texTint;

@@ -28,7 +28,8 @@ ImageTexture::ImageTexture(std::int64_t width, std::int64_t height, int channels
                            Wrap wrap)
     : width_(width), height_(height), channels_(channels), wrap_(wrap) {
   if (width < 1 || height < 1) throwInput("texture size ", width, "x", height, " must be at least 1x1");
-  if (channels != 1 && channels != 3) throwInput("textures have 1 or 3 channels, not ", channels);
+  if (channels != 1 && channels != 3 && channels != 4)
+    throwInput("textures have 1, 3 or 4 channels, not ", channels);
   if (texels.size() != std::size_t(width) * std::size_t(height) * std::size_t(channels))
     throwInternal("texture: ", texels.size(), " values for ", width, "x", height, "x", channels);
   for (float& v : texels)
@@ -62,7 +63,7 @@ void ImageTexture::buildMips() const {
   });
 }
 
-vec3 ImageTexture::texel(const Level& l, std::int64_t x, std::int64_t y) const {
+vec4 ImageTexture::texel(const Level& l, std::int64_t x, std::int64_t y) const {
   if (wrap_ == Wrap::kRepeat) {
     x %= l.w, y %= l.h;
     if (x < 0) x += l.w;
@@ -71,7 +72,9 @@ vec3 ImageTexture::texel(const Level& l, std::int64_t x, std::int64_t y) const {
     x = std::clamp<std::int64_t>(x, 0, l.w - 1), y = std::clamp<std::int64_t>(y, 0, l.h - 1);
   }
   const float* t = l.data.data() + std::size_t((y * l.w + x) * channels_);
-  return channels_ == 1 ? vec3(t[0]) : vec3(t[0], t[1], t[2]);
+  return channels_ == 1   ? vec4(t[0], t[0], t[0], 1.0f)
+         : channels_ == 3 ? vec4(t[0], t[1], t[2], 1.0f)
+                          : vec4(t[0], t[1], t[2], t[3]);
 }
 
 namespace {
@@ -84,17 +87,17 @@ dvec2 texelPos(dvec2 uv, std::int64_t w, std::int64_t h) {
 double tame(double v) { return std::clamp(v, -4.0e15, 4.0e15); }
 }  // namespace
 
-vec3 ImageTexture::bilinear(const Level& l, dvec2 uv) const {
+vec4 ImageTexture::bilinear(const Level& l, dvec2 uv) const {
   const dvec2 p = texelPos(uv, l.w, l.h);
   const double fx = std::floor(tame(p.x)), fy = std::floor(tame(p.y));
   const auto x = std::int64_t(fx), y = std::int64_t(fy);
   const float tx = float(tame(p.x) - fx), ty = float(tame(p.y) - fy);
-  const vec3 a = glm::mix(texel(l, x, y), texel(l, x + 1, y), tx);
-  const vec3 b = glm::mix(texel(l, x, y + 1), texel(l, x + 1, y + 1), tx);
+  const vec4 a = glm::mix(texel(l, x, y), texel(l, x + 1, y), tx);
+  const vec4 b = glm::mix(texel(l, x, y + 1), texel(l, x + 1, y + 1), tx);
   return glm::mix(a, b, ty);
 }
 
-vec3 ImageTexture::bicubic(const Level& l, dvec2 uv) const {
+vec4 ImageTexture::bicubic(const Level& l, dvec2 uv) const {
   const dvec2 p = texelPos(uv, l.w, l.h);
   const double fx = std::floor(tame(p.x)), fy = std::floor(tame(p.y));
   const auto x = std::int64_t(fx), y = std::int64_t(fy);
@@ -110,16 +113,16 @@ vec3 ImageTexture::bicubic(const Level& l, dvec2 uv) const {
   float wx[4], wy[4];
   weights(tx, wx);
   weights(ty, wy);
-  vec3 c(0.0f);
+  vec4 c(0.0f);
   for (int j = 0; j < 4; ++j) {
-    vec3 row(0.0f);
+    vec4 row(0.0f);
     for (int i = 0; i < 4; ++i) row += wx[i] * texel(l, x - 1 + i, y - 1 + j);
     c += wy[j] * row;
   }
   return c;
 }
 
-vec3 ImageTexture::trilinear(dvec2 uv, float lod) const {
+vec4 ImageTexture::trilinear(dvec2 uv, float lod) const {
   const int top = int(levels_.size()) - 1;
   if (!(lod > 0.0f)) return bilinear(levels_[0], uv);
   if (lod >= float(top)) return bilinear(levels_[std::size_t(top)], uv);
@@ -144,7 +147,9 @@ int ImageTexture::probesOf(vec2 dx, vec2 dy, std::int64_t w, std::int64_t h) {
   return std::clamp(int(std::ceil(ratio)), 1, 16);
 }
 
-vec3 ImageTexture::eval(const TexCoord& t, Filter filter) const {
+vec3 ImageTexture::eval(const TexCoord& t, Filter filter) const { return vec3(evalRgba(t, filter)); }
+
+vec4 ImageTexture::evalRgba(const TexCoord& t, Filter filter) const {
   const Level& base = levels_[0];
   switch (filter) {
     case Filter::kNearest: {
@@ -172,7 +177,7 @@ vec3 ImageTexture::eval(const TexCoord& t, Filter filter) const {
       const vec2 major = lx >= ly ? t.dx : t.dy;
       const float lod = std::log2(std::max(lx, ly) / float(n));
       if (lod > 0) buildMips();
-      vec3 c(0.0f);
+      vec4 c(0.0f);
       for (int k = 0; k < n; ++k) {
         const double s = (double(k) + 0.5) / double(n) - 0.5;
         c += trilinear(t.uv + s * dvec2(major), lod);
@@ -180,7 +185,7 @@ vec3 ImageTexture::eval(const TexCoord& t, Filter filter) const {
       return c / float(n);
     }
   }
-  return vec3(0.0f);
+  return vec4(0.0f);
 }
 
 std::shared_ptr<ImageTexture> checkerTexture(int texels, int squares, float a, float b) {

@@ -115,6 +115,8 @@ void buildScene(const SceneDesc& s, render::Scene& out, Stats* stats, ProgressSi
     if (s.settings.textures) {
       r.texture = textures.get(m.texture, m.textureSeed, false);
       r.bump = textures.get(m.bump, m.textureSeed, true);
+      for (const LayerDesc& l : m.layers)
+        r.layers.push_back({textures.get(l.texture, m.textureSeed, false, true), l.mode, l.color, l.scale});
     }
     return r;
   };
@@ -256,7 +258,8 @@ void buildScene(const SceneDesc& s, render::Scene& out, Stats* stats, ProgressSi
   // that is also a surface: its first variant, as a prototype).
   std::unordered_set<std::string_view> instanced;  // sources of `instance` objects
   for (const std::string& name : s.rendered)
-    if (const ObjectDesc& o = *objects.at(name); o.type == ObjectType::kInstance) instanced.insert(o.sources[0]);
+    if (const ObjectDesc& o = *objects.at(name); o.type == ObjectType::kInstance)
+      instanced.insert(o.sources[0]);
   auto makePrototype = [&](const ObjectDesc& o, int k, ScatterSurface* surface) {
     if (prototypes.count({o.name, k})) return;
     std::optional<std::uint64_t> seed;
@@ -359,7 +362,8 @@ void buildScene(const SceneDesc& s, render::Scene& out, Stats* stats, ProgressSi
       wrap(o, [&] {
         for (const Placement& p : placements[o.name]) {
           const int source = int(p.choice) / o.variants, variant = int(p.choice) % o.variants;
-          for (int id : prototypes.at({o.sources[std::size_t(source)], variant})) out.addInstance(id, p.transform);
+          for (int id : prototypes.at({o.sources[std::size_t(source)], variant}))
+            out.addInstance(id, p.transform);
         }
       });
       placed += std::int64_t(placements[o.name].size());

@@ -361,10 +361,10 @@ void parseLight(const Parser& P, const toml::table& t, SceneDesc& s) {
 }
 
 void parseMaterial(const Parser& P, const std::string& name, const toml::table& t, SceneDesc& s) {
-  P.keys(t,
-         {"ambient", "diffuse", "specular", "emission", "shininess", "two_sided", "shading", "vertex_colors",
-          "reflective", "transmissive", "ior", "texture", "texture_filter", "texture_scale", "texture_seed",
-          "mapping", "bump", "bump_scale"},
+  P.keys(t, {"ambient",        "diffuse",       "specular",     "emission",     "shininess", "two_sided",
+             "shading",        "vertex_colors", "reflective",   "transmissive", "ior",       "texture",
+             "texture_filter", "texture_scale", "texture_seed", "mapping",      "bump",      "bump_scale",
+             "layers",         "alpha",         "blend"},
          cat("[material.", name, "]"));
   MaterialDesc md;
   md.name = name;
@@ -408,6 +408,61 @@ void parseMaterial(const Parser& P, const std::string& name, const toml::table& 
     m.mapping = *mp;
   }
   if (auto n = t.get("bump_scale")) m.bumpScale = float(P.number(*n, "bump_scale", -1e30, 1e30));
+  if (auto n = t.get("layers")) {
+    const toml::array* a = n->as_array();
+    if (!a)
+      P.fail(n->source(), "'layers' must be an array of tables: [{ texture = \"x.png\", mode = \"decal\" }]");
+    if (a->size() > 16) P.fail(n->source(), "at most 16 texture layers (got ", a->size(), ")");
+    for (const toml::node& e : *a) {
+      const toml::table& lt = P.table(e, "layers");
+      P.keys(lt, {"texture", "mode", "color", "scale"}, "a texture layer");
+      LayerDesc l;
+      const toml::node* tn = lt.get("texture");
+      if (!tn) P.fail(e.source(), "a texture layer needs a 'texture'");
+      l.texture = parseTexture(P, *tn, "texture", s);
+      if (auto mn = lt.get("mode")) {
+        const std::string v = P.string(*mn, "mode");
+        const auto c = render::parseCombine(v);
+        if (!c)
+          P.fail(mn->source(), "'mode' must be replace, modulate, decal, blend or add",
+                 didYouMean(v, {"replace", "modulate", "decal", "blend", "add"}));
+        l.mode = *c;
+      }
+      if (auto cn = lt.get("color")) l.color = P.color(*cn, "color");
+      if (auto sn = lt.get("scale")) {
+        if (sn->is_array())
+          l.scale = vec2(P.vector<2>(*sn, "scale", -1e30, 1e30));
+        else
+          l.scale = vec2(float(P.number(*sn, "scale", -1e30, 1e30)));
+      }
+      md.layers.push_back(std::move(l));
+    }
+  }
+  if (auto n = t.get("alpha")) m.alpha = float(P.number(*n, "alpha", 0, 1));
+  if (auto n = t.get("blend")) {
+    const toml::array* a = n->as_array();
+    if (!a || a->size() != 2)
+      P.fail(n->source(),
+             "'blend' must be [source factor, destination factor], e.g. [\"src_alpha\", "
+             "\"one_minus_src_alpha\"]");
+    render::BlendFactor f[2];
+    for (std::size_t i = 0; i < 2; ++i) {
+      const std::string v = P.string(*a->get(i), "blend");
+      const auto b = render::parseBlendFactor(v);
+      if (!b)
+        P.fail(a->get(i)->source(), "unknown blend factor '", v, "'",
+               didYouMean(
+                   v, {"zero", "one", "src_color", "one_minus_src_color", "dst_color", "one_minus_dst_color",
+                       "src_alpha", "one_minus_src_alpha", "dst_alpha", "one_minus_dst_alpha"}),
+               " (zero, one, src_color, one_minus_src_color, dst_color, one_minus_dst_color, src_alpha, "
+               "one_minus_src_alpha, dst_alpha, one_minus_dst_alpha)");
+      f[i] = *b;
+    }
+    m.blend = true;
+    m.blendSrc = f[0], m.blendDst = f[1];
+    if (m.transmissive != vec3(0.0f))
+      P.fail(n->source(), "a material blends (glBlendFunc) or refracts (transmissive), not both");
+  }
   s.materials.push_back(std::move(md));
 }
 
@@ -814,6 +869,7 @@ SceneDesc loadScene(const std::string& path) {
     if (!usedMaterials.count(m.name)) continue;
     check(m.texture);
     check(m.bump);
+    for (const LayerDesc& l : m.layers) check(l.texture);
   }
   for (const ObjectDesc& o : s.objects)
     if (rendered.count(o.name)) check(o.densityMap);

@@ -136,7 +136,20 @@ std::string saveScene(const SceneDesc& s, const render::Bounds* bounds) {
     o << "texture_filter = " << str(render::filterName(m.filter)) << "\ntexture_scale = [" << num(m.uvScale.x)
       << ", " << num(m.uvScale.y) << "]\ntexture_seed = " << seedValue(md.textureSeed)
       << "\nmapping = " << str(render::mappingName(m.mapping)) << "\nbump_scale = " << num(m.bumpScale)
-      << "\n";
+      << "\nalpha = " << num(m.alpha) << "\n";
+    if (!md.layers.empty()) {
+      o << "layers = [";
+      for (std::size_t i = 0; i < md.layers.size(); ++i) {
+        const LayerDesc& l = md.layers[i];
+        o << (i ? ", " : "") << "{ texture = " << str(textureName(s, l.texture))
+          << ", mode = " << str(render::combineName(l.mode)) << ", color = " << arr(l.color) << ", scale = ["
+          << num(l.scale.x) << ", " << num(l.scale.y) << "] }";
+      }
+      o << "]\n";
+    }
+    if (m.blend)
+      o << "blend = [" << str(render::blendFactorName(m.blendSrc)) << ", "
+        << str(render::blendFactorName(m.blendDst)) << "]\n";
   }
   for (const ObjectDesc& ob : s.objects) {
     o << "\n[object." << key(ob.name) << "]\ntype = " << str(objectTypeName(ob.type)) << "\n";

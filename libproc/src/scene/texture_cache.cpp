@@ -9,14 +9,14 @@
 namespace proc::scene::detail {
 
 std::shared_ptr<const render::Texture> TextureCache::get(const TextureDesc& d, std::uint64_t seed,
-                                                         bool height) {
+                                                         bool height, bool alpha) {
   if (d.empty()) return nullptr;
-  const std::string key = cat(d.spec, "|", seed, "|", height);
+  const std::string key = cat(d.spec, "|", seed, "|", height, "|", alpha);
   auto it = cache_.find(key);
   if (it != cache_.end()) return it->second;
   std::shared_ptr<const render::Texture> t;
   try {
-    t = make(d, seed, height);
+    t = make(d, seed, height, alpha);
   } catch (const Error& e) {
     throw Error(e.kind(), cat(d.where, ": ", e.what()));
   }
@@ -25,7 +25,7 @@ std::shared_ptr<const render::Texture> TextureCache::get(const TextureDesc& d, s
 }
 
 std::shared_ptr<const render::Texture> TextureCache::make(const TextureDesc& d, std::uint64_t seed,
-                                                          bool height) {
+                                                          bool height, bool alpha) {
   if (d.spec == "checker") return render::checkerTexture(512, 8, 0.15f, 0.85f);
   if (auto preset = noise::parsePreset(d.spec)) {
     auto tex = std::make_shared<noise::Texture>(*preset, noise::presetFractal(*preset, seed));
@@ -37,13 +37,13 @@ std::shared_ptr<const render::Texture> TextureCache::make(const TextureDesc& d, 
     });
   }
   io::Image img = io::readImage(d.path);
-  const int c = img.channels >= 3 ? 3 : 1;
+  const int c = alpha && !height && img.channels == 4 ? 4 : img.channels >= 3 ? 3 : 1;
   std::vector<float> texels(std::size_t(img.width) * std::size_t(img.height) * std::size_t(c));
   const bool srgb = img.colorSpace == "sRGB" && !height;
   for (std::size_t i = 0; i < std::size_t(img.width * img.height); ++i)
     for (int k = 0; k < c; ++k) {
       const float v = img.pixels[i * std::size_t(img.channels) + std::size_t(k)];
-      texels[i * std::size_t(c) + std::size_t(k)] = srgb ? srgbToLinear(v) : v;
+      texels[i * std::size_t(c) + std::size_t(k)] = srgb && k < 3 ? srgbToLinear(v) : v;  // alpha is linear
     }
   return std::make_shared<render::ImageTexture>(img.width, img.height, c, std::move(texels));
 }

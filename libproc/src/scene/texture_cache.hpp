@@ -15,11 +15,14 @@ namespace proc::scene::detail {
 class TextureCache {
  public:
   /// The texture of `d` (null if d is empty), made on first use; errors are
-  /// prefixed with d.where. `height`: a bump map (one channel, not sRGB).
-  std::shared_ptr<const render::Texture> get(const TextureDesc& d, std::uint64_t seed, bool height);
+  /// prefixed with d.where. `height`: a bump map (one channel, not sRGB);
+  /// `alpha`: an image's alpha channel is kept (a texture layer).
+  std::shared_ptr<const render::Texture> get(const TextureDesc& d, std::uint64_t seed, bool height,
+                                             bool alpha = false);
 
  private:
-  static std::shared_ptr<const render::Texture> make(const TextureDesc& d, std::uint64_t seed, bool height);
+  static std::shared_ptr<const render::Texture> make(const TextureDesc& d, std::uint64_t seed, bool height,
+                                                     bool alpha);
   std::map<std::string, std::shared_ptr<const render::Texture>> cache_;
 };
 

@@ -40,6 +40,29 @@ enum class LightType { kDirectional, kPoint, kSpot, kSphere, kRect };
 /// projection of the object-space position.
 enum class Mapping { kUv, kPlanar, kSpherical, kCylindrical };
 enum class BuildQuality { kLow, kMedium, kHigh };
+/// glTexEnv's modes (OpenGL 1.1 §3.8.9), applied to the lit fragment colour
+/// Cf and alpha Af with a layer's Ct, At (Cc: the layer's colour):
+///   replace   C = Ct,               A = At (Af for a texture without alpha)
+///   modulate  C = Cf·Ct,            A = Af·At
+///   decal     C = Cf(1 − At) + Ct·At, A = Af
+///   blend     C = Cf(1 − Ct) + Cc·Ct, A = Af·At
+///   add       C = Cf + Ct,          A = Af·At
+enum class Combine { kReplace, kModulate, kDecal, kBlend, kAdd };
+/// glBlendFunc's factors. The source is the surface's colour and alpha
+/// after its layers; the destination is what the ray sees behind it
+/// (alpha 1: the picture is opaque).
+enum class BlendFactor {
+  kZero,
+  kOne,
+  kSrcColor,
+  kOneMinusSrcColor,
+  kDstColor,
+  kOneMinusDstColor,
+  kSrcAlpha,
+  kOneMinusSrcAlpha,
+  kDstAlpha,
+  kOneMinusDstAlpha
+};
 
 std::optional<Shading> parseShading(std::string_view name);
 std::string_view shadingName(Shading s);
@@ -51,6 +74,24 @@ std::optional<Mapping> parseMapping(std::string_view name);
 std::string_view mappingName(Mapping m);
 std::optional<BuildQuality> parseBuildQuality(std::string_view name);
 std::string_view buildQualityName(BuildQuality q);
+std::optional<Combine> parseCombine(std::string_view name);
+std::string_view combineName(Combine c);
+std::optional<BlendFactor> parseBlendFactor(std::string_view name);
+std::string_view blendFactorName(BlendFactor f);
+/// The colour of `c` combined by `mode` over fragment `f` (RGB, alpha).
+vec4 combine(Combine mode, const vec4& f, const vec4& t, bool textureHasAlpha, const vec3& layerColor);
+/// src·S + dst·D with glBlendFunc's factors (alpha: the source's; the
+/// destination's is 1).
+vec3 blend(BlendFactor s, BlendFactor d, const vec4& src, const vec3& dst);
+
+/// One texture unit of multi-texturing: its texture and how it combines
+/// with the fragment (glTexEnv).
+struct TextureLayer {
+  std::shared_ptr<const Texture> texture;
+  Combine mode = Combine::kModulate;
+  vec3 color{0.0f};        ///< GL_TEXTURE_ENV_COLOR, for kBlend
+  vec2 scale{1.0f, 1.0f};  ///< repeats, times the material's uvScale
+};
 
 /// OpenGL's material (glMaterial): colours are linear RGB.
 struct Material {
@@ -78,6 +119,18 @@ struct Material {
   float bumpScale = 1.0f;               ///< height units per texture unit (world units)
   Mapping mapping = Mapping::kUv;
   vec2 uvScale{1.0f, 1.0f};  ///< repeats per unit of uv (or per world unit of a projection)
+  /// Texture units applied in order to the lit colour (OpenGL's fixed
+  /// pipeline: texturing after lighting), each by its Combine mode, after
+  /// `texture` (which multiplies ambient and diffuse before lighting).
+  std::vector<TextureLayer> layers;
+  /// The fragment's alpha Af (OpenGL: the diffuse colour's alpha); used only
+  /// by the layers' alpha and by blending.
+  float alpha = 1.0f;
+  /// glBlendFunc(blendSrc, blendDst) with what is behind the surface (the
+  /// ray continued straight through). Not with `transmissive`.
+  bool blend = false;
+  BlendFactor blendSrc = BlendFactor::kSrcAlpha;
+  BlendFactor blendDst = BlendFactor::kOneMinusSrcAlpha;
 };
 
 /// Premultiplied RGBA and Porter–Duff's over: a over b = a + (1 − αa)·b.

@@ -44,11 +44,17 @@ class Texture {
   virtual ~Texture() = default;
   /// Linear RGB.
   virtual vec3 eval(const TexCoord& t, Filter filter) const = 0;
+  /// Linear RGB and straight (not premultiplied) alpha; 1 where the
+  /// texture has none.
+  virtual vec4 evalRgba(const TexCoord& t, Filter filter) const { return vec4(eval(t, filter), 1.0f); }
+  /// Whether evalRgba's alpha is the texture's own (an RGBA image).
+  virtual bool hasAlpha() const { return false; }
   /// Texels per unit of uv along u (for bump-map differences); 0 = continuous.
   virtual double resolution() const { return 0.0; }
 };
 
-/// An image texture: width × height texels of 1 or 3 channels (linear float,
+/// An image texture: width × height texels of 1, 3 or 4 (RGBA, straight
+/// alpha) channels (linear float,
 /// row 0 at the top, v = 1 at the top as in OpenGL). The mip pyramid (2×2 box
 /// filter, odd sizes rounded up) is built on the first lookup that needs it.
 class ImageTexture : public Texture {
@@ -56,6 +62,8 @@ class ImageTexture : public Texture {
   ImageTexture(std::int64_t width, std::int64_t height, int channels, std::vector<float> texels,
                Wrap wrap = Wrap::kRepeat);
   vec3 eval(const TexCoord& t, Filter filter) const override;
+  vec4 evalRgba(const TexCoord& t, Filter filter) const override;
+  bool hasAlpha() const override { return channels_ == 4; }
   double resolution() const override { return double(std::max(width_, height_)); }
 
   std::int64_t width() const { return width_; }
@@ -74,10 +82,10 @@ class ImageTexture : public Texture {
     std::vector<float> data;
   };
   void buildMips() const;
-  vec3 texel(const Level& l, std::int64_t x, std::int64_t y) const;
-  vec3 bilinear(const Level& l, dvec2 uv) const;
-  vec3 bicubic(const Level& l, dvec2 uv) const;
-  vec3 trilinear(dvec2 uv, float lod) const;
+  vec4 texel(const Level& l, std::int64_t x, std::int64_t y) const;
+  vec4 bilinear(const Level& l, dvec2 uv) const;
+  vec4 bicubic(const Level& l, dvec2 uv) const;
+  vec4 trilinear(dvec2 uv, float lod) const;
 
   std::int64_t width_, height_;
   int channels_;

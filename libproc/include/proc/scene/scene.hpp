@@ -29,10 +29,19 @@ struct TextureDesc {
   bool empty() const { return spec.empty(); }
 };
 
+/// One texture unit of a material (`layers = [{ texture = …, mode = … }]`).
+struct LayerDesc {
+  TextureDesc texture;
+  render::Combine mode = render::Combine::kModulate;
+  vec3 color{0.0f};
+  vec2 scale{1.0f, 1.0f};
+};
+
 struct MaterialDesc {
   std::string name;
   render::Material material;  ///< textures are bound by buildScene
   TextureDesc texture, bump;
+  std::vector<LayerDesc> layers;
   std::uint64_t textureSeed = 0;
 };
 

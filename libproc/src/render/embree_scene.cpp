@@ -559,8 +559,8 @@ void Scene::commit(BuildQuality quality, Stats* stats, ProgressSink* sink) {
     detail::CoordFrame& f = s.frames[k];
     f.scene = rtcNewScene(s.device);
     // A prototype's BVH is shared by all its instances: compact.
-    rtcSetSceneFlags(f.scene, k < s.worldFrames ? RTC_SCENE_FLAG_ROBUST
-                                                : RTC_SCENE_FLAG_ROBUST | RTC_SCENE_FLAG_COMPACT);
+    rtcSetSceneFlags(
+        f.scene, k < s.worldFrames ? RTC_SCENE_FLAG_ROBUST : RTC_SCENE_FLAG_ROBUST | RTC_SCENE_FLAG_COMPACT);
     rtcSetSceneBuildQuality(f.scene, toEmbree(quality));
   }
   std::int64_t counts[4] = {0, 0, 0, 0};

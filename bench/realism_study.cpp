@@ -12,11 +12,14 @@
 #include <cmath>
 #include <cstdio>
 #include <memory>
+#include <string>
 
+#include <glm/geometric.hpp>
 #include <glm/gtc/matrix_transform.hpp>
 
 #include "proc/core/grid.hpp"
 #include "proc/core/stats.hpp"
+#include "proc/noise/texture.hpp"
 #include "proc/render/renderer.hpp"
 #include "proc/render/texture.hpp"
 
@@ -149,6 +152,68 @@ int main() {
     const Result r = run(p2, low, {}, flat);
     std::printf("| %s | %.4f | %.4f |\n", std::string(filterName(f)).c_str(), r.seconds,
                 rmse(r.frame, texRef.frame));
+  }
+
+  std::printf(
+      "\n## Procedural textures (the same receding plane, 320x180, 1 spp)\n\n"
+      "| texture | lookup | time (s) | RMSE vs 256 spp unfiltered |\n|---|---|---:|---:|\n");
+  for (noise::Preset preset : {noise::Preset::kMarble, noise::Preset::kGranite}) {
+    auto pattern = std::make_shared<noise::Texture>(preset, noise::presetFractal(preset, 1));
+    const noise::Ramp ramp = noise::presetRamp(preset);
+    auto procedural = [&](bool bandLimited) {
+      return std::make_shared<ProceduralTexture>([pattern, ramp, bandLimited](const TexCoord& c) {
+        const double footprint = bandLimited ? double(std::max(glm::length(c.dx), glm::length(c.dy))) : 0.0;
+        return ramp.at(pattern->filteredPattern(c.uv.x, c.uv.y, 0.0, footprint));
+      });
+    };
+    auto planeWith = [&](bool bandLimited, Scene& out) {
+      Material mm = tex;
+      mm.texture = procedural(bandLimited);
+      mm.uvScale = vec2(40.0f);
+      out.addMesh(quad(400), dmat4(1.0), {mm});
+      out.commit();
+    };
+    Scene refScene;
+    planeWith(false, refScene);
+    const Result pref = run(refScene, low, {}, fref);
+    for (bool bandLimited : {false, true}) {
+      Scene p3;
+      planeWith(bandLimited, p3);
+      const Result r = run(p3, low, {}, flat);
+      std::printf("| %s | %s | %.4f | %.4f |\n", std::string(noise::presetName(preset)).c_str(),
+                  bandLimited ? "band-limited" : "point", r.seconds, rmse(r.frame, pref.frame));
+    }
+  }
+
+  std::printf(
+      "\n## Textures in a mirror (the checkerboard plane seen in a flat mirror, 320x180, 1 spp)\n\n"
+      "| filter | time (s) | RMSE vs 256-spp bilinear |\n|---|---:|---:|\n");
+  {
+    Material flatMirror;
+    flatMirror.ambient = flatMirror.diffuse = vec3(0.0f);
+    flatMirror.reflective = vec3(1.0f);
+    auto mirrored = [&](Filter f, Scene& out) {
+      Material mm = tex;
+      mm.filter = f;
+      out.addMesh(quad(400), makeTransform(dvec3(0, 2, 0), dvec3(0), dvec3(1)), {mm});
+      out.addMesh(quad(400), dmat4(1.0), {flatMirror});
+      out.commit();
+    };
+    Camera down;
+    down.position = {0, 1, 0};
+    down.lookAt = {0, 0.8, -1};
+    down.fov = 50;
+    Scene refMirror;
+    mirrored(Filter::kBilinear, refMirror);
+    const Result mref = run(refMirror, down, {}, fref);
+    for (Filter f : {Filter::kBilinear, Filter::kTrilinear, Filter::kAnisotropic}) {
+      Scene p4;
+      mirrored(f, p4);
+      run(p4, down, {}, flat);
+      const Result r = run(p4, down, {}, flat);
+      std::printf("| %s | %.4f | %.4f |\n", std::string(filterName(f)).c_str(), r.seconds,
+                  rmse(r.frame, mref.frame));
+    }
   }
 
   std::printf(

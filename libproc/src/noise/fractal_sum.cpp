@@ -108,6 +108,34 @@ Fractal::Fractal(const FractalParams& params)
     }
     case FractalType::kCellular: boundMin_ = 0, boundMax_ = b * sum; break;
   }
+  // Each octave's mean term (what a band-limited sum puts in place of an
+  // octave too fine for its footprint): E[v] of the base noise over 4096
+  // hashed points, v as the type's term (ridged without its weight).
+  // Gradient noise has mean 0 by symmetry: fBm and Perlin need no samples.
+  if (params_.type != FractalType::kPerlin && params_.type != FractalType::kFbm) {
+    constexpr int kPoints = 4096;
+    double mean = 0;
+    const Octave o0 = octaves_.front();
+    for (int i = 0; i < kPoints; ++i) {
+      double q[4];
+      for (int a = 0; a < 4; ++a)
+        q[a] = 1000.0 * rng::uniform(0x3EA9ull, i, a, 0) / std::max(o0.frequency, 1e-300);
+      const double nv = baseValue(o0, q);
+      const double r = params_.ridgeOffset - std::fabs(nv);
+      switch (params_.type) {
+        case FractalType::kPerlin:
+        case FractalType::kFbm:
+        case FractalType::kCellular: mean += nv; break;
+        case FractalType::kTurbulence: mean += std::fabs(nv); break;
+        case FractalType::kBillow: mean += 2 * std::fabs(nv) - 1; break;
+        case FractalType::kRidged: mean += r * r; break;
+      }
+    }
+    termMean_ = mean / kPoints;
+  }
+  tailMean_.assign(octaves_.size() + 1, 0.0);
+  for (std::size_t k = octaves_.size(); k-- > 0;)
+    tailMean_[k] = tailMean_[k + 1] + octaves_[k].amplitude * termMean_;
   if (params_.warp > 0) {
     FractalParams w = params_;
     w.type = FractalType::kFbm;
@@ -274,6 +302,75 @@ double Fractal::value(double x, double y, double z, double w) const {
   double q[4] = {x, y, z, w};
   for (int i = 0; i < axes; ++i) q[i] += params_.warp * warp_[i]->value(x, y, z, w) / warp_[i]->boundMax();
   return unwarpedValue(q);
+}
+
+}  // namespace proc::noise
+
+namespace proc::noise {
+
+namespace {
+// Widths (lattice cells) of the Gaussian fits to ρ (see octaveWeight), and
+// where the weight reaches 0 (x/a = 2.1: exp(−4.4) = 1.2%).
+constexpr double kPlainWidth = 1.355, kFoldedWidth = 0.9, kCut = 2.1;
+}  // namespace
+
+double octaveWeight(double frequency, double footprint, bool folded) {
+  // ρ(x) ≈ exp(−(x/a)²) for a box x cells wide, a fitted to the measured
+  // correlation (bench/noise_filter_study.cpp), shifted to reach 0 at kCut.
+  const double a = folded ? kFoldedWidth : kPlainWidth;
+  const double x = frequency * footprint / a;
+  if (!(x > 0)) return 1.0;
+  if (x >= kCut) return 0.0;
+  static const double floor = std::exp(-kCut * kCut);
+  return (std::exp(-x * x) - floor) / (1 - floor);
+}
+
+double Fractal::filteredValue(double x, double y, double z, double w, double footprint) const {
+  if (!(footprint > 0) || !std::isfinite(footprint)) return value(x, y, z, w);
+  double p[4] = {x, y, z, w};
+  if (warp_[0]) {
+    // The warp displaces; its own detail is kept (it moves the pattern, it
+    // does not add frequencies of its own at the footprint's scale).
+    const int axes = std::min(params_.dimensions, 3);
+    for (int i = 0; i < axes; ++i) p[i] += params_.warp * warp_[i]->value(x, y, z, w) / warp_[i]->boundMax();
+  }
+  const bool folded = this->folded();
+  double total = 0, signal = 0;
+  for (std::size_t k = 0; k < octaves_.size(); ++k) {
+    const Octave& o = octaves_[k];
+    const double f = std::max({o.scale[0], o.scale[1], o.scale[2], o.scale[3]});
+    const double wk = octaveWeight(f, footprint, folded);
+    if (wk <= 0) return total + tailMean_[k];  // every finer octave too
+    const double n = baseValue(o, p);
+    double v = 0;
+    switch (params_.type) {
+      case FractalType::kPerlin:
+      case FractalType::kFbm:
+      case FractalType::kCellular: v = n; break;
+      case FractalType::kTurbulence: v = std::fabs(n); break;
+      case FractalType::kBillow: v = 2 * std::fabs(n) - 1; break;
+      case FractalType::kRidged: {
+        const double weight = k > 0 ? std::clamp(signal * params_.ridgeGain, 0.0, 1.0) : 1.0;
+        const double r = params_.ridgeOffset - std::fabs(n);
+        v = r * r * weight;
+        signal = v;
+        break;
+      }
+    }
+    total += o.amplitude * (wk * v + (1 - wk) * termMean_);
+  }
+  return total;
+}
+
+int Fractal::octavesFor(double footprint) const {
+  if (!(footprint > 0) || !std::isfinite(footprint)) return octavesUsed();
+  int n = 0;
+  for (const Octave& o : octaves_) {
+    if (octaveWeight(std::max({o.scale[0], o.scale[1], o.scale[2], o.scale[3]}), footprint, folded()) <= 0)
+      break;
+    ++n;
+  }
+  return n;
 }
 
 }  // namespace proc::noise

@@ -205,4 +205,27 @@ Sample Texture::pattern(double x, double y, double z) const {
   return t;
 }
 
+double Texture::filteredPattern(double x, double y, double z, double footprint) const {
+  if (!(footprint > 0) || !std::isfinite(footprint)) return pattern(x, y, z).value;
+  const double n = fractal_.filteredValue(x, y, z, 0, footprint);
+  const double bound = std::max(std::fabs(fractal_.boundMin()), std::fabs(fractal_.boundMax()));
+  switch (preset_) {
+    case Preset::kMarble: {
+      const double k = 4.0 / bound, stripes = 5.0;
+      // The stripes' carrier (5 per unit) fades to its mean like an octave.
+      const double w = octaveWeight(stripes, footprint, false);
+      return 0.5 + 0.5 * w * std::sin(kTwoPi * (x * stripes + k * n));
+    }
+    case Preset::kWood: {
+      const double rings = 12.0, k = 0.6 / bound;
+      const double dx = x - 0.5, dy = y - 0.5, r = std::sqrt(dx * dx + dy * dy);
+      const double w = octaveWeight(rings, footprint, false);
+      return 0.5 + 0.5 * w * std::sin(kTwoPi * (rings * r + k * n));
+    }
+    case Preset::kClouds: return std::clamp(0.5 + 0.5 * 2.2 * n / bound, 0.0, 1.0);
+    case Preset::kGranite: return std::clamp(n * 2.5 / bound, 0.0, 1.0);
+  }
+  return 0.5;
+}
+
 }  // namespace proc::noise

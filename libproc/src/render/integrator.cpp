@@ -68,7 +68,8 @@ struct Sample {
   float id;
 };
 
-vec3 traceRay(const Ctx& ctx, const vec3& org, const vec3& dir, int depth, float weight, Counters& k);
+vec3 traceRay(const Ctx& ctx, const vec3& org, const vec3& dir, int depth, float weight,
+              const Differential* diff, Counters& k);
 
 vec3 shade(const Ctx& ctx, Surface& s, const vec3& dir, const vec3& v, int depth, float weight,
            const Differential* diff, Counters& k) {
@@ -111,7 +112,7 @@ vec3 shade(const Ctx& ctx, Surface& s, const vec3& dir, const vec3& v, int depth
     } else {
       const vec3 away = glm::dot(dir, s.ng) > 0 ? s.ng : -s.ng;
       ++k.blend;
-      behind = traceRay(ctx, offsetRay(s.p, away, s.errMag), dir, depth + 1, weight, k);
+      behind = traceRay(ctx, offsetRay(s.p, away, s.errMag), dir, depth + 1, weight, diff, k);
     }
     c = blend(m.blendSrc, m.blendDst, vec4(c, alpha), behind);
   }
@@ -124,16 +125,20 @@ vec3 shade(const Ctx& ctx, Surface& s, const vec3& dir, const vec3& v, int depth
   // The normal facing the incoming ray, for reflection and refraction.
   vec3 n = glm::dot(dir, s.ns) < 0 ? s.ns : -s.ns;
   const vec3 ngFacing = glm::dot(dir, s.ng) < 0 ? s.ng : -s.ng;
-  auto bounce = [&](const vec3& d, float w) {
+  // The bounced ray carries its differentials (textures in mirrors and
+  // behind glass are filtered by their footprint there).
+  auto bounce = [&](const vec3& d, float w, bool refracted, float eta) {
     const vec3 o = offsetRay(s.p, glm::dot(d, ngFacing) > 0 ? ngFacing : -ngFacing, s.errMag);
-    return traceRay(ctx, o, d, depth + 1, w, k);
+    Differential next;
+    const bool carried = diff && bounceDifferential(s, *diff, dir, refracted, eta, next);
+    return traceRay(ctx, o, d, depth + 1, w, carried ? &next : nullptr, k);
   };
   vec3 result = c;
   if (m.reflective != vec3(0.0f) && weight * maxc(m.reflective) > ctx.settings->minWeight) {
     vec3 r = reflect(dir, n);
     if (glm::dot(r, ngFacing) <= 0) r = reflect(dir, ngFacing);  // shading normal bent past the horizon
     ++k.reflection;
-    result += m.reflective * bounce(r, weight * maxc(m.reflective));
+    result += m.reflective * bounce(r, weight * maxc(m.reflective), false, 1.0f);
   }
   if (m.transmissive != vec3(0.0f)) {
     // Opacity 1 − kt: the surface over what is behind it.
@@ -143,7 +148,7 @@ vec3 shade(const Ctx& ctx, Surface& s, const vec3& dir, const vec3& v, int depth
       vec3 t;
       if (!refract(dir, n, eta, t)) t = reflect(dir, n);  // total internal reflection
       ++k.refraction;
-      result += m.transmissive * bounce(t, weight * maxc(m.transmissive));
+      result += m.transmissive * bounce(t, weight * maxc(m.transmissive), true, eta);
     }
   }
   return result;
@@ -168,14 +173,14 @@ Sample shadeHit(const Ctx& ctx, unsigned instID, unsigned geomID, unsigned primI
   return {c, t, s.ns, hitId(ctx, instID, geomID)};
 }
 
-vec3 traceRay(const Ctx& ctx, const vec3& org, const vec3& dir, int depth, float weight, Counters& k) {
+vec3 traceRay(const Ctx& ctx, const vec3& org, const vec3& dir, int depth, float weight,
+              const Differential* diff, Counters& k) {
   RTCIntersectContext ic;
   rtcInitIntersectContext(&ic);
   RTCRayHit rh = rayHit(org, dir);
   rtcIntersect1(ctx.s->scene, &ic, &rh);
   return shadeHit(ctx, rh.hit.instID[0], rh.hit.geomID, rh.hit.primID, rh.hit.u, rh.hit.v,
-                  vec3(rh.hit.Ng_x, rh.hit.Ng_y, rh.hit.Ng_z), org, dir, rh.ray.tfar, depth, weight, nullptr,
-                  k)
+                  vec3(rh.hit.Ng_x, rh.hit.Ng_y, rh.hit.Ng_z), org, dir, rh.ray.tfar, depth, weight, diff, k)
       .color;
 }
 
@@ -402,7 +407,7 @@ Frame Scene::render(const Camera& camera, const std::vector<Light>& lights, cons
             rtcIntersect16(valid, s.scene, &ic, &rh);
             for (int i = 0; i < 16; ++i) {
               if (!valid[i]) continue;
-              const Differential diff{sxs[i], sys[i]};
+              const Differential diff = primaryDifferential(cam, sxs[i], sys[i], ctx.footprint, W, H);
               const Sample r =
                   shadeHit(ctx, rh.hit.instID[0][i], rh.hit.geomID[i], rh.hit.primID[i], rh.hit.u[i],
                            rh.hit.v[i], vec3(rh.hit.Ng_x[i], rh.hit.Ng_y[i], rh.hit.Ng_z[i]), orgs[i],
@@ -421,7 +426,7 @@ Frame Scene::render(const Camera& camera, const std::vector<Light>& lights, cons
               RTCRayHit rh = rayHit(org, dir);
               ++k.primary;
               rtcIntersect1(s.scene, &ic, &rh);
-              const Differential diff{sx, sy};
+              const Differential diff = primaryDifferential(cam, sx, sy, ctx.footprint, W, H);
               const Sample r = shadeHit(ctx, rh.hit.instID[0], rh.hit.geomID, rh.hit.primID, rh.hit.u,
                                         rh.hit.v, vec3(rh.hit.Ng_x, rh.hit.Ng_y, rh.hit.Ng_z), org, dir,
                                         rh.ray.tfar, 0, 1.0f, &diff, k);

@@ -177,10 +177,21 @@ struct Ctx {
   float cosSun = 1.0f;
 };
 
-// Where a primary ray's neighbours (one sample spacing away) land.
+// A ray's differentials as its neighbours half a sample spacing to either
+// side in x and y (+x, −x, +y, −y), carried through reflection and
+// refraction: Igehy, "Tracing Ray Differentials" (SIGGRAPH 1999), to first
+// order by finite offsets — each neighbour is transferred to the hit's
+// tangent plane and reflected or refracted about the normal interpolated
+// there.
 struct Differential {
-  float sx, sy;
+  vec3 o[4], d[4];
 };
+inline Differential primaryDifferential(const CameraRT& cam, float sx, float sy, float h, int W, int H) {
+  Differential d;
+  const float dx[4] = {0.5f * h, -0.5f * h, 0.0f, 0.0f}, dy[4] = {0.0f, 0.0f, 0.5f * h, -0.5f * h};
+  for (int i = 0; i < 4; ++i) primaryRay(cam, sx + dx[i], sy + dy[i], W, H, d.o[i], d.d[i]);
+  return d;
+}
 
 // A single ray from org along dir, unbounded, no hit yet.
 inline RTCRayHit rayHit(const vec3& org, const vec3& dir) {
@@ -229,6 +240,11 @@ std::vector<LightRT> lightsRT(const std::vector<Light>& lights, const Settings& 
 // Textures and bump mapping at a surface point: the tint multiplier and the
 // bumped shading normal. diff: the primary ray's neighbours for the footprint.
 void applyTextures(const Ctx& ctx, Surface& s, const Differential* diff);
+// The differential of the ray leaving s in direction `out` (reflected, or
+// refracted with `eta` when `refracted`); false where a neighbour misses the
+// tangent plane.
+bool bounceDifferential(const Surface& s, const Differential& in, const vec3& dir, bool refracted, float eta,
+                        Differential& out);
 // Builds the surface at a hit. instID, geomID: Embree's (the frame or
 // instance, the object in it); org/dir/t: the ray; u, v, Ng: Embree's hit.
 Surface surfaceAt(const Ctx& ctx, unsigned instID, unsigned geomID, unsigned primID, float u, float v,

@@ -10,6 +10,7 @@
 #include <glm/gtc/matrix_transform.hpp>
 #include <glm/matrix.hpp>
 
+#include "proc/render/optics.hpp"
 #include "render_context.hpp"
 
 namespace proc::render::detail {
@@ -118,8 +119,64 @@ bool tangentsFrom(const vec3& e1, const vec3& e2, const dvec2& d1, const dvec2& 
 
 }  // namespace
 
+namespace {
+
+// Where the ray o + t·d meets the tangent plane of s (t > 0).
+bool onTangentPlane(const Surface& s, const vec3& o, const vec3& d, vec3& q) {
+  const float den = glm::dot(d, s.ng);
+  if (std::abs(den) < 1e-8f) return false;
+  const float t = glm::dot(s.p - o, s.ng) / den;
+  if (!(t > 0) || !std::isfinite(t)) return false;
+  q = o + t * d;
+  return finite3(q);
+}
+
+// The shading normal's change from s.p to q on the tangent plane: the
+// triangle's interpolated normals at q's (extrapolated) barycentrics, the
+// sphere's radial direction; zero elsewhere (flat).
+vec3 normalChange(const Surface& s, const vec3& q) {
+  if (s.hasTri && s.mode != Shading::kFlat) {
+    const vec3 e1 = s.tri.v[1] - s.tri.v[0], e2 = s.tri.v[2] - s.tri.v[0];
+    auto at = [&](const vec3& x) {
+      const vec3 w = x - s.tri.v[0];
+      const float d00 = glm::dot(e1, e1), d01 = glm::dot(e1, e2), d11 = glm::dot(e2, e2);
+      const float d20 = glm::dot(w, e1), d21 = glm::dot(w, e2), den = d00 * d11 - d01 * d01;
+      if (!(std::abs(den) > 0)) return s.tri.n[0];
+      const float b1 = (d11 * d20 - d01 * d21) / den, b2 = (d00 * d21 - d01 * d20) / den;
+      const vec3 n = (1 - b1 - b2) * s.tri.n[0] + b1 * s.tri.n[1] + b2 * s.tri.n[2];
+      const float len = glm::length(n);
+      return len > 0 ? n / len : s.tri.n[0];
+    };
+    return at(q) - at(s.p);
+  }
+  if (!s.hasTri && s.sphere.w > 0)
+    return glm::normalize(q - vec3(s.sphere)) - glm::normalize(s.p - vec3(s.sphere));
+  return vec3(0.0f);
+}
+
+}  // namespace
+
+bool bounceDifferential(const Surface& s, const Differential& in, const vec3& dir, bool refracted, float eta,
+                        Differential& out) {
+  const vec3 n = glm::dot(dir, s.ns) < 0 ? s.ns : -s.ns;
+  for (int i = 0; i < 4; ++i) {
+    vec3 q;
+    if (!onTangentPlane(s, in.o[i], in.d[i], q)) return false;
+    const vec3 change = normalChange(s, q);
+    vec3 ni = n + (glm::dot(n, s.ns) > 0 ? change : -change);
+    const float len = glm::length(ni);
+    ni = len > 0 && std::isfinite(len) ? ni / len : n;
+    const vec3 di = glm::normalize(in.d[i]);
+    vec3 next;
+    if (!refracted || !refract(di, ni, eta, next)) next = reflect(di, ni);
+    out.o[i] = q;
+    out.d[i] = next;
+  }
+  return true;
+}
+
 // Textures and bump mapping at a surface point: the tint multiplier and the
-// bumped shading normal. diff: the primary ray's neighbours for the footprint.
+// bumped shading normal. diff: the ray's neighbours for the footprint.
 void applyTextures(const Ctx& ctx, Surface& s, const Differential* diff) {
   const Material& m = *s.mat;
   if (!ctx.settings->textures || (!m.texture && !m.bump && m.layers.empty())) return;
@@ -131,23 +188,18 @@ void applyTextures(const Ctx& ctx, Surface& s, const Differential* diff) {
   if (diff) {
     // Ray differentials: where the rays half a sample spacing to either side
     // meet the tangent plane (central differences: exact to second order).
-    auto onPlane = [&](float dxp, float dyp, dvec2& uvOut) {
-      vec3 o, d;
-      primaryRay(ctx.cam, diff->sx + dxp, diff->sy + dyp, ctx.W, ctx.H, o, d);
-      const float den = glm::dot(d, s.ng);
-      if (std::abs(den) < 1e-8f) return false;
-      const float t = glm::dot(s.p - o, s.ng) / den;
-      if (!(t > 0) || !std::isfinite(t)) return false;
-      uvOut = mapUv(s, o + t * d);
+    auto onPlane = [&](int i, dvec2& uvOut) {
+      vec3 q;
+      if (!onTangentPlane(s, diff->o[i], diff->d[i], q)) return false;
+      uvOut = mapUv(s, q);
       return std::isfinite(uvOut.x) && std::isfinite(uvOut.y);
     };
-    auto derivative = [&](float ex, float ey, vec2& out) {
+    auto derivative = [&](int plus, vec2& out) {
       dvec2 a, b;
-      const float h = 0.5f * ctx.footprint;
-      if (onPlane(ex * h, ey * h, a) && onPlane(-ex * h, -ey * h, b)) out = uvDelta(a, b, periodic);
+      if (onPlane(plus, a) && onPlane(plus + 1, b)) out = uvDelta(a, b, periodic);
     };
-    derivative(1, 0, tc.dx);
-    derivative(0, 1, tc.dy);
+    derivative(0, tc.dx);
+    derivative(2, tc.dy);
   }
   s.tc = tc;
   s.hasTc = true;

@@ -1,6 +1,10 @@
 #include "texture_cache.hpp"
 
 #include "proc/core/color.hpp"
+
+#include <algorithm>
+
+#include <glm/geometric.hpp>
 #include "proc/core/error.hpp"
 #include "proc/core/format.hpp"
 #include "proc/io/image.hpp"
@@ -30,9 +34,12 @@ std::shared_ptr<const render::Texture> TextureCache::make(const TextureDesc& d, 
   if (auto preset = noise::parsePreset(d.spec)) {
     auto tex = std::make_shared<noise::Texture>(*preset, noise::presetFractal(*preset, seed));
     const noise::Ramp ramp = noise::presetRamp(*preset);
-    // Evaluated in texture space: (u, v, 0).
+    // Evaluated in texture space: (u, v, 0), band-limited by the lookup's
+    // footprint (the longer of its two uv steps; 0 when unknown: unfiltered).
+    // A bump map keeps its detail: its differences are taken at fixed steps.
     return std::make_shared<render::ProceduralTexture>([tex, ramp, height](const render::TexCoord& c) {
-      const double t = tex->pattern(c.uv.x, c.uv.y, 0.0).value;
+      const double footprint = height ? 0.0 : double(std::max(glm::length(c.dx), glm::length(c.dy)));
+      const double t = tex->filteredPattern(c.uv.x, c.uv.y, 0.0, footprint);
       return height ? vec3(float(t)) : ramp.at(t);
     });
   }

@@ -43,6 +43,14 @@
 namespace proc::noise {
 
 enum class FractalType { kPerlin, kFbm, kTurbulence, kBillow, kRidged, kCellular };
+/// The weight band-limiting gives an octave of frequency f (cells per unit)
+/// whose value stands for its average over a footprint `footprint` units
+/// wide: the best linear estimate of that average from the value at the
+/// centre, ρ(f·footprint) = E[n·box n]/E[n²], measured for improved Perlin
+/// noise (bench/noise_filter_study.cpp) and fitted by a Gaussian; 0 past
+/// where ρ falls below ~1%. `folded`: for |n| terms (turbulence, billow,
+/// ridged), whose fold doubles the frequencies.
+double octaveWeight(double frequency, double footprint, bool folded);
 
 std::optional<FractalType> parseFractalType(std::string_view name);
 std::string_view fractalTypeName(FractalType type);
@@ -88,6 +96,19 @@ class Fractal {
   double value(double x, double y, double z = 0, double w = 0) const;
   /// Value and analytic gradient.
   Sample sample(double x, double y, double z = 0, double w = 0) const;
+  /// The value band-limited for a footprint `footprint` input units wide
+  /// (a pixel's): each octave weighted by octaveWeight, the rest of it its
+  /// mean term (Norton, Rockwood & Skolmoski 1982, "clamping", with the
+  /// weight measured rather than a step); octaves past the cut are not
+  /// evaluated. footprint ≤ 0: value().
+  double filteredValue(double x, double y, double z, double w, double footprint) const;
+  /// Octaves filteredValue evaluates at this footprint.
+  int octavesFor(double footprint) const;
+  /// Whether the terms are folded (|n|: turbulence, billow, ridged).
+  bool folded() const {
+    return params_.type == FractalType::kTurbulence || params_.type == FractalType::kBillow ||
+           params_.type == FractalType::kRidged;
+  }
 
   struct Octave {
     double frequency;
@@ -111,6 +132,8 @@ class Fractal {
   std::vector<Octave> octaves_;
   double baseBound_ = 1;
   double boundMin_ = 0, boundMax_ = 0;
+  double termMean_ = 0;               ///< E of one octave's term (see filteredValue)
+  std::vector<double> tailMean_;      ///< Σ_{j ≥ k} a_j · termMean_
   std::unique_ptr<Fractal> warp_[3];  ///< displacement fields, one per warped axis
 };
 

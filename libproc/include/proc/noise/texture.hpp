@@ -76,6 +76,11 @@ class Texture {
 
   /// The pattern t ∈ [0, 1] at (x, y, z), with its gradient.
   Sample pattern(double x, double y, double z = 0) const;
+  /// The pattern band-limited for a sample spacing of `footprint` units:
+  /// the fractal's octaves (Fractal::filteredValue), and marble's stripes and
+  /// wood's rings faded to their mean (½) as they pass the Nyquist limit.
+  /// footprint ≤ 0: pattern(x, y, z).value.
+  double filteredPattern(double x, double y, double z, double footprint) const;
   const Fractal& fractal() const { return fractal_; }
   Preset preset() const { return preset_; }
 

@@ -22,6 +22,7 @@
 #include "proc/core/color.hpp"
 #include "proc/core/error.hpp"
 #include "proc/core/format.hpp"
+#include "proc/core/memory.hpp"
 #include "render_context.hpp"
 
 namespace proc::render {
@@ -591,6 +592,9 @@ void Scene::commit(BuildQuality quality, Stats* stats, ProgressSink* sink) {
     rtcRetainScene(s.scene);
     s.origin = s.frames[0].centre;
   } else {
+    // Embree 3 keeps a geometry object per instance (about 1 KiB with its
+    // share of the top-level BVH, measured on the forest).
+    checkMemory(std::uint64_t(s.instances.size()) * 1024, "the instances' Embree geometries");
     s.scene = rtcNewScene(s.device);
     rtcSetSceneFlags(s.scene, RTC_SCENE_FLAG_ROBUST);
     rtcSetSceneBuildQuality(s.scene, toEmbree(quality));

@@ -142,8 +142,12 @@ inline void throughLens(const CameraRT& cam, vec2 lens, vec3& org, vec3& dir) {
   if (cam.lensRadius <= 0.0f) return;
   const float along = glm::dot(dir, -cam.w);
   const vec3 focal = org + dir * (cam.focus / along);
-  org += cam.lensRadius * (lens.x * cam.u + lens.y * cam.v);
-  dir = glm::normalize(focal - org);
+  const vec3 o = org + cam.lensRadius * (lens.x * cam.u + lens.y * cam.v);
+  const vec3 d = focal - o;
+  const float len = glm::length(d);
+  if (!(len > 0) || !std::isfinite(len) || !finite3(o)) return;  // the pinhole ray
+  org = o;
+  dir = d / len;
 }
 
 inline void primaryRay(const CameraRT& cam, float px, float py, int W, int H, vec3& org, vec3& dir) {

@@ -199,8 +199,10 @@ void validate(const Camera& c) {
     throwInput("camera fov ", c.fov, " must be in (0, 180) degrees");
   if (c.orthographic && !(c.height > 0 && std::isfinite(c.height)))
     throwInput("orthographic camera height ", c.height, " must be positive");
-  if (!(c.aperture >= 0) || !std::isfinite(c.aperture))
-    throwInput("camera aperture ", c.aperture, " must be finite and ≥ 0");
+  // Past 1e9 the lens's ray origins overflow Embree's ray set-up (origin
+  // times reciprocal direction) for nearly axis-aligned rays.
+  if (!(c.aperture >= 0) || !(c.aperture <= 1e9))
+    throwInput("camera aperture ", c.aperture, " must be in 0 … 1e9");
   if (!(c.focusDistance >= 0) || !std::isfinite(c.focusDistance))
     throwInput("camera focus_distance ", c.focusDistance, " must be finite and ≥ 0 (0: look_at's)");
 }

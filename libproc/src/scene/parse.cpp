@@ -299,7 +299,7 @@ void parseCamera(const Parser& P, const toml::table& t, SceneDesc& s) {
   if (auto n = t.get("up")) c.up = P.vector<3>(*n, "up", -big, big);
   if (auto n = t.get("fov")) c.fov = P.number(*n, "fov", 1e-6, 179.999);
   if (auto n = t.get("height")) c.height = P.number(*n, "height", 1e-300, big);
-  if (auto n = t.get("aperture")) c.aperture = P.number(*n, "aperture", 0, 1e30);
+  if (auto n = t.get("aperture")) c.aperture = P.number(*n, "aperture", 0, 1e9);
   if (auto n = t.get("focus_distance")) {
     c.focusDistance = P.number(*n, "focus_distance", 1e-30, 1e30);
     if (!t.get("aperture")) P.fail(n->source(), "'focus_distance' needs an 'aperture' (0 = pinhole)");
@@ -651,6 +651,7 @@ void parseObject(const Parser& P, const std::string& name, const toml::table& t,
 namespace {
 
 constexpr int kMaxIncludeDepth = 16;
+constexpr std::size_t kMaxIncludes = 1024;
 
 // Merges `src` over `dst`: objects and materials by name (a later
 // definition replaces an earlier one whole), [render], [camera] and
@@ -706,6 +707,11 @@ toml::table readMerged(Parser& P, std::string_view text, const std::string& path
     }
     if (int(chain.size()) >= kMaxIncludeDepth)
       P.fail(e.source(), "includes nest deeper than ", kMaxIncludeDepth, " files");
+    // A file may be included from several places (a library of materials),
+    // but not so often that reading them grows exponentially.
+    if (included.size() >= kMaxIncludes)
+      P.fail(e.source(), "more than ", kMaxIncludes,
+             " includes in all (files including each other repeatedly?)");
     std::string inner;
     P.rethrowAt(e.source(), [&] {
       const std::string problem = inputProblem(file);

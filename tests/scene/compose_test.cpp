@@ -447,7 +447,7 @@ TEST(Compose, FractalObjectsAreTheirMeshes) {
   EXPECT_EQ(
       errorOf("[object.f]\ntype = \"fractal\"\nkind = \"menga\"\n"),
       "s.toml:3:8: unknown fractal kind 'menga' (did you mean 'menger'?) (menger, sierpinski-tetrahedron, "
-      "snowflake)");
+      "snowflake, ifs)");
   EXPECT_EQ(errorOf("[object.f]\ntype = \"fractal\"\nkind = \"menger\"\nlevel = 7\n"),
             "s.toml:4:9: 'level' = 7 is out of range (0 … 6)");
 }
@@ -559,6 +559,109 @@ material = "glass"
       "dst_alpha, one_minus_dst_alpha)");
   EXPECT_EQ(errorOf("[material.m]\ntransmissive = 0.5\nblend = [\"one\", \"one\"]\n"),
             "s.toml:3:9: a material blends (glBlendFunc) or refracts (transmissive), not both");
+}
+
+}  // namespace
+}  // namespace proc::scene
+
+namespace proc::scene {
+namespace {
+
+vec3 pixelAt(const render::Frame& f, int x, int y) {
+  const std::size_t k = 3 * (std::size_t(y) * std::size_t(f.width) + std::size_t(x));
+  return {f.color[k], f.color[k + 1], f.color[k + 2]};
+}
+
+render::Bounds boundsOf(const std::string& text, Stats* st = nullptr) {
+  render::Scene r;
+  buildScene(parseScene(text, "s.toml"), r, st);
+  r.commit(render::BuildQuality::kMedium, st);
+  return r.bounds();
+}
+
+TEST(Compose, DisplacedPlanesAndSpheresStayWithinTheirScale) {
+  // The pattern is in [0, 1]: heights in [0, scale], radii in [r, r + scale].
+  const render::Bounds p = boundsOf(
+      "[object.p]\ntype = \"plane\"\nsize = [8, 4]\ndisplace = \"clouds\"\ndisplace_scale = 0.5\nresolution "
+      "= 65\n");
+  EXPECT_NEAR(p.lo.x, -4, 1e-6);
+  EXPECT_NEAR(p.hi.x, 4, 1e-6);
+  EXPECT_NEAR(p.hi.z - p.lo.z, 4, 0.13);  // whole cells of 8/64
+  EXPECT_GE(p.lo.y, 0.0);
+  EXPECT_LE(p.hi.y, 0.5 + 1e-6);
+  EXPECT_GT(p.hi.y - p.lo.y, 0.1);  // actually displaced
+  const render::Bounds s = boundsOf(
+      "[object.s]\ntype = \"sphere\"\nradius = 2\ndisplace = \"granite\"\ndisplace_scale = 0.3\nresolution = "
+      "64\n");
+  for (int k = 0; k < 3; ++k) {
+    EXPECT_LE(s.hi[k], 2.3 + 1e-5);
+    EXPECT_GE(s.hi[k], 2.0 - 1e-5);
+    EXPECT_GE(s.lo[k], -2.3 - 1e-5);
+  }
+  EXPECT_EQ(errorOf("[object.p]\ntype = \"plane\"\ndisplace_scale = 2\n"),
+            "s.toml:3:18: 'displace_scale' needs 'displace'");
+  EXPECT_EQ(errorOf("[object.p]\ntype = \"plane\"\ndisplace = \"cloud\"\n"),
+            "s.toml:3:12: 'displace' must be a noise preset (marble, wood, clouds, granite) (did you mean "
+            "'clouds'?)");
+}
+
+TEST(Compose, IfsPointsAreSpheresOnTheAttractor) {
+  Stats st;
+  const render::Bounds b = boundsOf("[object.f]\ntype = \"fractal\"\nkind = \"ifs\"\nfile = \"" PROC_GRAMMARS
+                                    "/ifs/fern.ifs\"\npoints = 5000\n"
+                                    "radius = 0.01\n",
+                                    &st);
+  EXPECT_EQ(st.count("spheres"), 5000);
+  // Barnsley's fern lies in x ∈ [−2.2, 2.7], y ∈ [0, 10] (Barnsley 1988).
+  EXPECT_GE(b.lo.x, -2.2 - 0.011);
+  EXPECT_LE(b.hi.x, 2.7 + 0.011);
+  EXPECT_GE(b.lo.y, -0.011);
+  EXPECT_LE(b.hi.y, 10.0 + 0.011);
+  EXPECT_GT(b.hi.y, 9.0);  // the orbit reaches the tip
+  EXPECT_EQ(errorOf("[object.f]\ntype = \"fractal\"\nkind = \"menger\"\npoints = 4\n"),
+            "s.toml:4:10: 'points' is for kind = \"ifs\"");
+}
+
+TEST(Compose, EscapeTimeTexturesShowTheirSets) {
+  // A flat-lit unit square whose uv spans the texture: c = −0.5 (uv ½, ½) is
+  // in the Mandelbrot set's main cardioid (black); c = −0.5 + 1.125i (uv ½,
+  // 0.95) escapes.
+  auto render = [](const std::string& tex) {
+    const std::string text = cat(R"([render]
+size = [40, 40]
+ambient = 1
+[camera]
+type = "orthographic"
+position = [0, 5, 0]
+look_at = [0, 0, 0]
+up = [0, 0, -1]
+height = 1
+[material.m]
+ambient = 1
+diffuse = 0
+texture = ")",
+                                 tex, R"("
+[object.q]
+type = "plane"
+size = [1, 1]
+material = "m"
+[[light]]
+type = "directional"
+direction = [0, -1, 0]
+diffuse = 0
+specular = 0
+)");
+    return renderText(text);
+  };
+  const render::Frame m = render("mandelbrot");
+  const vec3 inside = pixelAt(m, 20, 20), outside = pixelAt(m, 20, 1);
+  EXPECT_EQ(inside, vec3(0.0f));
+  EXPECT_GT(outside.x + outside.y + outside.z, 0.01f);
+  // A Julia set of c in the cardioid is a disk-like set around 0: its centre is inside.
+  const render::Frame j = render("julia:-0.1,0.1");
+  EXPECT_EQ(pixelAt(j, 20, 20), vec3(0.0f));
+  EXPECT_EQ(errorOf("[material.m]\ntexture = \"julia:1,x\"\n"),
+            "s.toml:2:11: 'texture' = \"julia:1,x\": a Julia texture is \"julia:RE,IM\" with |RE|, |IM| ≤ 4");
 }
 
 }  // namespace

@@ -79,7 +79,7 @@ TEST(Scene, MissingFilesAreReportedWhereTheyAreNamed) {
 TEST(Scene, RealismKeysAreValidated) {
   EXPECT_EQ(errorOf("[material.m]\ntexture = \"marbel\"\n"),
             "s.toml:2:11: 'texture' = \"marbel\" is neither a procedural texture (marble, wood, clouds, "
-            "granite, checker) "
+            "granite, checker, mandelbrot, julia, julia:RE,IM) "
             "(did you mean 'marble'?) nor an image (.png, .exr, .tif, .tiff, .r16, .raw)");
   EXPECT_EQ(errorOf("[material.m]\nior = 0.5\n"), "s.toml:2:7: 'ior' = 0.5 is out of range (1 … 10)");
   EXPECT_EQ(errorOf("[material.m]\ntexture_filter = \"linear\"\n"),

@@ -4,7 +4,10 @@
 // and textures — only what the rendered objects use.
 #include "proc/scene/scene.hpp"
 
+#include <tbb/parallel_for.h>
+
 #include <algorithm>
+#include <cmath>
 #include <map>
 #include <memory>
 #include <string_view>
@@ -16,8 +19,10 @@
 #include "proc/core/color.hpp"
 #include "proc/core/error.hpp"
 #include "proc/core/format.hpp"
+#include "proc/core/memory.hpp"
 #include "proc/core/rng.hpp"
 #include "proc/fractal/geometric.hpp"
+#include "proc/fractal/ifs.hpp"
 #include "proc/io/height_map.hpp"
 #include "proc/io/mesh_io.hpp"
 #include "proc/lsystem/derivation.hpp"
@@ -25,6 +30,7 @@
 #include "proc/lsystem/plant.hpp"
 #include "proc/mesh/heightfield_mesh.hpp"
 #include "proc/mesh/polygon.hpp"
+#include "proc/noise/texture.hpp"
 #include "proc/scene/scatter.hpp"
 #include "proc/terrain/diamond_square.hpp"
 #include "texture_cache.hpp"
@@ -67,6 +73,81 @@ mesh::TriMesh planeMesh(dvec2 size) {
   m.uvs = {{0, 1}, {1, 1}, {1, 0}, {0, 0}};
   m.indices = {0, 2, 1, 0, 3, 2};
   return m;
+}
+
+// The noise preset a displaced plane or sphere uses, for its seed.
+noise::Texture displacement(const ObjectDesc& o) {
+  const noise::Preset p = *noise::parsePreset(o.displace);
+  return noise::Texture(p, noise::presetFractal(p, o.seed));
+}
+
+// A plane displaced along +Y by the pattern at its object-space position:
+// a height field of `resolution` samples along X (square cells).
+Grid<float> displacedPlane(const ObjectDesc& o) {
+  const noise::Texture tex = displacement(o);
+  const double cell = o.extent.x / double(o.resolution - 1);
+  const std::int64_t rows = std::max<std::int64_t>(2, std::llround(o.extent.y / cell) + 1);
+  checkMemory(std::uint64_t(o.resolution) * std::uint64_t(rows) * 4 * 8, "the displaced plane");
+  Grid<float> g(o.resolution, rows, cell);
+  g.setOrigin({-o.extent.x / 2, -double(rows - 1) * cell / 2});
+  tbb::parallel_for(std::int64_t(0), rows, [&](std::int64_t y) {
+    for (std::int64_t x = 0; x < o.resolution; ++x) {
+      const double px = g.origin().x + double(x) * cell, pz = g.origin().y + double(y) * cell;
+      g(x, y) =
+          float(o.displaceScale * tex.pattern(px * o.displaceFrequency, 0.0, pz * o.displaceFrequency).value);
+    }
+  });
+  return g;
+}
+
+// A UV sphere whose vertices move along the normal by the pattern at the
+// unit sphere's point (solid noise: no seam).
+mesh::TriMesh displacedSphere(const ObjectDesc& o) {
+  const noise::Texture tex = displacement(o);
+  const std::int64_t slices = o.resolution, stacks = std::max<std::int64_t>(2, o.resolution / 2);
+  checkMemory(std::uint64_t(slices + 1) * std::uint64_t(stacks + 1) * 64, "the displaced sphere");
+  mesh::TriMesh m;
+  constexpr double kPi = 3.14159265358979323846;
+  for (std::int64_t j = 0; j <= stacks; ++j)
+    for (std::int64_t i = 0; i <= slices; ++i) {
+      const double th = kPi * double(j) / double(stacks), ph = 2 * kPi * double(i) / double(slices);
+      const dvec3 n(std::sin(th) * std::cos(ph), std::cos(th), std::sin(th) * std::sin(ph));
+      const double f = o.displaceFrequency * o.radius;
+      const double r = o.radius + o.displaceScale * tex.pattern(n.x * f, n.y * f, n.z * f).value;
+      m.positions.push_back(vec3(o.center + r * n));
+      m.uvs.push_back(vec2(float(double(i) / double(slices)), float(1.0 - double(j) / double(stacks))));
+    }
+  const auto at = [&](std::int64_t i, std::int64_t j) { return std::uint32_t(j * (slices + 1) + i); };
+  for (std::int64_t j = 0; j < stacks; ++j)
+    for (std::int64_t i = 0; i < slices; ++i) {
+      if (j > 0) m.indices.insert(m.indices.end(), {at(i, j), at(i + 1, j), at(i, j + 1)});
+      if (j + 1 < stacks) m.indices.insert(m.indices.end(), {at(i + 1, j), at(i + 1, j + 1), at(i, j + 1)});
+    }
+  mesh::computeVertexNormals(m);
+  return m;
+}
+
+// The chaos game's points (maps drawn by a hash of seed and step, the first
+// 100 dropped) in the XY plane, as spheres.
+std::vector<glm::dvec4> ifsSpheres(const ObjectDesc& o) {
+  const fractal::Ifs ifs = fractal::loadIfs(o.path);
+  if (ifs.maps.empty()) throwInput("the IFS has no maps");
+  checkMemory(std::uint64_t(o.points) * (sizeof(glm::dvec4) + 64), "the IFS points");
+  std::vector<double> cdf;
+  double acc = 0;
+  for (const fractal::AffineMap& m : ifs.maps) cdf.push_back(acc += m.p);
+  std::vector<glm::dvec4> out;
+  out.reserve(std::size_t(o.points));
+  dvec2 z = fractal::fixedPoint(ifs.maps[0]);
+  for (std::int64_t n = -100; n < o.points; ++n) {
+    const double u = rng::uniform(o.seed, n, 0, 0x1F5ull) * acc;
+    const std::size_t k = std::min<std::size_t>(
+        std::size_t(std::upper_bound(cdf.begin(), cdf.end(), u) - cdf.begin()), cdf.size() - 1);
+    z = ifs.maps[k].apply(z);
+    if (!std::isfinite(z.x) || !std::isfinite(z.y)) throwInput("the IFS orbit left the finite numbers");
+    if (n >= 0) out.push_back(glm::dvec4(z.x, z.y, 0.0, o.pointRadius));
+  }
+  return out;
 }
 
 mesh::TriMesh fractalMesh(const ObjectDesc& o, Stats* stats) {
@@ -239,10 +320,24 @@ void buildScene(const SceneDesc& s, render::Scene& out, Stats* stats, ProgressSi
         break;
       }
       case ObjectType::kSphere:
-        if (add) out.addSpheres({glm::dvec4(o.center, o.radius)}, T, mat.value_or(render::Material{}));
+        if (!o.displace.empty())
+          addMesh(displacedSphere(o));
+        else if (add)
+          out.addSpheres({glm::dvec4(o.center, o.radius)}, T, mat.value_or(render::Material{}));
         break;
-      case ObjectType::kPlane: addMesh(planeMesh(o.extent)); break;
-      case ObjectType::kFractal: addMesh(fractalMesh(o, stats)); break;
+      case ObjectType::kPlane:
+        if (!o.displace.empty())
+          addGrid(displacedPlane(o), 1.0);
+        else
+          addMesh(planeMesh(o.extent));
+        break;
+      case ObjectType::kFractal:
+        if (o.kind == "ifs") {
+          if (add) out.addSpheres(ifsSpheres(o), T, mat.value_or(render::Material{}));
+        } else {
+          addMesh(fractalMesh(o, stats));
+        }
+        break;
       case ObjectType::kInstance:
       case ObjectType::kScatter: break;
     }

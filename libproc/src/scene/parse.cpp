@@ -228,7 +228,8 @@ void parseRender(const Parser& P, const toml::table& t, SceneDesc& s) {
   if (auto n = t.get("textures")) st.textures = P.boolean(*n, "textures");
 }
 
-const std::vector<std::string_view> kPresets = {"marble", "wood", "clouds", "granite", "checker"};
+const std::vector<std::string_view> kPresets = {"marble",  "wood",       "clouds", "granite",
+                                                "checker", "mandelbrot", "julia"};
 
 TextureDesc parseTexture(const Parser& P, const toml::node& n, std::string_view key, const SceneDesc& s) {
   TextureDesc d;
@@ -236,9 +237,21 @@ TextureDesc parseTexture(const Parser& P, const toml::node& n, std::string_view 
   d.where = P.where(n.source());
   if (d.spec.empty()) P.fail(n.source(), "'", key, "' is empty");
   if (std::find(kPresets.begin(), kPresets.end(), d.spec) != kPresets.end()) return d;
+  if (d.spec.rfind("julia:", 0) == 0) {
+    // "julia:RE,IM": the Julia set of that constant.
+    double re = 0, im = 0;
+    char comma = 0, extra = 0;
+    std::istringstream in(d.spec.substr(6));
+    if (!(in >> re >> comma >> im) || comma != ',' || (in >> extra) || !std::isfinite(re) ||
+        !std::isfinite(im) || std::abs(re) > 4 || std::abs(im) > 4)
+      P.fail(n.source(), "'", key, "' = \"", d.spec,
+             "\": a Julia texture is \"julia:RE,IM\" with |RE|, |IM| ≤ 4");
+    return d;
+  }
   if (!io::imageFormatFromPath(d.spec))
     P.fail(n.source(), "'", key, "' = \"", d.spec,
-           "\" is neither a procedural texture (marble, wood, clouds, granite, checker)",
+           "\" is neither a procedural texture (marble, wood, clouds, granite, checker, mandelbrot, julia, "
+           "julia:RE,IM)",
            didYouMean(d.spec, kPresets), " nor an image (", io::imageExtensions(), ")");
   d.path = P.resolve(n, d.spec);
   (void)s;
@@ -466,7 +479,7 @@ void parseMaterial(const Parser& P, const std::string& name, const toml::table& 
   s.materials.push_back(std::move(md));
 }
 
-const std::vector<std::string_view> kFractalKinds = {"menger", "sierpinski-tetrahedron", "snowflake"};
+const std::vector<std::string_view> kFractalKinds = {"menger", "sierpinski-tetrahedron", "snowflake", "ifs"};
 
 void parseFractal(const Parser& P, const toml::table& t, const std::string& section, ObjectDesc& o) {
   const toml::node* kn = t.get("kind");
@@ -475,7 +488,7 @@ void parseFractal(const Parser& P, const toml::table& t, const std::string& sect
   o.kind = P.string(*kn, "kind");
   if (std::find(kFractalKinds.begin(), kFractalKinds.end(), o.kind) == kFractalKinds.end())
     P.fail(kn->source(), "unknown fractal kind '", o.kind, "'", didYouMean(o.kind, kFractalKinds),
-           " (menger, sierpinski-tetrahedron, snowflake)");
+           " (menger, sierpinski-tetrahedron, snowflake, ifs)");
   // Faces grow as 20^L (Menger), 4^L (tetrahedron), 4^L (the snowflake's
   // outline, triangulated by ear clipping in quadratic time).
   const int maxLevel = o.kind == "menger" ? 6 : o.kind == "snowflake" ? 6 : 10;
@@ -484,6 +497,39 @@ void parseFractal(const Parser& P, const toml::table& t, const std::string& sect
     if (o.kind != "snowflake") P.fail(n->source(), "'height' is for kind = \"snowflake\" (its extrusion)");
     o.height = P.number(*n, "height", 1e-30, 1e30);
   }
+  for (const char* key : {"file", "points", "radius", "seed"})
+    if (auto n = t.get(key); n && o.kind != "ifs") P.fail(n->source(), "'", key, "' is for kind = \"ifs\"");
+  if (o.kind == "ifs") {
+    if (t.get("level")) P.fail(t.get("level")->source(), "'level' is not for kind = \"ifs\" (give 'points')");
+    const toml::node* fn = t.get("file");
+    if (!fn) P.fail(t.source(), section, " (kind ifs) needs a 'file' (an .ifs)");
+    o.file = P.string(*fn, "file");
+    if (o.file.empty()) P.fail(fn->source(), "'file' is empty");
+    o.fileWhere = P.where(fn->source());
+    o.path = P.resolve(*fn, o.file);
+    if (auto n = t.get("points")) o.points = P.integer(*n, "points", 1, 10000000);
+    if (auto n = t.get("radius")) o.pointRadius = P.number(*n, "radius", 1e-30, 1e30);
+    if (auto n = t.get("seed")) o.seed = P.seed(*n, "seed");
+  }
+}
+
+const std::vector<std::string_view> kDisplacements = {"marble", "wood", "clouds", "granite"};
+
+void parseDisplacement(const Parser& P, const toml::table& t, ObjectDesc& o) {
+  if (auto n = t.get("displace")) {
+    o.displace = P.string(*n, "displace");
+    if (std::find(kDisplacements.begin(), kDisplacements.end(), o.displace) == kDisplacements.end())
+      P.fail(n->source(), "'displace' must be a noise preset (marble, wood, clouds, granite)",
+             didYouMean(o.displace, kDisplacements));
+  }
+  for (const char* key : {"displace_scale", "displace_frequency", "resolution", "seed"})
+    if (auto n = t.get(key); n && o.displace.empty()) P.fail(n->source(), "'", key, "' needs 'displace'");
+  if (auto n = t.get("displace_scale")) o.displaceScale = P.number(*n, "displace_scale", -1e30, 1e30);
+  if (auto n = t.get("displace_frequency"))
+    o.displaceFrequency = P.number(*n, "displace_frequency", 1e-30, 1e30);
+  if (o.type == ObjectType::kSphere) o.resolution = 129;
+  if (auto n = t.get("resolution")) o.resolution = P.integer(*n, "resolution", 3, 16385);
+  if (auto n = t.get("seed")) o.seed = P.seed(*n, "seed");
 }
 
 void parsePlacing(const Parser& P, const toml::table& t, const std::string& section, ObjectDesc& o,
@@ -565,9 +611,17 @@ void parseObject(const Parser& P, const std::string& name, const toml::table& t,
     case ObjectType::kLsystem:
       allowed.insert(allowed.end(), {"file", "iterations", "seed", "sides", "as"});
       break;
-    case ObjectType::kSphere: allowed.insert(allowed.end(), {"center", "radius"}); break;
-    case ObjectType::kPlane: allowed.insert(allowed.end(), {"size"}); break;
-    case ObjectType::kFractal: allowed.insert(allowed.end(), {"kind", "level", "height"}); break;
+    case ObjectType::kSphere:
+      allowed.insert(allowed.end(), {"center", "radius", "displace", "displace_scale", "displace_frequency",
+                                     "resolution", "seed"});
+      break;
+    case ObjectType::kPlane:
+      allowed.insert(allowed.end(),
+                     {"size", "displace", "displace_scale", "displace_frequency", "resolution", "seed"});
+      break;
+    case ObjectType::kFractal:
+      allowed.insert(allowed.end(), {"kind", "level", "height", "file", "points", "radius", "seed"});
+      break;
     case ObjectType::kInstance: allowed.insert(allowed.end(), {"source", "tint"}); break;
     case ObjectType::kScatter:
       // Placements come from the surface: no transform of its own.
@@ -642,6 +696,7 @@ void parseObject(const Parser& P, const std::string& name, const toml::table& t,
     if (auto n = t.get("size")) o.extent = P.vector<2>(*n, "size", 1e-30, 1e30);
   }
   if (o.type == ObjectType::kFractal) parseFractal(P, t, section, o);
+  if (o.type == ObjectType::kPlane || o.type == ObjectType::kSphere) parseDisplacement(P, t, o);
   if (o.type == ObjectType::kInstance || o.type == ObjectType::kScatter) parsePlacing(P, t, section, o, s);
   s.objects.push_back(std::move(o));
 }

@@ -59,6 +59,13 @@ std::string textureName(const SceneDesc& s, const TextureDesc& t) {
   return t.path.empty() ? t.spec : fileName(s, t.spec, t.path);
 }
 
+std::string displacement(const ObjectDesc& ob) {
+  if (ob.displace.empty()) return "";
+  return cat("displace = ", str(ob.displace), "\ndisplace_scale = ", num(ob.displaceScale),
+             "\ndisplace_frequency = ", num(ob.displaceFrequency), "\nresolution = ", ob.resolution,
+             "\nseed = ", seedValue(ob.seed), "\n");
+}
+
 std::string nameList(const std::vector<std::string>& names) {
   std::string out = "[";
   for (std::size_t i = 0; i < names.size(); ++i) out += (i ? ", " : "") + str(names[i]);
@@ -176,13 +183,18 @@ std::string saveScene(const SceneDesc& s, const render::Bounds* bounds) {
         o << "sides = " << ob.sides << "\nas = " << str(ob.as) << "\n";
         break;
       case ObjectType::kSphere:
-        o << "center = " << arr(ob.center) << "\nradius = " << num(ob.radius) << "\n";
+        o << "center = " << arr(ob.center) << "\nradius = " << num(ob.radius) << "\n" << displacement(ob);
         break;
       case ObjectType::kPlane:
-        o << "size = [" << num(ob.extent.x) << ", " << num(ob.extent.y) << "]\n";
+        o << "size = [" << num(ob.extent.x) << ", " << num(ob.extent.y) << "]\n" << displacement(ob);
         break;
       case ObjectType::kFractal:
-        o << "kind = " << str(ob.kind) << "\nlevel = " << ob.level << "\n";
+        o << "kind = " << str(ob.kind) << "\n";
+        if (ob.kind == "ifs")
+          o << "file = " << file << "\npoints = " << ob.points << "\nradius = " << num(ob.pointRadius)
+            << "\nseed = " << seedValue(ob.seed) << "\n";
+        else
+          o << "level = " << ob.level << "\n";
         if (ob.kind == "snowflake") o << "height = " << num(ob.height) << "\n";
         break;
       case ObjectType::kInstance:

@@ -3,14 +3,62 @@
 #include "proc/core/color.hpp"
 
 #include <algorithm>
+#include <cmath>
+#include <string>
 
 #include <glm/geometric.hpp>
 #include "proc/core/error.hpp"
 #include "proc/core/format.hpp"
+#include "proc/fractal/escape_time.hpp"
 #include "proc/io/image.hpp"
 #include "proc/noise/texture.hpp"
 
 namespace proc::scene::detail {
+
+namespace {
+
+// An escape-time image as a texture: the Mandelbrot set (centre −0.5,
+// radius 1.25) or a Julia set (centre 0, radius 1.6; "julia" is c =
+// −0.8 + 0.156i, "julia:RE,IM" any c) over uv [0, 1]², 1024² texels
+// (mip-mapped like any image), the smooth count through the "fire" ramp on
+// a log scale, the interior black. A height texture gets the scaled count.
+std::shared_ptr<const render::Texture> escapeTexture(const std::string& spec, bool height) {
+  fractal::EscapeParams p;
+  p.maxIterations = 400;
+  fractal::View v;
+  v.width = v.height = 1024;
+  if (spec == "mandelbrot") {
+    v.cx = -0.5, v.cy = 0, v.radius = 1.25;
+  } else {
+    p.formula = fractal::Formula::kJulia;
+    p.julia = {-0.8, 0.156};
+    if (spec.size() > 6) {
+      const std::size_t comma = spec.find(',');
+      p.julia = {std::stod(spec.substr(6, comma - 6)), std::stod(spec.substr(comma + 1))};
+    }
+    v.cx = 0, v.cy = 0, v.radius = 1.6;
+  }
+  const fractal::EscapeImage img = fractal::renderEscape(v, p);
+  const noise::Ramp ramp = *noise::Ramp::named("fire");
+  const int c = height ? 1 : 3;
+  std::vector<float> texels(std::size_t(v.width * v.height) * std::size_t(c));
+  const double top = std::log1p(double(p.maxIterations));
+  for (std::int64_t y = 0; y < v.height; ++y)
+    for (std::int64_t x = 0; x < v.width; ++x) {
+      const float nu = img.smooth(x, y);
+      const double t = nu < 0 ? -1.0 : std::clamp(std::log1p(double(nu)) / top, 0.0, 1.0);
+      float* out = texels.data() + std::size_t(y * v.width + x) * std::size_t(c);
+      if (height) {
+        out[0] = float(t < 0 ? 1.0 : t);
+      } else {
+        const vec3 col = t < 0 ? vec3(0.0f) : ramp.at(t);
+        out[0] = col.x, out[1] = col.y, out[2] = col.z;
+      }
+    }
+  return std::make_shared<render::ImageTexture>(v.width, v.height, c, std::move(texels));
+}
+
+}  // namespace
 
 std::shared_ptr<const render::Texture> TextureCache::get(const TextureDesc& d, std::uint64_t seed,
                                                          bool height, bool alpha) {
@@ -31,6 +79,7 @@ std::shared_ptr<const render::Texture> TextureCache::get(const TextureDesc& d, s
 std::shared_ptr<const render::Texture> TextureCache::make(const TextureDesc& d, std::uint64_t seed,
                                                           bool height, bool alpha) {
   if (d.spec == "checker") return render::checkerTexture(512, 8, 0.15f, 0.85f);
+  if (d.spec == "mandelbrot" || d.spec.rfind("julia", 0) == 0) return escapeTexture(d.spec, height);
   if (auto preset = noise::parsePreset(d.spec)) {
     auto tex = std::make_shared<noise::Texture>(*preset, noise::presetFractal(*preset, seed));
     const noise::Ramp ramp = noise::presetRamp(*preset);

@@ -86,10 +86,18 @@ struct ObjectDesc {
   double radius = 1.0;
   // plane
   dvec2 extent{10.0, 10.0};
-  // fractal: "menger" | "sierpinski-tetrahedron" | "snowflake" (extruded by `height`)
+  // fractal: "menger" | "sierpinski-tetrahedron" | "snowflake" (extruded by
+  // `height`) | "ifs" (`file`: the chaos game's points as spheres)
   std::string kind;
   int level = 3;
   double height = 0.1;
+  std::int64_t points = 20000;
+  double pointRadius = 0.004;
+  // plane, sphere: displaced by a noise preset ("" = flat)
+  std::string displace;
+  double displaceScale = 0.1;      ///< world units of height per unit of the pattern
+  double displaceFrequency = 1.0;  ///< pattern repeats per object-space unit
+  std::int64_t resolution = 257;   ///< samples per side of the displaced surface
   // instance, scatter: the objects placed (a scatter picks one per placement)
   std::vector<std::string> sources;
   vec3 tint{1.0f};  ///< instance: multiplies the source's ambient and diffuse

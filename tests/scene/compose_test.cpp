@@ -9,6 +9,7 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <set>
 #include <string>
 #include <tuple>
 #include <vector>
@@ -20,6 +21,7 @@
 #include "proc/core/error.hpp"
 #include "proc/core/format.hpp"
 #include "proc/core/stats.hpp"
+#include "proc/io/image.hpp"
 #include "proc/render/renderer.hpp"
 #include "proc/scene/scatter.hpp"
 #include "proc/scene/scene.hpp"
@@ -271,8 +273,10 @@ TEST(Compose, ScatterSceneErrorsNameThePlace) {
   EXPECT_EQ(errorOf(base + "[object.s]\ntype = \"scatter\"\nsource = \"bb\"\non = \"t\"\ncount = 3\n"),
             "s.toml:7:10: object 's' places 'bb', which no [object.bb] defines (did you mean 'b'?)");
   EXPECT_EQ(errorOf(base + "[object.s]\ntype = \"scatter\"\nsource = \"b\"\non = \"b\"\ncount = 3\n"),
-            "s.toml:5:1: object 's' scatters on 'b', a sphere: scatter surfaces are height fields and "
+            "s.toml:8:6: object 's' scatters on 'b', a sphere: scatter surfaces are height fields and "
             "meshes, seen from above");
+  EXPECT_EQ(errorOf(base + "[object.s]\ntype = \"scatter\"\nsource = \"b\"\non = \"tt\"\ncount = 3\n"),
+            "s.toml:8:6: object 's' scatters on 'tt', which no [object.tt] defines (did you mean 't'?)");
   EXPECT_EQ(errorOf(base + "[object.s]\ntype = \"scatter\"\nsource = \"b\"\non = \"t\"\n"),
             "s.toml:5:1: [object.s] needs a 'count' or a 'density' (per square unit)");
   EXPECT_EQ(
@@ -662,6 +666,121 @@ specular = 0
   EXPECT_EQ(pixelAt(j, 20, 20), vec3(0.0f));
   EXPECT_EQ(errorOf("[material.m]\ntexture = \"julia:1,x\"\n"),
             "s.toml:2:11: 'texture' = \"julia:1,x\": a Julia texture is \"julia:RE,IM\" with |RE|, |IM| ≤ 4");
+}
+
+}  // namespace
+}  // namespace proc::scene
+
+namespace proc::scene {
+namespace {
+
+void writeFlat(const std::string& path, float v) {
+  io::Image img;
+  img.width = img.height = 4, img.channels = 3;
+  img.pixels.assign(4 * 4 * 3, v);
+  io::writeImage(path, img, io::PixelType::kUInt8);
+}
+
+TEST(Compose, SameImageNameInTwoIncludedFoldersIsTwoTextures) {
+  proc::test::TempDir dir;
+  std::filesystem::create_directories(dir / "a");
+  std::filesystem::create_directories(dir / "b");
+  writeFlat(dir / "a/t.png", 1.0f);
+  writeFlat(dir / "b/t.png", 0.0f);
+  std::ofstream(dir / "a/a.toml") << "[material.ma]\nambient = 1\ndiffuse = 0\ntexture = \"t.png\"\n";
+  std::ofstream(dir / "b/b.toml") << "[material.mb]\nambient = 1\ndiffuse = 0\ntexture = \"t.png\"\n";
+  // Two squares side by side, one material each; no light, ambient 1.
+  std::ofstream(dir / "s.toml") << R"(include = ["a/a.toml", "b/b.toml"]
+[render]
+size = [20, 10]
+ambient = 1
+[camera]
+type = "orthographic"
+position = [0, 5, 0]
+look_at = [0, 0, 0]
+up = [0, 0, -1]
+height = 1
+[[light]]
+type = "directional"
+diffuse = 0
+specular = 0
+[object.l]
+type = "plane"
+size = [1, 1]
+translate = [-0.5, 0, 0]
+material = "ma"
+[object.r]
+type = "plane"
+size = [1, 1]
+translate = [0.5, 0, 0]
+material = "mb"
+)";
+  const SceneDesc s = loadScene(dir / "s.toml");
+  render::Scene r;
+  buildScene(s, r);
+  r.commit();
+  const render::Frame f = r.render(resolveCamera(s, r.bounds()), resolveLights(s), resolveSettings(s));
+  EXPECT_GT(pixelAt(f, 5, 5).x, 0.9f);   // a/t.png: white
+  EXPECT_LT(pixelAt(f, 15, 5).x, 0.1f);  // b/t.png: black
+}
+
+TEST(Compose, AnImageNamedJuliaIsAnImage) {
+  proc::test::TempDir dir;
+  writeFlat(dir / "julia.png", 0.5f);
+  std::ofstream(dir / "s.toml") << "[material.m]\ntexture = \"julia.png\"\n[object.p]\ntype = \"plane\"\n"
+                                   "material = \"m\"\n";
+  render::Scene r;
+  EXPECT_NO_THROW(buildScene(loadScene(dir / "s.toml"), r));
+}
+
+TEST(Compose, AnAutomaticCameraKeepsItsLens) {
+  const SceneDesc s =
+      parseScene("[camera]\naperture = 0.5\nfocus_distance = 8\n[object.b]\ntype = \"sphere\"\n", "s.toml");
+  render::Bounds b;
+  b.lo = dvec3(-1), b.hi = dvec3(1), b.empty = false;
+  const render::Camera c = resolveCamera(s, b);
+  EXPECT_EQ(c.aperture, 0.5);
+  EXPECT_EQ(c.focusDistance, 8);
+}
+
+TEST(Compose, ScattersWithoutSeedsDoNotCoincide) {
+  const std::string text = R"([object.p]
+type = "plane"
+size = [40, 40]
+[object.b]
+type = "sphere"
+radius = 0.1
+[object.s1]
+type = "scatter"
+source = "b"
+on = "p"
+density = 0.05
+min_distance = 1
+[object.s2]
+type = "scatter"
+source = "b"
+on = "p"
+density = 0.05
+min_distance = 1
+)";
+  const SceneDesc s = parseScene(text, "s.toml");
+  render::Scene r;
+  Stats st;
+  buildScene(s, r, &st);
+  r.commit(render::BuildQuality::kMedium, &st);
+  // Same rules, own seeds: no placement of one is a placement of the other.
+  EXPECT_GT(r.instanceCount(), 80);
+  std::set<std::pair<double, double>> seen;
+  for (std::int64_t k = 0; k < r.instanceCount(); ++k) {
+    const dmat4 m = r.instanceTransform(k);
+    EXPECT_TRUE(seen.insert({m[3][0], m[3][2]}).second) << "instance " << k << " repeats a position";
+  }
+  // Saved and reloaded: still seedless, so the same placements.
+  const SceneDesc again = parseScene(saveScene(s), "s.toml");
+  EXPECT_FALSE(again.objects[2].seedSet);
+  render::Scene r2;
+  buildScene(again, r2);
+  EXPECT_EQ(r2.instanceCount(), r.instanceCount());
 }
 
 }  // namespace

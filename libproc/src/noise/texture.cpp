@@ -12,6 +12,7 @@ namespace proc::noise {
 
 namespace {
 constexpr double kTwoPi = 6.283185307179586;
+constexpr double kPi = 3.141592653589793;
 
 vec3 hex(unsigned rgb) {
   return vec3(srgbToLinear(float((rgb >> 16) & 255) / 255.0f), srgbToLinear(float((rgb >> 8) & 255) / 255.0f),
@@ -205,6 +206,17 @@ Sample Texture::pattern(double x, double y, double z) const {
   return t;
 }
 
+namespace {
+// The box average of a unit sinusoid of frequency f over a footprint w:
+// sinc(π f w), kept to its first lobe (the carrier is gone past f·w = 1).
+double sinusoidWeight(double f, double w) {
+  const double x = f * w;
+  if (!(x > 0)) return 1.0;
+  if (x >= 1) return 0.0;
+  return std::sin(kPi * x) / (kPi * x);
+}
+}  // namespace
+
 double Texture::filteredPattern(double x, double y, double z, double footprint) const {
   if (!(footprint > 0) || !std::isfinite(footprint)) return pattern(x, y, z).value;
   const double n = fractal_.filteredValue(x, y, z, 0, footprint);
@@ -213,13 +225,13 @@ double Texture::filteredPattern(double x, double y, double z, double footprint) 
     case Preset::kMarble: {
       const double k = 4.0 / bound, stripes = 5.0;
       // The stripes' carrier (5 per unit) fades to its mean like an octave.
-      const double w = octaveWeight(stripes, footprint, false);
+      const double w = sinusoidWeight(stripes, footprint);
       return 0.5 + 0.5 * w * std::sin(kTwoPi * (x * stripes + k * n));
     }
     case Preset::kWood: {
       const double rings = 12.0, k = 0.6 / bound;
       const double dx = x - 0.5, dy = y - 0.5, r = std::sqrt(dx * dx + dy * dy);
-      const double w = octaveWeight(rings, footprint, false);
+      const double w = sinusoidWeight(rings, footprint);
       return 0.5 + 0.5 * w * std::sin(kTwoPi * (rings * r + k * n));
     }
     case Preset::kClouds: return std::clamp(0.5 + 0.5 * 2.2 * n / bound, 0.0, 1.0);

@@ -152,11 +152,18 @@ std::int64_t Scene::addInstance(int prototype, const dmat4& transform, vec3 tint
   checkReach(placedBounds(s.geoms[std::size_t(prototype)].bounds, transform));
   // Embree numbers geometries with unsigned ints; the frames come first.
   if (s.instances.size() >= (std::size_t(1) << 30)) throwLimit("more than 2^30 instances");
+  if ((s.instances.size() & 4095) == 0)
+    checkMemory(std::uint64_t(s.instances.size() + 4096) * (sizeof(detail::Instance) + 1024),
+                "the instances");
   s.instances.push_back({std::uint32_t(prototype), transform, tint});
   return std::int64_t(s.instances.size() - 1);
 }
 
 std::int64_t Scene::instanceCount() const { return std::int64_t(impl_->instances.size()); }
+dmat4 Scene::instanceTransform(std::int64_t k) const {
+  if (k < 0 || k >= instanceCount()) throwInternal("render::Scene::instanceTransform: no instance ", k);
+  return impl_->instances[std::size_t(k)].transform;
+}
 
 int Scene::addMesh(mesh::TriMesh m, const dmat4& transform, std::vector<Material> materials) {
   checkTransform(transform);
@@ -318,7 +325,7 @@ void Scene::Impl::build(Geom& g, BuildQuality quality) {
       }
       // UVs only where a texture or bump map will read them.
       if (std::any_of(g.materials.begin(), g.materials.end(),
-                      [](const Material& mt) { return mt.texture || mt.bump; }))
+                      [](const Material& mt) { return mt.texture || mt.bump || !mt.layers.empty(); }))
         g.uv = std::move(m.uvs);
       g.idx = std::move(m.indices);
       g.primitives = std::int64_t(g.idx.size() / 3);
@@ -511,21 +518,20 @@ void Scene::Impl::rebase(const dvec3& o) {
   // An instance: world = M (c + q) for frame coordinates q about the
   // prototype's centre c, so its linear part with M c − o as translation,
   // that sum in double.
-  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, instances.size(), 1024),
-                    [&](const tbb::blocked_range<std::size_t>& r) {
-                      for (std::size_t k = r.begin(); k < r.end(); ++k) {
-                        const detail::Instance& in = instances[k];
-                        const dmat4& M = in.transform;
-                        const dvec3 t = apply(M, frames[std::size_t(geoms[in.geom].frame)].centre) - o;
-                        float xfm[12];
-                        for (int c = 0; c < 3; ++c)
-                          for (int r3 = 0; r3 < 3; ++r3) xfm[3 * c + r3] = float(M[c][r3]);
-                        xfm[9] = float(t.x), xfm[10] = float(t.y), xfm[11] = float(t.z);
-                        RTCGeometry inst = rtcGetGeometry(scene, unsigned(worldFrames + k));
-                        rtcSetGeometryTransform(inst, 0, RTC_FORMAT_FLOAT3X4_COLUMN_MAJOR, xfm);
-                        rtcCommitGeometry(inst);
-                      }
-                    });
+  // One thread: Embree 3 does not promise that committing geometries of one
+  // scene from several threads is safe (10^5 instances: a few ms).
+  for (std::size_t k = 0; k < instances.size(); ++k) {
+    const detail::Instance& in = instances[k];
+    const dmat4& M = in.transform;
+    const dvec3 t = apply(M, frames[std::size_t(geoms[in.geom].frame)].centre) - o;
+    float xfm[12];
+    for (int c = 0; c < 3; ++c)
+      for (int r = 0; r < 3; ++r) xfm[3 * c + r] = float(M[c][r]);
+    xfm[9] = float(t.x), xfm[10] = float(t.y), xfm[11] = float(t.z);
+    RTCGeometry inst = rtcGetGeometry(scene, unsigned(worldFrames + k));
+    rtcSetGeometryTransform(inst, 0, RTC_FORMAT_FLOAT3X4_COLUMN_MAJOR, xfm);
+    rtcCommitGeometry(inst);
+  }
   rtcCommitScene(scene);
   checkDevice(device, "placing the instances");
   origin = o;

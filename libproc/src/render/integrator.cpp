@@ -106,13 +106,22 @@ vec3 shade(const Ctx& ctx, Surface& s, const vec3& dir, const vec3& v, int depth
   // glBlendFunc with what is behind: the ray continued through the surface.
   if (m.blend) {
     vec3 behind;
-    if (depth >= ctx.settings->maxDepth) {
+    // What is behind counts at most by the destination factor (its colour
+    // bounded by 1): the ray tree stops where that falls below min_weight.
+    const float through = weight * maxc(blend(BlendFactor::kZero, m.blendDst, vec4(c, alpha), vec3(1.0f)));
+    if (through <= ctx.settings->minWeight) {
+      behind = vec3(0.0f);
+    } else if (k.budget <= 0) {
+      ++k.budgetLimited;
+      behind = environment(ctx, dir);
+    } else if (depth >= ctx.settings->maxDepth) {
       ++k.depthLimited;
       behind = environment(ctx, dir);
     } else {
       const vec3 away = glm::dot(dir, s.ng) > 0 ? s.ng : -s.ng;
       ++k.blend;
-      behind = traceRay(ctx, offsetRay(s.p, away, s.errMag), dir, depth + 1, weight, diff, k);
+      --k.budget;
+      behind = traceRay(ctx, offsetRay(s.p, away, s.errMag), dir, depth + 1, through, diff, k);
     }
     c = blend(m.blendSrc, m.blendDst, vec4(c, alpha), behind);
   }
@@ -128,6 +137,11 @@ vec3 shade(const Ctx& ctx, Surface& s, const vec3& dir, const vec3& v, int depth
   // The bounced ray carries its differentials (textures in mirrors and
   // behind glass are filtered by their footprint there).
   auto bounce = [&](const vec3& d, float w, bool refracted, float eta) {
+    if (k.budget <= 0) {
+      ++k.budgetLimited;
+      return vec3(0.0f);
+    }
+    --k.budget;
     const vec3 o = offsetRay(s.p, glm::dot(d, ngFacing) > 0 ? ngFacing : -ngFacing, s.errMag);
     Differential next;
     const bool carried = diff && bounceDifferential(s, *diff, dir, refracted, eta, next);
@@ -164,6 +178,7 @@ Sample shadeHit(const Ctx& ctx, unsigned instID, unsigned geomID, unsigned primI
                          : environment(ctx, dir);
     return {env, std::numeric_limits<float>::infinity(), vec3(0.0f), -1.0f};
   }
+  if (depth == 0) k.budget = kRayBudget;  // a primary sample's tree starts
   Surface s = surfaceAt(ctx, instID, geomID, primID, u, v, Ng, org, dir, t);
   vec3 c = shade(ctx, s, dir, ctx.ortho && depth == 0 ? -dir : viewDir(ctx, s.p), depth, weight, diff, k);
   if (!finite3(c)) {
@@ -301,7 +316,7 @@ Frame Scene::render(const Camera& camera, const std::vector<Light>& lights, cons
   constexpr int kTile = 16;
   const int tilesX = (W + kTile - 1) / kTile, tilesY = (H + kTile - 1) / kTile;
   std::atomic<std::int64_t> primary{0}, shadow{0}, nans{0}, reflection{0}, refraction{0}, blended{0},
-      depthLimited{0};
+      depthLimited{0}, budgetLimited{0};
   Progress prog(progress, "render", std::int64_t(tilesX) * tilesY);
   Timer timer;
   const float inv = 1.0f / float(st.spp);
@@ -452,6 +467,7 @@ Frame Scene::render(const Camera& camera, const std::vector<Light>& lights, cons
     refraction += k.refraction;
     blended += k.blend;
     depthLimited += k.depthLimited;
+    budgetLimited += k.budgetLimited;
     prog.advance();
 #ifdef PROC_HAVE_MXCSR
     _mm_setcsr(csr);
@@ -471,6 +487,7 @@ Frame Scene::render(const Camera& camera, const std::vector<Light>& lights, cons
     stats->setCount("rays.refraction", refraction.load());
     stats->setCount("rays.blend", blended.load());
     stats->setCount("depth_limited", depthLimited.load());
+    stats->setCount("budget_limited", budgetLimited.load());
     stats->setCount("nan_samples", nans.load());
     const double rays =
         double(primary.load() + shadow.load() + reflection.load() + refraction.load() + blended.load());

@@ -66,8 +66,15 @@ struct LightRT {
   int samples, n;     // area lights: n × n strata
 };
 
+// Secondary rays one primary sample may spawn: a tree of mirrors, glass and
+// blended surfaces that do not attenuate (kr = 1 between blended panes)
+// branches at every hit, 2^max_depth rays without a bound.
+constexpr int kRayBudget = 1024;
+
 struct Counters {
   std::int64_t primary = 0, shadow = 0, nan = 0, reflection = 0, refraction = 0, blend = 0, depthLimited = 0;
+  std::int64_t budgetLimited = 0;
+  int budget = kRayBudget;  // left for the current primary sample
 };
 
 struct Tri {

@@ -149,8 +149,13 @@ vec3 normalChange(const Surface& s, const vec3& q) {
     };
     return at(q) - at(s.p);
   }
-  if (!s.hasTri && s.sphere.w > 0)
-    return glm::normalize(q - vec3(s.sphere)) - glm::normalize(s.p - vec3(s.sphere));
+  if (!s.hasTri && s.sphere.w > 0) {
+    // The outward normal's change, turned as ns is (a two-sided sphere seen
+    // from inside has ns pointing in).
+    const vec3 out = glm::normalize(s.p - vec3(s.sphere));
+    const vec3 change = glm::normalize(q - vec3(s.sphere)) - out;
+    return glm::dot(s.ns, out) < 0 ? -change : change;
+  }
   return vec3(0.0f);
 }
 

@@ -34,6 +34,11 @@ ImageTexture::ImageTexture(std::int64_t width, std::int64_t height, int channels
     throwInternal("texture: ", texels.size(), " values for ", width, "x", height, "x", channels);
   for (float& v : texels)
     if (!std::isfinite(v)) v = 0.0f;
+  // Every level's slot up front: the mips are pushed (once, by whichever
+  // tile first minifies) while other tiles read level 0, which must not move.
+  int count = 1;
+  for (std::int64_t m = std::max(width, height); m > 1; m = (m + 1) / 2) ++count;
+  levels_.reserve(std::size_t(count));
   levels_.push_back({width, height, std::move(texels)});
 }
 
@@ -123,8 +128,8 @@ vec4 ImageTexture::bicubic(const Level& l, dvec2 uv) const {
 }
 
 vec4 ImageTexture::trilinear(dvec2 uv, float lod) const {
+  if (!(lod > 0.0f)) return bilinear(levels_[0], uv);  // before reading the size: the mips may be growing
   const int top = int(levels_.size()) - 1;
-  if (!(lod > 0.0f)) return bilinear(levels_[0], uv);
   if (lod >= float(top)) return bilinear(levels_[std::size_t(top)], uv);
   const int l0 = int(lod);
   const float f = lod - float(l0);

@@ -45,6 +45,8 @@ render::Camera resolveCamera(const SceneDesc& s, const render::Bounds& bounds) {
       render::frameBounds(bounds, double(s.settings.width) / double(s.settings.height), s.camera.fov);
   c.up = s.camera.up;
   c.orthographic = s.camera.orthographic;
+  c.aperture = s.camera.aperture;
+  c.focusDistance = s.camera.focusDistance;
   if (c.orthographic) c.height = bounds.empty ? 2.0 : glm::length(bounds.hi - bounds.lo) * 1.05;
   return c;
 }
@@ -86,7 +88,10 @@ noise::Texture displacement(const ObjectDesc& o) {
 Grid<float> displacedPlane(const ObjectDesc& o) {
   const noise::Texture tex = displacement(o);
   const double cell = o.extent.x / double(o.resolution - 1);
-  const std::int64_t rows = std::max<std::int64_t>(2, std::llround(o.extent.y / cell) + 1);
+  const double rowsD = std::max(2.0, std::round(o.extent.y / cell) + 1);
+  if (!(rowsD <= 1e9))
+    throwInput("a displaced plane ", shortest(rowsD), " rows deep (its size is too long for its resolution)");
+  const auto rows = std::int64_t(rowsD);
   checkMemory(std::uint64_t(o.resolution) * std::uint64_t(rows) * 4 * 8, "the displaced plane");
   Grid<float> g(o.resolution, rows, cell);
   g.setOrigin({-o.extent.x / 2, -double(rows - 1) * cell / 2});
@@ -388,7 +393,9 @@ void buildScene(const SceneDesc& s, render::Scene& out, Stats* stats, ProgressSi
     if (o.type != ObjectType::kScatter) continue;
     wrap(o, [&] {
       ScatterRules r;
-      r.seed = o.seed;
+      // Without a seed each scatter draws its own (two scatters on one
+      // surface would otherwise place at the same points).
+      r.seed = o.seedSet ? o.seed : rng::mix64(std::hash<std::string>{}(o.name));
       r.density = o.density;
       r.count = o.count;
       r.minDistance = o.minDistance;
@@ -398,6 +405,7 @@ void buildScene(const SceneDesc& s, render::Scene& out, Stats* stats, ProgressSi
       r.alignNormal = o.align == "normal";
       r.choices = int(o.sources.size()) * o.variants;
       const ScatterSurface& surface = surfaceOf.at(o.on);
+      if (surface.empty()) throwInput("'", o.on, "' has no surface to scatter on");
       std::shared_ptr<const render::Texture> map;
       if (!o.densityMap.empty()) {
         map = textures.get(o.densityMap, o.seed, true);

@@ -551,13 +551,14 @@ void parsePlacing(const Parser& P, const toml::table& t, const std::string& sect
   const toml::node* on = t.get("on");
   if (!on) P.fail(t.source(), section, " needs 'on' (the surface object to scatter on)");
   o.on = P.string(*on, "on");
+  o.onWhere = P.where(on->source());
   const toml::node* cn = t.get("count");
   const toml::node* dn = t.get("density");
   if (cn && dn) P.fail(dn->source(), "give 'count' or 'density', not both");
   if (!cn && !dn) P.fail(t.source(), section, " needs a 'count' or a 'density' (per square unit)");
   if (cn) o.count = P.integer(*cn, "count", 1, std::int64_t(1) << 30);
   if (dn) o.density = P.number(*dn, "density", 1e-300, 1e300);
-  if (auto n = t.get("seed")) o.seed = P.seed(*n, "seed");
+  if (auto n = t.get("seed")) o.seed = P.seed(*n, "seed"), o.seedSet = true;
   if (auto n = t.get("min_distance")) o.minDistance = P.number(*n, "min_distance", 0, 1e30);
   if (dn && o.density > maxScatterDensity(o.minDistance))
     P.fail(dn->source(), "'density' = ", shortest(o.density), " is more than min_distance ",
@@ -622,7 +623,10 @@ void parseObject(const Parser& P, const std::string& name, const toml::table& t,
     case ObjectType::kFractal:
       allowed.insert(allowed.end(), {"kind", "level", "height", "file", "points", "radius", "seed"});
       break;
-    case ObjectType::kInstance: allowed.insert(allowed.end(), {"source", "tint"}); break;
+    case ObjectType::kInstance:
+      // The source's materials, tinted: no material of its own.
+      allowed = {"type", "source", "tint", "translate", "rotate", "scale"};
+      break;
     case ObjectType::kScatter:
       // Placements come from the surface: no transform of its own.
       allowed = {"type",  "source",       "on",          "count",        "density",
@@ -830,34 +834,40 @@ SceneDesc parseScene(std::string_view text, const std::string& path) {
   for (const ObjectDesc& o : s.objects) byName.emplace(o.name, &o);
   std::unordered_set<std::string_view> sources;
   auto placing = [](ObjectType t) { return t == ObjectType::kInstance || t == ObjectType::kScatter; };
-  auto refer = [&](const ObjectDesc& o, const std::string& name, const char* what) -> const ObjectDesc& {
+  auto refer = [&](const ObjectDesc& o, const std::string& name, const char* what,
+                   const std::string& where) -> const ObjectDesc& {
     const auto it = byName.find(name);
     if (it == byName.end()) {
       std::vector<std::string_view> names;
       for (const ObjectDesc& x : s.objects) names.push_back(x.name);
-      throwInput(o.fileWhere, ": object '", o.name, "' ", what, " '", name, "', which no [object.", name,
+      throwInput(where, ": object '", o.name, "' ", what, " '", name, "', which no [object.", name,
                  "] defines", didYouMean(name, names));
     }
-    if (it->second == &o) throwInput(o.fileWhere, ": object '", o.name, "' ", what, " itself");
+    if (it->second == &o) throwInput(where, ": object '", o.name, "' ", what, " itself");
     if (placing(it->second->type))
-      throwInput(o.fileWhere, ": object '", o.name, "' ", what, " '", name, "', a ",
+      throwInput(where, ": object '", o.name, "' ", what, " '", name, "', a ",
                  objectTypeName(it->second->type), ": place the object it places instead");
     return *it->second;
   };
   for (const ObjectDesc& o : s.objects) {
     if (!placing(o.type)) continue;
     for (const std::string& src : o.sources) {
-      const ObjectDesc& so = refer(o, src, "places");
+      const ObjectDesc& so = refer(o, src, "places", o.fileWhere);
       sources.insert(so.name);
       if (o.variants > 1 && so.type != ObjectType::kLsystem)
         throwInput(o.fileWhere, ": 'variants' = ", o.variants, " needs L-system sources ('", src, "' is a ",
                    objectTypeName(so.type), ", the same every time)");
     }
     if (o.type == ObjectType::kScatter) {
-      const ObjectDesc& surf = refer(o, o.on, "scatters on");
-      if (surf.type == ObjectType::kSphere || (surf.type == ObjectType::kLsystem && surf.as == "curves"))
-        throwInput(o.where, ": object '", o.name, "' scatters on '", o.on, "', a ",
-                   surf.type == ObjectType::kSphere ? "sphere" : "curve set",
+      const ObjectDesc& surf = refer(o, o.on, "scatters on", o.onWhere);
+      const bool points = (surf.type == ObjectType::kSphere && surf.displace.empty()) ||
+                          (surf.type == ObjectType::kLsystem && surf.as == "curves") ||
+                          (surf.type == ObjectType::kFractal && surf.kind == "ifs");
+      if (points)
+        throwInput(o.onWhere, ": object '", o.name, "' scatters on '", o.on, "', a ",
+                   surf.type == ObjectType::kSphere    ? "sphere"
+                   : surf.type == ObjectType::kFractal ? "point set"
+                                                       : "curve set",
                    ": scatter surfaces are height fields and meshes, seen from above");
     }
   }

@@ -206,10 +206,11 @@ std::string saveScene(const SceneDesc& s, const render::Bounds* bounds) {
           o << "count = " << ob.count << "\n";
         else
           o << "density = " << num(ob.density) << "\n";
-        o << "seed = " << seedValue(ob.seed) << "\nmin_distance = " << num(ob.minDistance)
-          << "\nslope_max = " << num(ob.slopeMax) << "\nheight_range = [" << num(ob.heightRange.x) << ", "
-          << num(ob.heightRange.y) << "]\nscale_range = [" << num(ob.scaleRange.x) << ", "
-          << num(ob.scaleRange.y) << "]\nalign = " << str(ob.align) << "\nvariants = " << ob.variants << "\n";
+        if (ob.seedSet) o << "seed = " << seedValue(ob.seed) << "\n";
+        o << "min_distance = " << num(ob.minDistance) << "\nslope_max = " << num(ob.slopeMax)
+          << "\nheight_range = [" << num(ob.heightRange.x) << ", " << num(ob.heightRange.y)
+          << "]\nscale_range = [" << num(ob.scaleRange.x) << ", " << num(ob.scaleRange.y)
+          << "]\nalign = " << str(ob.align) << "\nvariants = " << ob.variants << "\n";
         if (!ob.densityMap.empty())
           o << "density_map = " << str(textureName(s, ob.densityMap))
             << "\ndensity_scale = " << num(ob.densityScale) << "\n";

@@ -76,7 +76,12 @@ ScatterSurface ScatterSurface::fromMesh(const mesh::TriMesh& m, const glm::dmat4
   if (nt == 0) throwInput("a scatter surface needs triangles");
   checkMemory(std::uint64_t(nv) * sizeof(dvec3) + std::uint64_t(nt) * 24, "the scatter surface");
   s.vertices_.resize(nv);
-  for (std::size_t i = 0; i < nv; ++i) s.vertices_[i] = apply(T, m.worldPosition(i));
+  for (std::size_t i = 0; i < nv; ++i) {
+    s.vertices_[i] = apply(T, m.worldPosition(i));
+    if (!std::isfinite(s.vertices_[i].x) || !std::isfinite(s.vertices_[i].y) ||
+        !std::isfinite(s.vertices_[i].z))
+      throwInput("scatter surface vertex ", i, " is not finite");
+  }
   s.indices_ = m.indices;
   s.lo_ = s.hi_ = dvec2(s.vertices_[0].x, s.vertices_[0].z);
   for (const dvec3& v : s.vertices_) {
@@ -100,17 +105,26 @@ ScatterSurface ScatterSurface::fromMesh(const mesh::TriMesh& m, const glm::dmat4
     z0 = std::clamp<std::int64_t>(std::int64_t((lo.y - s.lo_.y) / s.binSize_), 0, s.binsZ_ - 1);
     z1 = std::clamp<std::int64_t>(std::int64_t((hi.y - s.lo_.y) / s.binSize_), 0, s.binsZ_ - 1);
   };
-  std::vector<std::uint64_t> counts(std::size_t(s.binsX_ * s.binsZ_) + 1, 0);
+  // The (triangle, bin) pairs first, counted without visiting them: long
+  // thin triangles across the whole surface could make them N².
   std::uint64_t total = 0;
   for (std::size_t t = 0; t < nt; ++t) {
     std::int64_t x0, x1, z0, z1;
     binRange(t, x0, x1, z0, z1);
     total += std::uint64_t((x1 - x0 + 1) * (z1 - z0 + 1));
+  }
+  if (total > 64 * std::uint64_t(nt) + (std::uint64_t(1) << 24))
+    throwInput("the scatter surface's triangles overlap too much seen from above (", total,
+               " triangle-cell pairs for ", nt, " triangles)");
+  checkMemory(total * 4, "the scatter surface's bins");
+  if (total >= (std::uint64_t(1) << 32)) throwLimit("scatter surface: too many triangle bins");
+  std::vector<std::uint64_t> counts(std::size_t(s.binsX_ * s.binsZ_) + 1, 0);
+  for (std::size_t t = 0; t < nt; ++t) {
+    std::int64_t x0, x1, z0, z1;
+    binRange(t, x0, x1, z0, z1);
     for (std::int64_t z = z0; z <= z1; ++z)
       for (std::int64_t x = x0; x <= x1; ++x) ++counts[std::size_t(z * s.binsX_ + x) + 1];
   }
-  checkMemory(total * 4, "the scatter surface's bins");
-  if (total >= (std::uint64_t(1) << 32)) throwLimit("scatter surface: too many triangle bins");
   s.binStart_.resize(counts.size());
   for (std::size_t i = 1; i < counts.size(); ++i) counts[i] += counts[i - 1];
   for (std::size_t i = 0; i < counts.size(); ++i) s.binStart_[i] = std::uint32_t(counts[i]);
@@ -127,6 +141,7 @@ ScatterSurface ScatterSurface::fromMesh(const mesh::TriMesh& m, const glm::dmat4
 }
 
 bool ScatterSurface::sample(dvec2 xz, dvec3& point, dvec3& normal) const {
+  if (empty()) return false;
   if (!(xz.x >= lo_.x && xz.x <= hi_.x && xz.y >= lo_.y && xz.y <= hi_.y)) return false;
   return grid_ ? sampleGrid(xz, point, normal) : sampleMesh(xz, point, normal);
 }
@@ -235,8 +250,23 @@ std::vector<Placement> scatterAt(const ScatterSurface& surface, const ScatterRul
   const double expected = lambda * (hi.x - lo.x + cs) * (hi.y - lo.y + cs);
   if (!(cells < 1e12) || !(expected < 1e12))
     throwLimit("scatter: ", shortest(expected), " candidates over ", shortest(cells), " cells");
-  checkMemory(std::uint64_t(expected * 1.2 + 64) * sizeof(Candidate) + std::uint64_t(cells + 1) * 8,
-              "the scatter candidates");
+  // Cell indices are int64 and positions (index + u)·cs must stay exact.
+  constexpr double kMaxCell = 4503599627370496.0;  // 2^52
+  if (!(std::abs(cx0) < kMaxCell && std::abs(cz0) < kMaxCell && std::abs(cx1) < kMaxCell &&
+        std::abs(cz1) < kMaxCell))
+    throwInput("the scatter surface lies too far from the origin (",
+               shortest(std::max(std::abs(lo.x), std::abs(lo.y))), ") for cells of ", shortest(cs),
+               ": at most 2^52 cells out");
+
+  // The candidates, their cells, and what the placements become: a
+  // Placement and a render instance (with Embree's ~1 KiB) each — at most
+  // one per candidate, thinned to Matérn II's share.
+  const double area = (hi.x - lo.x + cs) * (hi.y - lo.y + cs);
+  const double placed =
+      d > 0 ? std::min(expected, (1 - std::exp(-lambda * kPi * d * d)) / (kPi * d * d) * area) : expected;
+  checkMemory(std::uint64_t(expected * 1.2 + 64) * sizeof(Candidate) + std::uint64_t(cells + 1) * 8 +
+                  std::uint64_t(placed * 1.1 + 64) * (sizeof(Placement) + 1200),
+              "the scatter candidates and placements");
   const std::int64_t nx = std::int64_t(cx1 - cx0) + 1, nz = std::int64_t(cz1 - cz0) + 1;
   const std::int64_t ix0 = std::int64_t(cx0), iz0 = std::int64_t(cz0);
   const double mean = lambda * cs * cs;

@@ -63,7 +63,11 @@ std::shared_ptr<const render::Texture> escapeTexture(const std::string& spec, bo
 std::shared_ptr<const render::Texture> TextureCache::get(const TextureDesc& d, std::uint64_t seed,
                                                          bool height, bool alpha) {
   if (d.empty()) return nullptr;
-  const std::string key = cat(d.spec, "|", seed, "|", height, "|", alpha);
+  // Images by the file they resolve to (the same name in two included
+  // folders is two files); only noise presets depend on the seed.
+  const bool noisePreset = d.path.empty() && noise::parsePreset(d.spec).has_value();
+  const std::string key = cat(d.path.empty() ? d.spec : d.path, "|", noisePreset ? seed : 0, "|", height, "|",
+                              alpha && !d.path.empty());
   auto it = cache_.find(key);
   if (it != cache_.end()) return it->second;
   std::shared_ptr<const render::Texture> t;
@@ -79,7 +83,8 @@ std::shared_ptr<const render::Texture> TextureCache::get(const TextureDesc& d, s
 std::shared_ptr<const render::Texture> TextureCache::make(const TextureDesc& d, std::uint64_t seed,
                                                           bool height, bool alpha) {
   if (d.spec == "checker") return render::checkerTexture(512, 8, 0.15f, 0.85f);
-  if (d.spec == "mandelbrot" || d.spec.rfind("julia", 0) == 0) return escapeTexture(d.spec, height);
+  if (d.path.empty() && (d.spec == "mandelbrot" || d.spec == "julia" || d.spec.rfind("julia:", 0) == 0))
+    return escapeTexture(d.spec, height);
   if (auto preset = noise::parsePreset(d.spec)) {
     auto tex = std::make_shared<noise::Texture>(*preset, noise::presetFractal(*preset, seed));
     const noise::Ramp ramp = noise::presetRamp(*preset);
@@ -93,12 +98,14 @@ std::shared_ptr<const render::Texture> TextureCache::make(const TextureDesc& d, 
     });
   }
   io::Image img = io::readImage(d.path);
-  const int c = alpha && !height && img.channels == 4 ? 4 : img.channels >= 3 ? 3 : 1;
+  // Grey + alpha becomes RGBA for a layer (its alpha kept).
+  const int c = alpha && !height && (img.channels == 4 || img.channels == 2) ? 4 : img.channels >= 3 ? 3 : 1;
   std::vector<float> texels(std::size_t(img.width) * std::size_t(img.height) * std::size_t(c));
   const bool srgb = img.colorSpace == "sRGB" && !height;
   for (std::size_t i = 0; i < std::size_t(img.width * img.height); ++i)
     for (int k = 0; k < c; ++k) {
-      const float v = img.pixels[i * std::size_t(img.channels) + std::size_t(k)];
+      const int from = img.channels == 2 && c == 4 ? (k < 3 ? 0 : 1) : k;
+      const float v = img.pixels[i * std::size_t(img.channels) + std::size_t(from)];
       texels[i * std::size_t(c) + std::size_t(k)] = srgb && k < 3 ? srgbToLinear(v) : v;  // alpha is linear
     }
   return std::make_shared<render::ImageTexture>(img.width, img.height, c, std::move(texels));

@@ -74,3 +74,42 @@ CASES = [
                                   'focus_distance = 1e-30\n'},
          exit=0, expect_files=["r.png"]),
 ]
+
+
+def overlapping_triangles(n: int) -> str:
+    # n long thin triangles across the whole square: each covers every bin.
+    lines = [f"v 0 0 {i / n:.9f}\nv 1 0 {i / n:.9f}\nv 1 0 {(i + 0.5) / n:.9f}" for i in range(n)]
+    lines = []
+    for i in range(n):
+        lines.append(f"v 0 0 0\nv 1 0 1\nv 1 0 {1 - (i + 1) / (2 * n):.9f}")
+    faces = [f"f {3 * i + 1} {3 * i + 2} {3 * i + 3}" for i in range(n)]
+    return "\n".join(lines + faces) + "\n"
+
+
+def blended_shells(n: int) -> str:
+    out = ['[render]\nmax_depth = 64\n[camera]\nposition = [0, 0, 5]\nlook_at = [0, 0, 0]\n'
+           '[material.g]\nalpha = 0.5\nblend = ["src_alpha", "one_minus_src_alpha"]\nreflective = [1, 1, 1]\n']
+    for i in range(n):
+        out.append(f'[object.q{i}]\ntype = "plane"\nsize = [4, 4]\nrotate = [90, 0, 0]\ntranslate = [0, 0, {-0.1 * i}]\n'
+                   'material = "g"\n')
+    return "".join(out)
+
+
+CASES += [
+    Case("scatter_surface_far_from_origin", RENDER,
+         files={"s.toml": '[object.p]\ntype = "plane"\ntranslate = [1e20, 0, 0]\n[object.b]\ntype = "sphere"\n'
+                          '[object.s]\ntype = "scatter"\nsource = "b"\non = "p"\ndensity = 1\n'},
+         message=r"scatter surface lies too far from the origin"),
+    Case("scatter_mesh_all_overlapping", ["render", "s.toml", "-o", "r.png", "--size", "16", "--quiet"],
+         files={"m.obj": lambda: overlapping_triangles(200000),
+                "s.toml": '[object.m]\ntype = "mesh"\nfile = "m.obj"\n[object.b]\ntype = "sphere"\n'
+                          '[object.s]\ntype = "scatter"\nsource = "b"\non = "m"\ncount = 10\n'},
+         message=r"overlap too much seen from above", timeout=30),
+    Case("blended_reflective_shells", ["render", "s.toml", "-o", "r.png", "--size", "16", "--quiet"],
+         files={"s.toml": lambda: blended_shells(12)}, exit=0, expect_files=["r.png"], timeout=30),
+    Case("scatter_on_ifs_points", RENDER,
+         files={"f.ifs": "ifs: two\nmap 0.5 0 0 0.5 0 0 1\nmap 0.5 0 0 0.5 0.5 0 1\n",
+                "s.toml": '[object.f]\ntype = "fractal"\nkind = "ifs"\nfile = "f.ifs"\n[object.b]\ntype = "sphere"\n'
+                          '[object.s]\ntype = "scatter"\nsource = "b"\non = "f"\ncount = 3\n'},
+         message=r"scatters on 'f', a point set"),
+]

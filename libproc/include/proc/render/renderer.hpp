@@ -270,6 +270,8 @@ class Scene {
   /// instance's number k; its AOV id is objectCount() + k.
   std::int64_t addInstance(int prototype, const dmat4& transform, vec3 tint = vec3(1.0f));
   std::int64_t instanceCount() const;
+  /// Instance k's transform as given to addInstance.
+  dmat4 instanceTransform(std::int64_t k) const;
   /// A name for object `id` in warnings (default "object ID").
   void setObjectName(int id, std::string name);
   /// What commit() found it could not represent exactly (objects too many

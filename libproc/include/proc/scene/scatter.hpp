@@ -43,6 +43,8 @@ class ScatterSurface {
   /// The point and unit normal (y ≥ 0) of the surface at world (x, z); false
   /// off the surface.
   bool sample(dvec2 xz, dvec3& point, dvec3& normal) const;
+  /// Nothing to sample (a default-constructed surface).
+  bool empty() const { return !grid_ && indices_.empty(); }
   /// The surface's world XZ bounds.
   dvec2 lo() const { return lo_; }
   dvec2 hi() const { return hi_; }

@@ -103,6 +103,7 @@ struct ObjectDesc {
   vec3 tint{1.0f};  ///< instance: multiplies the source's ambient and diffuse
   // scatter
   std::string on;  ///< the surface object
+  std::string onWhere;
   std::int64_t count = 0;
   double density = 0.0;
   double minDistance = 0.0;

@@ -785,3 +785,66 @@ min_distance = 1
 
 }  // namespace
 }  // namespace proc::scene
+
+namespace proc::scene {
+namespace {
+
+TEST(Compose, WhatLiesPastTheFarPlaneCostsNothing) {
+  const std::string text = R"([render]
+size = [40, 30]
+ambient = 1
+background = [0, 0, 1]
+[camera]
+position = [0, 0, 0]
+look_at = [0, 0, -1]
+fov = 30
+far = 10
+[[light]]
+type = "directional"
+diffuse = 0
+specular = 0
+[material.w]
+ambient = 1
+diffuse = 0
+[object.near]
+type = "sphere"
+center = [0, 0, -5]
+radius = 0.5
+material = "w"
+[object.far]
+type = "sphere"
+center = [1.5, 0, -20]
+radius = 1
+material = "w"
+[object.ground]
+type = "plane"
+size = [400, 400]
+translate = [0, -1, 0]
+[object.stones]
+type = "scatter"
+source = "far"
+on = "ground"
+count = 200
+)";
+  Stats st;
+  const render::Frame f = renderText(text, &st);
+  EXPECT_EQ(st.count("culled.objects"), 0);     // far is a source: its placements are culled instead
+  EXPECT_GT(st.count("culled.instances"), 80);  // about the half in front of the camera; behind it stays
+  EXPECT_EQ(st.count("instances"), 200 - st.count("culled.instances"));
+  // The near sphere is drawn; the view past the far plane is background.
+  const vec3 centre = pixelAt(f, 20, 15);
+  EXPECT_GT(centre.x, 0.5f);
+  // A pixel just below the horizon looks at the ground beyond 10 units: background.
+  const vec3 horizon = pixelAt(f, 2, 16);
+  EXPECT_EQ(horizon, vec3(0, 0, 1));
+  // Without a far plane the ground is there.
+  std::string open = text;
+  open.replace(open.find("far = 10\n"), 9, "");
+  Stats st2;
+  const render::Frame g = renderText(open, &st2);
+  EXPECT_NE(pixelAt(g, 2, 16), vec3(0, 0, 1));
+  EXPECT_EQ(st2.count("instances"), 200);
+}
+
+}  // namespace
+}  // namespace proc::scene

@@ -114,7 +114,7 @@ int Scene::Impl::add(Geom&& g) {
 Bounds Scene::Impl::worldBounds() const {
   Bounds b;
   for (const Geom& g : geoms)
-    if (!g.prototype && !g.bounds.empty) grow(b, g.bounds.lo), grow(b, g.bounds.hi);
+    if (!g.prototype && !g.culled && !g.bounds.empty) grow(b, g.bounds.lo), grow(b, g.bounds.hi);
   for (const detail::Instance& i : instances) {
     const Bounds ib = placedBounds(geoms[i.geom].bounds, i.transform);
     if (!ib.empty) grow(b, ib.lo), grow(b, ib.hi);
@@ -157,6 +157,38 @@ std::int64_t Scene::addInstance(int prototype, const dmat4& transform, vec3 tint
                 "the instances");
   s.instances.push_back({std::uint32_t(prototype), transform, tint});
   return std::int64_t(s.instances.size() - 1);
+}
+
+void Scene::cullBeyond(const Camera& camera, double far) {
+  Impl& s = *impl_;
+  if (s.committed) throwInternal("render::Scene::cullBeyond after commit");
+  if (!(far > 0) || !std::isfinite(far)) return;
+  const dvec3 view = glm::normalize(camera.lookAt - camera.position);
+  // Beyond: every corner of the box deeper than `far` along the view.
+  auto beyond = [&](const Bounds& b) {
+    if (b.empty) return false;
+    for (int c = 0; c < 8; ++c) {
+      const dvec3 p((c & 1) ? b.hi.x : b.lo.x, (c & 2) ? b.hi.y : b.lo.y, (c & 4) ? b.hi.z : b.lo.z);
+      if (glm::dot(p - camera.position, view) <= far) return false;
+    }
+    return true;
+  };
+  for (Geom& g : s.geoms)
+    if (!g.prototype && !g.culled && beyond(g.bounds)) g.culled = true, ++s.culledGeoms;
+  std::vector<detail::Instance> kept;
+  kept.reserve(s.instances.size());
+  for (const detail::Instance& in : s.instances) {
+    if (beyond(placedBounds(s.geoms[in.geom].bounds, in.transform)))
+      ++s.culledInstances;
+    else
+      kept.push_back(in);
+  }
+  s.instances = std::move(kept);
+  // A prototype no instance uses any more is not built either.
+  std::vector<bool> used(s.geoms.size(), false);
+  for (const detail::Instance& in : s.instances) used[in.geom] = true;
+  for (std::size_t i = 0; i < s.geoms.size(); ++i)
+    if (s.geoms[i].prototype && !used[i] && !s.geoms[i].culled) s.geoms[i].culled = true, ++s.culledGeoms;
 }
 
 std::int64_t Scene::instanceCount() const { return std::int64_t(impl_->instances.size()); }
@@ -449,7 +481,7 @@ void Scene::Impl::assignFrames() {
   std::vector<double> half(geoms.size());
   std::vector<dvec3> mid(geoms.size());
   for (std::size_t i = 0; i < geoms.size(); ++i) {
-    if (!geoms[i].prototype) order.push_back(std::uint32_t(i));
+    if (!geoms[i].prototype && !geoms[i].culled) order.push_back(std::uint32_t(i));
     const Bounds& b = geoms[i].bounds;
     mid[i] = b.empty ? dvec3(0.0) : 0.5 * (b.lo + b.hi);
     const dvec3 e = b.empty ? dvec3(0.0) : 0.5 * (b.hi - b.lo);
@@ -490,7 +522,7 @@ void Scene::Impl::assignFrames() {
   // own centre.
   worldFrames = frames.size();
   for (std::size_t i = 0; i < geoms.size(); ++i) {
-    if (!geoms[i].prototype) continue;
+    if (!geoms[i].prototype || geoms[i].culled) continue;
     detail::CoordFrame f;
     f.centre = mid[i];
     frames.push_back(f);
@@ -572,6 +604,7 @@ void Scene::commit(BuildQuality quality, Stats* stats, ProgressSink* sink) {
   }
   std::int64_t counts[4] = {0, 0, 0, 0};
   for (Geom& g : s.geoms) {
+    if (g.culled) continue;
     s.build(g, quality);
     counts[int(g.kind)] += g.primitives;
   }
@@ -625,6 +658,10 @@ void Scene::commit(BuildQuality quality, Stats* stats, ProgressSink* sink) {
     stats->setCount("invalid_normals", s.invalidNormals);
     stats->setCount("frames", std::int64_t(s.worldFrames));
     stats->setCount("instances", std::int64_t(s.instances.size()));
+    if (s.culledGeoms + s.culledInstances > 0) {
+      stats->setCount("culled.objects", s.culledGeoms);
+      stats->setCount("culled.instances", s.culledInstances);
+    }
     std::int64_t placed = 0;
     for (const detail::Instance& i : s.instances) placed += s.geoms[i.geom].primitives;
     stats->setCount("instanced_primitives", placed);

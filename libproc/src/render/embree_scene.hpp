@@ -45,6 +45,7 @@ struct Geom {
   std::string name;        // for warnings; empty: "object N"
   int frame = 0;           // index into Scene::Impl::frames
   bool prototype = false;  // rendered only where instances place it (its own frame)
+  bool culled = false;     // entirely beyond the camera's far plane: never built
   // Built float data, relative to the frame's centre.
   std::vector<vec3> pos;           // mesh and grid vertices (+ padding)
   std::vector<vec3> nrm;           // vertex normals; (0,0,0) = invalid
@@ -86,6 +87,7 @@ struct Scene::Impl {
   std::size_t worldFrames = 0;             // top-level IDs 0 … worldFrames − 1; instances follow
   std::vector<detail::Instance> instances;
   bool committed = false;
+  std::int64_t culledGeoms = 0, culledInstances = 0;
   std::int64_t invalidNormals = 0;
   std::vector<std::string> warnings;
   // Where the instances are placed: rays are traced relative to this point.

@@ -221,6 +221,7 @@ Ctx makeContext(const Scene::Impl& s, const Camera& camera, const std::vector<Li
   cam.halfH = camera.orthographic ? float(camera.height / 2) : float(std::tan(glm::radians(camera.fov) / 2));
   cam.halfW = float(cam.halfH * aspect);
   cam.lensRadius = float(camera.aperture / 2);
+  cam.far = float(camera.far);
   cam.focus =
       float(camera.focusDistance > 0 ? camera.focusDistance : glm::length(camera.lookAt - camera.position));
   ctx.ortho = camera.orthographic;
@@ -410,7 +411,7 @@ Frame Scene::render(const Camera& camera, const std::vector<Light>& lights, cons
               rh.ray.org_x[i] = orgs[i].x, rh.ray.org_y[i] = orgs[i].y, rh.ray.org_z[i] = orgs[i].z;
               rh.ray.dir_x[i] = dirs[i].x, rh.ray.dir_y[i] = dirs[i].y, rh.ray.dir_z[i] = dirs[i].z;
               rh.ray.tnear[i] = 0.0f;
-              rh.ray.tfar[i] = std::numeric_limits<float>::infinity();
+              rh.ray.tfar[i] = farOf(cam, dirs[i]);
               rh.ray.time[i] = 0.0f;
               rh.ray.mask[i] = 0xFFFFFFFFu;
               rh.ray.id[i] = unsigned(i);
@@ -439,6 +440,7 @@ Frame Scene::render(const Camera& camera, const std::vector<Light>& lights, cons
               primaryRay(cam, sx, sy, W, H, org, dir);
               throughLens(cam, lensPos(px, py, sample), org, dir);
               RTCRayHit rh = rayHit(org, dir);
+              rh.ray.tfar = farOf(cam, dir);
               ++k.primary;
               rtcIntersect1(s.scene, &ic, &rh);
               const Differential diff = primaryDifferential(cam, sx, sy, ctx.footprint, W, H);

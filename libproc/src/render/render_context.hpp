@@ -130,8 +130,16 @@ struct CameraRT {
   float halfW, halfH;
   bool ortho;
   float lensRadius = 0.0f;  // thin lens (0: pinhole)
+  float far = 0.0f;         // far plane along −w (0: none)
   float focus = 1.0f;       // distance of the plane in focus along −w
 };
+
+// Where a primary ray along dir meets the far plane (infinity without one).
+inline float farOf(const CameraRT& cam, const vec3& dir) {
+  if (!(cam.far > 0.0f)) return std::numeric_limits<float>::infinity();
+  const float along = glm::dot(dir, -cam.w);
+  return along > 0 ? cam.far / along : std::numeric_limits<float>::infinity();
+}
 
 // Shirley & Chiu's concentric map of [0, 1)² onto the unit disk (strata stay
 // compact: the lens samples keep the stratification of the pixel's).

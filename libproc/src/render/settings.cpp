@@ -203,6 +203,8 @@ void validate(const Camera& c) {
   // times reciprocal direction) for nearly axis-aligned rays.
   if (!(c.aperture >= 0) || !(c.aperture <= 1e9))
     throwInput("camera aperture ", c.aperture, " must be in 0 … 1e9");
+  if (!(c.far >= 0) || !std::isfinite(c.far))
+    throwInput("camera far ", c.far, " must be finite and ≥ 0 (0: none)");
   if (!(c.focusDistance >= 0) || !std::isfinite(c.focusDistance))
     throwInput("camera focus_distance ", c.focusDistance, " must be finite and ≥ 0 (0: look_at's)");
 }

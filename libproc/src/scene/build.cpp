@@ -47,6 +47,7 @@ render::Camera resolveCamera(const SceneDesc& s, const render::Bounds& bounds) {
   c.orthographic = s.camera.orthographic;
   c.aperture = s.camera.aperture;
   c.focusDistance = s.camera.focusDistance;
+  c.far = s.camera.far;
   if (c.orthographic) c.height = bounds.empty ? 2.0 : glm::length(bounds.hi - bounds.lo) * 1.05;
   return c;
 }
@@ -486,6 +487,9 @@ void buildScene(const SceneDesc& s, render::Scene& out, Stats* stats, ProgressSi
     stats->setCount("skipped.materials", skipped);
   }
   for (const std::string& w : warnings) out.addWarning(w);
+  // The far plane of an explicit camera: what lies wholly past it is never
+  // built (an automatic camera frames everything: nothing is past it).
+  if (!s.cameraAuto && s.camera.far > 0) out.cullBeyond(s.camera, s.camera.far);
 }
 
 }  // namespace proc::scene

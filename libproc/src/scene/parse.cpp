@@ -297,7 +297,8 @@ void parseEnvironment(const Parser& P, const toml::table& t, SceneDesc& s) {
 }
 
 void parseCamera(const Parser& P, const toml::table& t, SceneDesc& s) {
-  P.keys(t, {"auto", "type", "position", "look_at", "up", "fov", "height", "aperture", "focus_distance"},
+  P.keys(t,
+         {"auto", "type", "position", "look_at", "up", "fov", "height", "aperture", "focus_distance", "far"},
          "[camera]");
   render::Camera& c = s.camera;
   if (auto n = t.get("type")) {
@@ -313,6 +314,7 @@ void parseCamera(const Parser& P, const toml::table& t, SceneDesc& s) {
   if (auto n = t.get("fov")) c.fov = P.number(*n, "fov", 1e-6, 179.999);
   if (auto n = t.get("height")) c.height = P.number(*n, "height", 1e-300, big);
   if (auto n = t.get("aperture")) c.aperture = P.number(*n, "aperture", 0, 1e9);
+  if (auto n = t.get("far")) c.far = P.number(*n, "far", 0, 1e300);
   if (auto n = t.get("focus_distance")) {
     c.focusDistance = P.number(*n, "focus_distance", 1e-30, 1e30);
     if (!t.get("aperture")) P.fail(n->source(), "'focus_distance' needs an 'aperture' (0 = pinhole)");

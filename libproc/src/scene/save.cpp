@@ -112,6 +112,7 @@ std::string saveScene(const SceneDesc& s, const render::Bounds* bounds) {
     << "\nfov = " << num(c.fov) << "\nheight = " << num(c.height) << "\naperture = " << num(c.aperture)
     << "\n";
   if (c.aperture > 0 && c.focusDistance > 0) o << "focus_distance = " << num(c.focusDistance) << "\n";
+  o << "far = " << num(c.far) << "\n";
   for (const render::Light& l : resolveLights(s)) {
     o << "\n[[light]]\ntype = " << str(render::lightTypeName(l.type)) << "\n";
     if (l.type == render::LightType::kDirectional || l.type == render::LightType::kSpot)

@@ -189,6 +189,9 @@ struct Camera {
   /// distance along the view direction that is in focus (0: look_at's).
   double aperture = 0.0;
   double focusDistance = 0.0;
+  /// OpenGL's far plane: primary rays stop this far along the view
+  /// direction (0: none). Scene::cullBeyond drops what lies wholly past it.
+  double far = 0.0;
 };
 
 struct Settings {
@@ -270,6 +273,12 @@ class Scene {
   /// instance's number k; its AOV id is objectCount() + k.
   std::int64_t addInstance(int prototype, const dmat4& transform, vec3 tint = vec3(1.0f));
   std::int64_t instanceCount() const;
+  /// OpenGL's far plane before commit(): objects and instances entirely
+  /// deeper than `far` along the camera's view are dropped (not built, not
+  /// in reflections or shadows either: clipped, as OpenGL clips them), and
+  /// prototypes left without instances with them. Stats "culled.objects",
+  /// "culled.instances". render() stops primary rays at the far plane.
+  void cullBeyond(const Camera& camera, double far);
   /// Instance k's transform as given to addInstance.
   dmat4 instanceTransform(std::int64_t k) const;
   /// A name for object `id` in warnings (default "object ID").

@@ -430,7 +430,9 @@ void buildScene(const SceneDesc& s, render::Scene& out, Stats* stats, ProgressSi
     });
   }
   std::int64_t skippedVariants = 0;
-  for (const auto& [name, variants] : variantsOf) {
+  for (const auto& entry : variantsOf) {
+    const std::string_view name = entry.first;  // not a structured binding: the lambda below captures these
+    const int variants = entry.second;
     const ObjectDesc& o = *objects.at(std::string(name));
     std::vector<bool> chosen(std::size_t(variants), false);
     if (instanced.count(name)) chosen[0] = true;

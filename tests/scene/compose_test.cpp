@@ -848,3 +848,17 @@ count = 200
 
 }  // namespace
 }  // namespace proc::scene
+
+namespace proc::scene {
+namespace {
+
+TEST(Compose, NegativeZeroSavesToAFixedPoint) {
+  // TOML reads "-0" as the integer 0: a −0.0 written as "-0" saved again
+  // as "0" (found by fuzz_scene on a hostile case).
+  const SceneDesc s = parseScene("[object.q]\ntype = \"plane\"\ntranslate = [0, 0, -0.0]\n", "s.toml");
+  const std::string saved = saveScene(s);
+  EXPECT_EQ(saveScene(parseScene(saved, "s.toml")), saved);
+}
+
+}  // namespace
+}  // namespace proc::scene

@@ -13,7 +13,9 @@ namespace proc::scene {
 
 namespace {
 
-std::string num(double v) { return shortest(v); }
+// −0 is written as 0: TOML reads "-0" as the integer 0, so "-0" would not
+// save again to itself.
+std::string num(double v) { return shortest(v == 0 ? 0.0 : v); }
 std::string arr(const dvec3& v) { return cat("[", num(v.x), ", ", num(v.y), ", ", num(v.z), "]"); }
 std::string arr(const vec3& v) { return arr(dvec3(v)); }
 std::string str(std::string_view s) {

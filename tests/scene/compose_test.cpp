@@ -862,3 +862,26 @@ TEST(Compose, NegativeZeroSavesToAFixedPoint) {
 
 }  // namespace
 }  // namespace proc::scene
+
+namespace proc::scene {
+namespace {
+
+TEST(Compose, ATextureErrorNamesItsKeyOnce) {
+  proc::test::TempDir dir;
+  std::ofstream(dir / "t.png") << "not a png at all";
+  std::ofstream(dir / "s.toml")
+      << "[material.m]\ntexture = \"t.png\"\n[object.p]\ntype = \"plane\"\nmaterial = \"m\"\n";
+  render::Scene r;
+  try {
+    buildScene(loadScene(dir / "s.toml"), r);
+    FAIL() << "no error";
+  } catch (const Error& e) {
+    const std::string m = e.what(), key = dir / "s.toml:2:11: ";
+    EXPECT_EQ(m.rfind(key, 0), 0u) << m;
+    EXPECT_EQ(m.find(key, 1), std::string::npos) << m;  // not prefixed twice
+    EXPECT_NE(m.find("(object 'p' at "), std::string::npos) << m;
+  }
+}
+
+}  // namespace
+}  // namespace proc::scene

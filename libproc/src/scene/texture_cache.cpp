@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdlib>
 #include <string>
 
 #include <glm/geometric.hpp>
@@ -74,6 +75,19 @@ std::shared_ptr<const render::Texture> TextureCache::get(const TextureDesc& d, s
   try {
     t = make(d, seed, height, alpha);
   } catch (const Error& e) {
+    // At the texture's key, as a location (the object that uses it keeps
+    // it, adding its own name after): "file:line:col".
+    if (e.location() && e.location()->line > 0) throw;
+    FileLoc at;
+    const std::size_t c2 = d.where.rfind(':');
+    const std::size_t c1 =
+        c2 == std::string::npos || c2 == 0 ? std::string::npos : d.where.rfind(':', c2 - 1);
+    if (c1 != std::string::npos) {
+      at.file = d.where.substr(0, c1);
+      at.line = std::atoi(d.where.c_str() + c1 + 1);
+      at.column = std::atoi(d.where.c_str() + c2 + 1);
+    }
+    if (at.line > 0) throw Error(e.kind(), at, e.what());
     throw Error(e.kind(), cat(d.where, ": ", e.what()));
   }
   cache_[key] = t;

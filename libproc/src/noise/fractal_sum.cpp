@@ -120,16 +120,8 @@ Fractal::Fractal(const FractalParams& params)
       double q[4];
       for (int a = 0; a < 4; ++a)
         q[a] = 1000.0 * rng::uniform(0x3EA9ull, i, a, 0) / std::max(o0.frequency, 1e-300);
-      const double nv = baseValue(o0, q);
-      const double r = params_.ridgeOffset - std::fabs(nv);
-      switch (params_.type) {
-        case FractalType::kPerlin:
-        case FractalType::kFbm:
-        case FractalType::kCellular: mean += nv; break;
-        case FractalType::kTurbulence: mean += std::fabs(nv); break;
-        case FractalType::kBillow: mean += 2 * std::fabs(nv) - 1; break;
-        case FractalType::kRidged: mean += r * r; break;
-      }
+      double none = 0;
+      mean += term(baseValue(o0, q), 0, none);  // octave 0: the ridged weight is 1
     }
     termMean_ = mean / kPoints;
   }
@@ -270,26 +262,31 @@ double Fractal::baseValue(const Octave& o, const double* p) const {
   }
 }
 
+// Octave k's term of the sum from its noise value n; `signal` carries the
+// ridged multifractal's previous term (its weight).
+double Fractal::term(double n, std::size_t k, double& signal) const {
+  switch (params_.type) {
+    case FractalType::kPerlin:
+    case FractalType::kFbm:
+    case FractalType::kCellular: return n;
+    case FractalType::kTurbulence: return std::fabs(n);
+    case FractalType::kBillow: return 2 * std::fabs(n) - 1;
+    case FractalType::kRidged: {
+      const double weight = k > 0 ? std::clamp(signal * params_.ridgeGain, 0.0, 1.0) : 1.0;
+      const double r = params_.ridgeOffset - std::fabs(n);
+      signal = r * r * weight;
+      return signal;
+    }
+  }
+  return n;
+}
+
 double Fractal::unwarpedValue(const double* p) const {
   double total = 0, signal = 0;
   for (std::size_t k = 0; k < octaves_.size(); ++k) {
     const Octave& o = octaves_[k];
     const double n = baseValue(o, p);
-    double v = 0;
-    switch (params_.type) {
-      case FractalType::kPerlin:
-      case FractalType::kFbm:
-      case FractalType::kCellular: v = n; break;
-      case FractalType::kTurbulence: v = std::fabs(n); break;
-      case FractalType::kBillow: v = 2 * std::fabs(n) - 1; break;
-      case FractalType::kRidged: {
-        const double weight = k > 0 ? std::clamp(signal * params_.ridgeGain, 0.0, 1.0) : 1.0;
-        const double r = params_.ridgeOffset - std::fabs(n);
-        v = r * r * weight;
-        signal = v;
-        break;
-      }
-    }
+    const double v = term(n, k, signal);
     total += o.amplitude * v;
   }
   return total;
@@ -342,21 +339,7 @@ double Fractal::filteredValue(double x, double y, double z, double w, double foo
     const double wk = octaveWeight(f, footprint, folded);
     if (wk <= 0) return total + tailMean_[k];  // every finer octave too
     const double n = baseValue(o, p);
-    double v = 0;
-    switch (params_.type) {
-      case FractalType::kPerlin:
-      case FractalType::kFbm:
-      case FractalType::kCellular: v = n; break;
-      case FractalType::kTurbulence: v = std::fabs(n); break;
-      case FractalType::kBillow: v = 2 * std::fabs(n) - 1; break;
-      case FractalType::kRidged: {
-        const double weight = k > 0 ? std::clamp(signal * params_.ridgeGain, 0.0, 1.0) : 1.0;
-        const double r = params_.ridgeOffset - std::fabs(n);
-        v = r * r * weight;
-        signal = v;
-        break;
-      }
-    }
+    const double v = term(n, k, signal);
     total += o.amplitude * (wk * v + (1 - wk) * termMean_);
   }
   return total;

@@ -144,7 +144,7 @@ vec3 shade(const Ctx& ctx, Surface& s, const vec3& dir, const vec3& v, int depth
     --k.budget;
     const vec3 o = offsetRay(s.p, glm::dot(d, ngFacing) > 0 ? ngFacing : -ngFacing, s.errMag);
     Differential next;
-    const bool carried = diff && bounceDifferential(s, *diff, dir, refracted, eta, next);
+    const bool carried = diff && bounceDifferential(ctx, s, *diff, dir, refracted, eta, next);
     return traceRay(ctx, o, d, depth + 1, w, carried ? &next : nullptr, k);
   };
   vec3 result = c;
@@ -423,7 +423,7 @@ Frame Scene::render(const Camera& camera, const std::vector<Light>& lights, cons
             rtcIntersect16(valid, s.scene, &ic, &rh);
             for (int i = 0; i < 16; ++i) {
               if (!valid[i]) continue;
-              const Differential diff = primaryDifferential(cam, sxs[i], sys[i], ctx.footprint, W, H);
+              const Differential diff = primaryDifferential(sxs[i], sys[i], ctx.footprint);
               const Sample r =
                   shadeHit(ctx, rh.hit.instID[0][i], rh.hit.geomID[i], rh.hit.primID[i], rh.hit.u[i],
                            rh.hit.v[i], vec3(rh.hit.Ng_x[i], rh.hit.Ng_y[i], rh.hit.Ng_z[i]), orgs[i],
@@ -443,7 +443,7 @@ Frame Scene::render(const Camera& camera, const std::vector<Light>& lights, cons
               rh.ray.tfar = farOf(cam, dir);
               ++k.primary;
               rtcIntersect1(s.scene, &ic, &rh);
-              const Differential diff = primaryDifferential(cam, sx, sy, ctx.footprint, W, H);
+              const Differential diff = primaryDifferential(sx, sy, ctx.footprint);
               const Sample r = shadeHit(ctx, rh.hit.instID[0], rh.hit.geomID, rh.hit.primID, rh.hit.u,
                                         rh.hit.v, vec3(rh.hit.Ng_x, rh.hit.Ng_y, rh.hit.Ng_z), org, dir,
                                         rh.ray.tfar, 0, 1.0f, &diff, k);

@@ -203,13 +203,26 @@ struct Ctx {
 // tangent plane and reflected or refracted about the normal interpolated
 // there.
 struct Differential {
+  // A primary ray's neighbours are made from its sample position when asked
+  // (most hits read no texture); bounced ones are carried as rays.
+  bool primary = false;
+  float sx = 0, sy = 0, h = 0;
   vec3 o[4], d[4];
 };
-inline Differential primaryDifferential(const CameraRT& cam, float sx, float sy, float h, int W, int H) {
+inline Differential primaryDifferential(float sx, float sy, float h) {
   Differential d;
-  const float dx[4] = {0.5f * h, -0.5f * h, 0.0f, 0.0f}, dy[4] = {0.0f, 0.0f, 0.5f * h, -0.5f * h};
-  for (int i = 0; i < 4; ++i) primaryRay(cam, sx + dx[i], sy + dy[i], W, H, d.o[i], d.d[i]);
+  d.primary = true;
+  d.sx = sx, d.sy = sy, d.h = h;
   return d;
+}
+// Neighbour i of the differential (+x, −x, +y, −y).
+inline void neighbour(const CameraRT& cam, int W, int H, const Differential& diff, int i, vec3& o, vec3& d) {
+  if (!diff.primary) {
+    o = diff.o[i], d = diff.d[i];
+    return;
+  }
+  const float dx[4] = {0.5f, -0.5f, 0.0f, 0.0f}, dy[4] = {0.0f, 0.0f, 0.5f, -0.5f};
+  primaryRay(cam, diff.sx + dx[i] * diff.h, diff.sy + dy[i] * diff.h, W, H, o, d);
 }
 
 // A single ray from org along dir, unbounded, no hit yet.
@@ -262,8 +275,8 @@ void applyTextures(const Ctx& ctx, Surface& s, const Differential* diff);
 // The differential of the ray leaving s in direction `out` (reflected, or
 // refracted with `eta` when `refracted`); false where a neighbour misses the
 // tangent plane.
-bool bounceDifferential(const Surface& s, const Differential& in, const vec3& dir, bool refracted, float eta,
-                        Differential& out);
+bool bounceDifferential(const Ctx& ctx, const Surface& s, const Differential& in, const vec3& dir,
+                        bool refracted, float eta, Differential& out);
 // Builds the surface at a hit. instID, geomID: Embree's (the frame or
 // instance, the object in it); org/dir/t: the ray; u, v, Ng: Embree's hit.
 Surface surfaceAt(const Ctx& ctx, unsigned instID, unsigned geomID, unsigned primID, float u, float v,

@@ -161,17 +161,19 @@ vec3 normalChange(const Surface& s, const vec3& q) {
 
 }  // namespace
 
-bool bounceDifferential(const Surface& s, const Differential& in, const vec3& dir, bool refracted, float eta,
-                        Differential& out) {
+bool bounceDifferential(const Ctx& ctx, const Surface& s, const Differential& in, const vec3& dir,
+                        bool refracted, float eta, Differential& out) {
   const vec3 n = glm::dot(dir, s.ns) < 0 ? s.ns : -s.ns;
+  out.primary = false;
   for (int i = 0; i < 4; ++i) {
-    vec3 q;
-    if (!onTangentPlane(s, in.o[i], in.d[i], q)) return false;
+    vec3 o, d, q;
+    neighbour(ctx.cam, ctx.W, ctx.H, in, i, o, d);
+    if (!onTangentPlane(s, o, d, q)) return false;
     const vec3 change = normalChange(s, q);
     vec3 ni = n + (glm::dot(n, s.ns) > 0 ? change : -change);
     const float len = glm::length(ni);
     ni = len > 0 && std::isfinite(len) ? ni / len : n;
-    const vec3 di = glm::normalize(in.d[i]);
+    const vec3 di = glm::normalize(d);
     vec3 next;
     if (!refracted || !refract(di, ni, eta, next)) next = reflect(di, ni);
     out.o[i] = q;
@@ -194,8 +196,9 @@ void applyTextures(const Ctx& ctx, Surface& s, const Differential* diff) {
     // Ray differentials: where the rays half a sample spacing to either side
     // meet the tangent plane (central differences: exact to second order).
     auto onPlane = [&](int i, dvec2& uvOut) {
-      vec3 q;
-      if (!onTangentPlane(s, diff->o[i], diff->d[i], q)) return false;
+      vec3 o, d, q;
+      neighbour(ctx.cam, ctx.W, ctx.H, *diff, i, o, d);
+      if (!onTangentPlane(s, o, d, q)) return false;
       uvOut = mapUv(s, q);
       return std::isfinite(uvOut.x) && std::isfinite(uvOut.y);
     };

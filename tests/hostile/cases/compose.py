@@ -113,3 +113,22 @@ CASES += [
                           '[object.s]\ntype = "scatter"\nsource = "b"\non = "f"\ncount = 3\n'},
          message=r"scatters on 'f', a point set"),
 ]
+
+CASES += [
+    Case("layers_hundred_thousand", RENDER,
+         files={"s.toml": lambda: PLANE + '[material.m]\nlayers = [' +
+                ", ".join(['{ texture = "checker" }'] * 100000) + ']\n'},
+         message=r"s\.toml:7:10: error: at most 16 texture layers \(got 100000\)", timeout=20),
+    Case("julia_nan", RENDER, files={"s.toml": PLANE + '[material.m]\ntexture = "julia:nan,0"\n'},
+         message=r"s\.toml:7:11: error: 'texture' = \"julia:nan,0\": a Julia texture is"),
+    Case("displaced_plane_absurdly_long", RENDER,
+         files={"s.toml": '[object.p]\ntype = "plane"\nsize = [2, 5e17]\ndisplace = "clouds"\nresolution = 3\n'},
+         exit=(1, 2), message=r"displaced plane .* rows deep"),
+    Case("ifs_empty_file", RENDER,
+         files={"f.ifs": "", "s.toml": '[object.f]\ntype = "fractal"\nkind = "ifs"\nfile = "f.ifs"\n'},
+         exit=(1, 2), message=r"f\.ifs|IFS"),
+    Case("include_hundred_thousand_names", RENDER,
+         files={"s.toml": lambda: "include = [" + ", ".join(['"x.toml"'] * 100000) + "]\n",
+                "x.toml": PLANE},
+         message=r"more than 1024 includes in all", timeout=20),
+]

@@ -126,6 +126,7 @@ class Fractal {
   Sample base(const Octave& o, const double* p) const;
   double unwarpedValue(const double* p) const;
   double baseValue(const Octave& o, const double* p) const;
+  double term(double n, std::size_t k, double& signal) const;
 
   FractalParams params_;
   Permutation perm_;
